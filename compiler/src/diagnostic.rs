@@ -1,0 +1,404 @@
+//! Diagnostics: what every stage reports, and how it is shown.
+//!
+//! A [`Diagnostic`] has a stable [`Code`], a severity, a lowercase message, a help line and
+//! labelled spans into one or more [`Sources`] files. Stages collect diagnostics instead of
+//! stopping at the first one. [`render_human`] draws them with miette (spans underlined, no
+//! colour unless asked) and [`render_json`] writes one JSON object per diagnostic for CI.
+
+use std::fmt;
+use std::ops::Range;
+
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
+
+use crate::source::{FileId, Sources};
+
+macro_rules! codes {
+    ($( $(#[$doc:meta])* $variant:ident => $name:literal, )*) => {
+        /// A stable diagnostic code. The string form never changes once released.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        pub enum Code {
+            $( $(#[$doc])* $variant, )*
+        }
+
+        impl Code {
+            /// Every code, in catalogue order.
+            pub const ALL: &'static [Code] = &[$(Code::$variant,)*];
+
+            /// The code as shown to users, such as `satisfice::schema::unknown-key`.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $( Code::$variant => concat!("satisfice::", $name), )*
+                }
+            }
+        }
+    };
+}
+
+codes! {
+    /// A path given on the command line does not exist.
+    NotFound => "io::not-found",
+    /// A file or folder could not be read.
+    ReadFailed => "io::read",
+    /// A file is not valid UTF-8.
+    NotUtf8 => "io::not-utf8",
+    /// A folder holds no `.toml` files.
+    NoManifests => "io::no-manifests",
+    /// The text is not valid TOML.
+    Syntax => "syntax::toml",
+    /// The `kind` key is missing or names no manifest kind.
+    Kind => "schema::kind",
+    /// A key the format does not have.
+    UnknownKey => "schema::unknown-key",
+    /// A value of the wrong type.
+    WrongType => "schema::wrong-type",
+    /// A required key is missing.
+    MissingField => "schema::missing-field",
+    /// A list that must not be empty is empty.
+    Empty => "schema::empty",
+    /// A value outside what the format allows (an unknown name, a number out of range).
+    InvalidValue => "schema::invalid-value",
+    /// A number that is infinite or not a number.
+    NonFinite => "schema::non-finite",
+    /// The same id is declared twice.
+    DuplicateId => "resolve::duplicate-id",
+    /// A component id that the library does not have.
+    UnknownComponent => "resolve::unknown-component",
+    /// A component used in a slot it does not fill.
+    WrongSlot => "resolve::wrong-slot",
+    /// A parameter the component does not have.
+    UnknownParameter => "resolve::unknown-parameter",
+    /// A parameter value outside the parameter's domain.
+    OutsideDomain => "resolve::outside-domain",
+    /// An enumerated value outside the parameter's domain.
+    EnumeratedOutsideDomain => "resolve::enumerated-outside-domain",
+    /// A parameter with an infinite domain and no enumerated set.
+    InfiniteDomain => "resolve::infinite-domain",
+    /// A parameter binding that does not fit the parameter.
+    BadBinding => "resolve::bad-binding",
+    /// A guarantee that names something the component does not have.
+    BadGuarantee => "resolve::bad-guarantee",
+    /// A cue that the gap does not declare.
+    UnknownCue => "resolve::unknown-cue",
+    /// An alternative that the gap does not declare.
+    UnknownAlternative => "resolve::unknown-alternative",
+    /// A decision id that no manifest declares.
+    UnknownDecision => "resolve::unknown-decision",
+    /// A nested decision set on a component that runs none.
+    NotNested => "resolve::not-nested",
+    /// Meta-decisions that call each other in a cycle.
+    MetaCycle => "resolve::meta-cycle",
+    /// A `"?"` where a concrete choice is needed.
+    MisplacedHole => "resolve::misplaced-hole",
+    /// Cue data that does not give the cue's values.
+    BadCueData => "resolve::bad-cue-data",
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// How bad a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    /// Stops the input from being used.
+    Error,
+    /// Worth fixing; an error under `--deny warnings`.
+    Warning,
+}
+
+impl Severity {
+    /// The severity's name in JSON output.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
+}
+
+/// A labelled span in a file.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Label {
+    /// The file.
+    pub file: FileId,
+    /// Byte range in the file's text.
+    pub span: Range<usize>,
+    /// What the label says, if anything.
+    pub text: Option<String>,
+}
+
+/// One problem found in the input.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagnostic {
+    /// The stable code.
+    pub code: Code,
+    /// Error or warning.
+    pub severity: Severity,
+    /// What is wrong: lowercase, no final period, user input in backticks.
+    pub message: String,
+    /// How to fix it.
+    pub help: Option<String>,
+    /// The main place, when there is one.
+    pub primary: Option<Label>,
+    /// Further places ("first declared here"), in any file.
+    pub secondary: Vec<Label>,
+}
+
+impl Diagnostic {
+    /// An error with a message.
+    pub fn error(code: Code, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            message: message.into(),
+            help: None,
+            primary: None,
+            secondary: Vec::new(),
+        }
+    }
+
+    /// A warning with a message.
+    pub fn warning(code: Code, message: impl Into<String>) -> Diagnostic {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(code, message)
+        }
+    }
+
+    /// Sets the main place.
+    pub fn at(mut self, file: FileId, span: Range<usize>, text: impl Into<String>) -> Diagnostic {
+        let text = text.into();
+        self.primary = Some(Label {
+            file,
+            span,
+            text: (!text.is_empty()).then_some(text),
+        });
+        self
+    }
+
+    /// Adds a further place.
+    pub fn also(mut self, file: FileId, span: Range<usize>, text: impl Into<String>) -> Diagnostic {
+        let text = text.into();
+        self.secondary.push(Label {
+            file,
+            span,
+            text: (!text.is_empty()).then_some(text),
+        });
+        self
+    }
+
+    /// Sets the help line.
+    pub fn help(mut self, help: impl Into<String>) -> Diagnostic {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Sorting key: file, position, then code, so output is stable.
+    fn sort_key(&self) -> (Option<FileId>, usize, Code, String) {
+        (
+            self.primary.as_ref().map(|l| l.file),
+            self.primary.as_ref().map_or(0, |l| l.span.start),
+            self.code,
+            self.message.clone(),
+        )
+    }
+}
+
+/// Sorts diagnostics by file and position and drops exact repeats.
+pub fn sort(diags: &mut Vec<Diagnostic>) {
+    diags.sort_by_key(Diagnostic::sort_key);
+    diags.dedup();
+}
+
+/// A "did you mean" suggestion: the closest candidate, if it is close enough.
+pub fn did_you_mean<'a>(
+    wanted: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let mut best: Option<(f64, &str)> = None;
+    for c in candidates {
+        let score = strsim::jaro_winkler(&wanted.to_lowercase(), &c.to_lowercase());
+        if score >= 0.8 && best.is_none_or(|(s, _)| score > s) {
+            best = Some((score, c));
+        }
+    }
+    best.map(|(_, c)| c)
+}
+
+/// The help line for an unknown name: a suggestion when one is close, else the known names.
+pub fn unknown_name_help<'a>(
+    what: &str,
+    wanted: &str,
+    candidates: impl IntoIterator<Item = &'a str> + Clone,
+) -> String {
+    if let Some(close) = did_you_mean(wanted, candidates.clone()) {
+        return format!("did you mean `{close}`?");
+    }
+    let mut names: Vec<&str> = candidates.into_iter().collect();
+    names.sort_unstable();
+    names.dedup();
+    if names.is_empty() {
+        format!("no {what} is declared")
+    } else {
+        let list: Vec<String> = names.iter().map(|n| format!("`{n}`")).collect();
+        format!("known {what}s: {}", list.join(", "))
+    }
+}
+
+/// The owned form miette renders.
+#[derive(Debug)]
+struct MietteReport {
+    code: Code,
+    severity: miette::Severity,
+    message: String,
+    help: Option<String>,
+    source: Option<NamedSource<std::sync::Arc<str>>>,
+    labels: Vec<LabeledSpan>,
+    related: Vec<MietteReport>,
+}
+
+impl fmt::Display for MietteReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for MietteReport {}
+
+impl miette::Diagnostic for MietteReport {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(self.code))
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(self.severity)
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        self.source.as_ref().map(|s| s as &dyn miette::SourceCode)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if self.labels.is_empty() {
+            None
+        } else {
+            Some(Box::new(self.labels.iter().cloned()))
+        }
+    }
+    fn related<'a>(&'a self) -> Option<Box<dyn Iterator<Item = &'a dyn miette::Diagnostic> + 'a>> {
+        if self.related.is_empty() {
+            None
+        } else {
+            Some(Box::new(
+                self.related.iter().map(|r| r as &dyn miette::Diagnostic),
+            ))
+        }
+    }
+}
+
+fn named_source(sources: &Sources, file: FileId) -> Option<NamedSource<std::sync::Arc<str>>> {
+    sources
+        .get(file)
+        .map(|f| NamedSource::new(f.name(), f.text().clone()).with_language("toml"))
+}
+
+fn labeled(label: &Label, primary: bool) -> LabeledSpan {
+    let span = label.span.start..label.span.end.max(label.span.start);
+    if primary {
+        LabeledSpan::new_primary_with_span(label.text.clone(), span)
+    } else {
+        LabeledSpan::new_with_span(label.text.clone(), span)
+    }
+}
+
+fn to_miette(diag: &Diagnostic, sources: &Sources) -> MietteReport {
+    let severity = match diag.severity {
+        Severity::Error => miette::Severity::Error,
+        Severity::Warning => miette::Severity::Warning,
+    };
+    let mut labels = Vec::new();
+    let mut related = Vec::new();
+    let file = diag.primary.as_ref().map(|l| l.file);
+    if let Some(primary) = &diag.primary {
+        labels.push(labeled(primary, true));
+    }
+    for label in &diag.secondary {
+        if Some(label.file) == file {
+            labels.push(labeled(label, false));
+        } else {
+            related.push(MietteReport {
+                code: diag.code,
+                severity: miette::Severity::Advice,
+                message: label.text.clone().unwrap_or_else(|| "see here".to_owned()),
+                help: None,
+                source: named_source(sources, label.file),
+                labels: vec![LabeledSpan::new_with_span(None, label.span.clone())],
+                related: Vec::new(),
+            });
+        }
+    }
+    MietteReport {
+        code: diag.code,
+        severity,
+        message: diag.message.clone(),
+        help: diag.help.clone(),
+        source: file.and_then(|f| named_source(sources, f)),
+        labels,
+        related,
+    }
+}
+
+/// Renders diagnostics for people: miette's graphical report, colourless unless `colour`.
+pub fn render_human(diags: &[Diagnostic], sources: &Sources, colour: bool) -> String {
+    let theme = if colour {
+        GraphicalTheme::unicode()
+    } else {
+        GraphicalTheme::unicode_nocolor()
+    };
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(100)
+        .with_links(false);
+    let mut out = String::new();
+    for diag in diags {
+        let report = to_miette(diag, sources);
+        if handler.render_report(&mut out, &report).is_err() {
+            out.push_str(&format!("{}: {}\n", diag.code, diag.message));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// Renders diagnostics as JSON lines: one object per diagnostic with the file, the 1-based line
+/// and column of its main place, code, severity, message and help.
+pub fn render_json(diags: &[Diagnostic], sources: &Sources) -> String {
+    let mut out = String::new();
+    for diag in diags {
+        let (file, line, column) = match &diag.primary {
+            Some(label) => match sources.get(label.file) {
+                Some(f) => {
+                    let (line, col) = f.line_col(label.span.start);
+                    (Some(f.name().to_owned()), Some(line), Some(col))
+                }
+                None => (None, None, None),
+            },
+            None => (None, None, None),
+        };
+        let value = serde_json::json!({
+            "file": file,
+            "line": line,
+            "column": column,
+            "code": diag.code.as_str(),
+            "severity": diag.severity.as_str(),
+            "message": diag.message,
+            "help": diag.help,
+        });
+        out.push_str(&value.to_string());
+        out.push('\n');
+    }
+    out
+}

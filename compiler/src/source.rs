@@ -1,0 +1,235 @@
+//! Source files and span look-up by document path.
+//!
+//! Every loaded file is kept as a [`SourceFile`] with its parsed, spanned TOML document.
+//! Stages after parsing work on span-free manifest types; when they report a problem they
+//! name the place by a [`Path`] (`gap.cues[2].id`) and [`SourceFile::span`] finds its bytes,
+//! the way cargo's lints look spans up instead of threading them through every type.
+
+use std::ops::Range;
+use std::sync::Arc;
+
+/// One segment of a path into a document.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Seg {
+    /// A table key.
+    Key(String),
+    /// An array index.
+    Index(usize),
+}
+
+/// A path into a document, such as `heuristic.take` or `components[3].params[0].name`.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Path(pub Vec<Seg>);
+
+impl Path {
+    /// The document root.
+    pub fn root() -> Path {
+        Path(Vec::new())
+    }
+
+    /// This path extended by a key.
+    pub fn key(&self, key: &str) -> Path {
+        let mut segs = self.0.clone();
+        segs.push(Seg::Key(key.to_owned()));
+        Path(segs)
+    }
+
+    /// This path extended by an index.
+    pub fn index(&self, index: usize) -> Path {
+        let mut segs = self.0.clone();
+        segs.push(Seg::Index(index));
+        Path(segs)
+    }
+}
+
+impl std::fmt::Display for Path {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        for (i, seg) in self.0.iter().enumerate() {
+            match seg {
+                Seg::Key(k) if i == 0 => write!(f, "{k}")?,
+                Seg::Key(k) => write!(f, ".{k}")?,
+                Seg::Index(n) => write!(f, "[{n}]")?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Which part of a keyed entry a span should cover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Part {
+    /// The key (for "unknown key" or "duplicate" reports).
+    Key,
+    /// The value.
+    Value,
+}
+
+/// A source file: its display name, its text and its parsed document, if it parsed at all.
+#[derive(Debug)]
+pub struct SourceFile {
+    name: String,
+    text: Arc<str>,
+    doc: Option<Node>,
+}
+
+/// A parsed TOML value with its span: the owned, spanned document the loader builds once.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Node {
+    /// Byte range of the value in the file.
+    pub span: Range<usize>,
+    /// The value.
+    pub value: NodeValue,
+}
+
+/// The value of a [`Node`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum NodeValue {
+    /// A table, entries in source order.
+    Table(Vec<Entry>),
+    /// An array.
+    Array(Vec<Node>),
+    /// A string.
+    String(String),
+    /// An integer.
+    Integer(i64),
+    /// A float (possibly non-finite; the loader rejects those).
+    Float(f64),
+    /// A boolean.
+    Bool(bool),
+    /// A date or time, kept as text.
+    Datetime(String),
+}
+
+/// A table entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Entry {
+    /// The key.
+    pub key: String,
+    /// Byte range of the key.
+    pub key_span: Range<usize>,
+    /// The value.
+    pub value: Node,
+}
+
+impl Node {
+    /// The entries, if this is a table.
+    pub fn as_table(&self) -> Option<&[Entry]> {
+        match &self.value {
+            NodeValue::Table(entries) => Some(entries),
+            _ => None,
+        }
+    }
+
+    /// The value of `key`, if this is a table that has it.
+    pub fn get(&self, key: &str) -> Option<&Node> {
+        self.as_table()?
+            .iter()
+            .find(|e| e.key == key)
+            .map(|e| &e.value)
+    }
+}
+
+impl SourceFile {
+    /// A file whose text could not be parsed into a document (or was not read as text).
+    pub fn new(name: impl Into<String>, text: impl Into<Arc<str>>) -> SourceFile {
+        SourceFile {
+            name: name.into(),
+            text: text.into(),
+            doc: None,
+        }
+    }
+
+    /// Attaches the parsed document.
+    pub fn with_doc(mut self, doc: Node) -> SourceFile {
+        self.doc = Some(doc);
+        self
+    }
+
+    /// The name shown in diagnostics (the path as the user gave it).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The file's text.
+    pub fn text(&self) -> &Arc<str> {
+        &self.text
+    }
+
+    /// The parsed document, if the file parsed.
+    pub fn doc(&self) -> Option<&Node> {
+        self.doc.as_ref()
+    }
+
+    /// The span of the value (or key) at `path`. Falls back to the nearest ancestor that
+    /// exists, and to the start of the file when nothing does.
+    pub fn span(&self, path: &Path, part: Part) -> Range<usize> {
+        let Some(doc) = &self.doc else {
+            return 0..0;
+        };
+        let mut best: Range<usize> = 0..0;
+        let mut node = doc;
+        let last = path.0.len().saturating_sub(1);
+        for (i, seg) in path.0.iter().enumerate() {
+            let found = match (seg, &node.value) {
+                (Seg::Key(k), NodeValue::Table(entries)) => {
+                    entries.iter().find(|e| e.key == *k).map(|e| {
+                        let span = if i == last && part == Part::Key {
+                            e.key_span.clone()
+                        } else {
+                            e.value.span.clone()
+                        };
+                        (span, &e.value)
+                    })
+                }
+                (Seg::Index(n), NodeValue::Array(items)) => {
+                    items.get(*n).map(|v| (v.span.clone(), v))
+                }
+                _ => None,
+            };
+            let Some((span, next)) = found else {
+                break;
+            };
+            best = span;
+            node = next;
+        }
+        best
+    }
+
+    /// The 1-based line and column (in characters) of a byte offset.
+    pub fn line_col(&self, offset: usize) -> (usize, usize) {
+        let offset = offset.min(self.text.len());
+        let before = self.text.get(..offset).unwrap_or("");
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
+        (line, column)
+    }
+}
+
+/// All files of one run, indexed by [`FileId`].
+#[derive(Debug, Default)]
+pub struct Sources {
+    files: Vec<SourceFile>,
+}
+
+/// The index of a file in [`Sources`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub struct FileId(pub usize);
+
+impl Sources {
+    /// Adds a file and returns its id.
+    pub fn add(&mut self, file: SourceFile) -> FileId {
+        self.files.push(file);
+        FileId(self.files.len() - 1)
+    }
+
+    /// The file with this id.
+    pub fn get(&self, id: FileId) -> Option<&SourceFile> {
+        self.files.get(id.0)
+    }
+
+    /// Every file with its id.
+    pub fn iter(&self) -> impl Iterator<Item = (FileId, &SourceFile)> {
+        self.files.iter().enumerate().map(|(i, f)| (FileId(i), f))
+    }
+}

@@ -1,0 +1,136 @@
+//! The `satisfice` command line, run in-process through `cli::run`.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use satisfice::compiler::cli;
+
+fn run(args: &[&str]) -> (u8, String, String) {
+    let mut out = Vec::new();
+    let mut err = Vec::new();
+    let mut argv = vec!["satisfice"];
+    argv.extend_from_slice(args);
+    let code = cli::run(argv, &mut out, &mut err, false);
+    (
+        code,
+        String::from_utf8(out).expect("utf-8 stdout"),
+        String::from_utf8(err).expect("utf-8 stderr"),
+    )
+}
+
+#[test]
+fn check_passes_on_the_shipped_manifests() {
+    let (code, out, err) = run(&["check", "heuristics/"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_empty());
+    assert!(err.contains("0 errors"), "{err}");
+}
+
+#[test]
+fn check_fails_with_every_code_on_each_error_fixture() {
+    let mut entries: Vec<_> = std::fs::read_dir("tests/data/err")
+        .expect("err dir")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.is_dir() || p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    entries.sort();
+    for entry in entries {
+        let path = entry.display().to_string();
+        let (code, _, err) = run(&["check", &path]);
+        assert_eq!(code, 1, "{path}: {err}");
+        let (code, out, _) = run(&["check", "--format", "json", &path]);
+        assert_eq!(code, 1);
+        let lines: Vec<serde_json::Value> = out
+            .lines()
+            .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
+            .collect();
+        assert!(!lines.is_empty(), "{path}: no JSON diagnostics");
+        for d in &lines {
+            let code = d["code"].as_str().expect("code");
+            assert!(code.starts_with("satisfice::"));
+            assert!(err.contains(code), "{path}: human output lacks {code}");
+            assert!(d["severity"] == "error" || d["severity"] == "warning");
+            assert!(d["message"].is_string() && d["help"].is_string());
+            if !d["file"].is_null() {
+                assert!(d["line"].as_u64().is_some_and(|l| l >= 1));
+                assert!(d["column"].as_u64().is_some_and(|c| c >= 1));
+            }
+        }
+    }
+}
+
+#[test]
+fn json_diagnostics_carry_file_line_and_column() {
+    let (code, out, _) = run(&[
+        "check",
+        "--format",
+        "json",
+        "tests/data/err/unknown_key.toml",
+    ]);
+    assert_eq!(code, 1);
+    let first: serde_json::Value =
+        serde_json::from_str(out.lines().next().expect("a line")).expect("json");
+    assert_eq!(first["file"], "tests/data/err/unknown_key.toml");
+    assert_eq!(first["line"], 7);
+    assert_eq!(first["column"], 1);
+    assert_eq!(first["code"], "satisfice::schema::unknown-key");
+    assert_eq!(first["help"], "did you mean `alternatives`?");
+}
+
+#[test]
+fn a_missing_path_is_a_diagnostic() {
+    let (code, _, err) = run(&["check", "tests/data/no_such_file.toml"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::io::not-found"), "{err}");
+    assert!(
+        err.contains("`tests/data/no_such_file.toml` does not exist"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_folder_without_manifests_is_a_diagnostic() {
+    let (code, _, err) = run(&["check", "schemas"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::io::no-manifests"), "{err}");
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(run(&["check"]).0, 2);
+    assert_eq!(run(&["check", "--format", "yaml", "heuristics"]).0, 2);
+    assert_eq!(run(&["frobnicate"]).0, 2);
+    let (code, out, _) = run(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("check"));
+}
+
+#[test]
+fn schema_check_passes_on_committed_schemas() {
+    let (code, _, err) = run(&["schema", "--check"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn schema_writes_byte_identical_files() {
+    let dir = std::env::temp_dir().join(format!("satisfice-schema-{}", std::process::id()));
+    let dir_s = dir.display().to_string();
+    let (code, _, err) = run(&["schema", "--dir", &dir_s]);
+    assert_eq!(code, 0, "{err}");
+    for f in satisfice::compiler::schema::all() {
+        let written = std::fs::read(dir.join(f.file_name)).expect("written schema");
+        let committed = std::fs::read(std::path::Path::new("schemas").join(f.file_name))
+            .expect("committed schema");
+        assert_eq!(written, committed, "{} differs", f.file_name);
+    }
+    // A stale file is detected and named.
+    std::fs::write(dir.join("library.schema.json"), "{}").expect("write");
+    let (code, _, err) = run(&["schema", "--check", "--dir", &dir_s]);
+    assert_eq!(code, 1);
+    assert!(err.contains("library.schema.json") && err.contains("cargo run -- schema"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -1,0 +1,208 @@
+//! Data-driven diagnostic tests over `tests/data/`.
+//!
+//! Each entry of `tests/data/err/` (a `.toml` file, or a folder of them checked together)
+//! states what it must produce in comment lines `# expect: CODE "UNDERLINED TEXT"`. The test
+//! checks that the diagnostics are exactly those (code and the text their main span
+//! underlines), that each has a help line, and that the rendered, colourless output matches the
+//! snapshot `<entry>.snap`. Run with `SATISFICE_BLESS=1` to rewrite the snapshots after a
+//! deliberate change. Each entry of `tests/data/ok/` must check clean.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::path::{Path, PathBuf};
+
+use satisfice::compiler::check::check_paths;
+use satisfice::compiler::diagnostic::render_human;
+
+fn entries(dir: &str) -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap_or_else(|e| panic!("cannot read {dir}: {e}"))
+        .map(|e| e.expect("entry").path())
+        .filter(|p| p.is_dir() || p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    out.sort();
+    assert!(!out.is_empty(), "no fixtures in {dir}");
+    out
+}
+
+fn files_of(entry: &Path) -> Vec<PathBuf> {
+    if entry.is_dir() {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(entry)
+            .expect("fixture folder")
+            .map(|e| e.expect("entry").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        files
+    } else {
+        vec![entry.to_path_buf()]
+    }
+}
+
+/// `(code, underlined text)` pairs from `# expect:` lines.
+fn expectations(entry: &Path) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    for file in files_of(entry) {
+        let bytes = std::fs::read(&file).expect("fixture");
+        let text = String::from_utf8_lossy(&bytes);
+        for line in text.lines() {
+            let Some(rest) = line.strip_prefix("# expect: ") else {
+                continue;
+            };
+            let (code, quoted) = rest
+                .split_once(' ')
+                .unwrap_or_else(|| panic!("bad expect line in {}: {line}", file.display()));
+            let underlined: String = serde_json::from_str(quoted)
+                .unwrap_or_else(|e| panic!("bad quoted text in {}: {line}: {e}", file.display()));
+            out.push((code.to_owned(), underlined));
+        }
+    }
+    out.sort();
+    out
+}
+
+fn snapshot_path(entry: &Path) -> PathBuf {
+    entry.with_extension("snap")
+}
+
+#[test]
+fn error_fixtures_report_exactly_what_they_expect() {
+    let bless = std::env::var_os("SATISFICE_BLESS").is_some();
+    let mut failures = Vec::new();
+    for entry in entries("tests/data/err") {
+        let checked = check_paths(std::slice::from_ref(&entry));
+        let expected = expectations(&entry);
+        assert!(
+            !expected.is_empty(),
+            "{} has no `# expect:` lines",
+            entry.display()
+        );
+        let mut actual: Vec<(String, String)> = checked
+            .diagnostics
+            .iter()
+            .map(|d| {
+                let underlined = d
+                    .primary
+                    .as_ref()
+                    .and_then(|l| {
+                        let file = checked.sources.get(l.file)?;
+                        file.text().get(l.span.clone()).map(str::to_owned)
+                    })
+                    .unwrap_or_default();
+                (d.code.as_str().to_owned(), underlined)
+            })
+            .collect();
+        actual.sort();
+        if actual != expected {
+            failures.push(format!(
+                "{}:\n  expected {expected:?}\n  actual   {actual:?}",
+                entry.display()
+            ));
+        }
+        for d in &checked.diagnostics {
+            assert!(
+                d.help.as_deref().is_some_and(|h| !h.is_empty()),
+                "{}: {} has no help line",
+                entry.display(),
+                d.code
+            );
+        }
+        assert!(checked.failed(false), "{} must fail", entry.display());
+
+        let rendered = render_human(&checked.diagnostics, &checked.sources, false);
+        let snap = snapshot_path(&entry);
+        if bless {
+            std::fs::write(&snap, &rendered).expect("write snapshot");
+        } else {
+            let want = std::fs::read_to_string(&snap).unwrap_or_else(|_| {
+                panic!(
+                    "missing snapshot {}; run with SATISFICE_BLESS=1 to create it",
+                    snap.display()
+                )
+            });
+            if want != rendered {
+                failures.push(format!(
+                    "{}: rendered output differs from {} (rerun with SATISFICE_BLESS=1 after checking it):\n{rendered}",
+                    entry.display(),
+                    snap.display()
+                ));
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+#[test]
+fn every_snapshot_belongs_to_a_fixture() {
+    for e in std::fs::read_dir("tests/data/err").expect("err dir") {
+        let path = e.expect("entry").path();
+        if path.extension().is_some_and(|e| e == "snap") {
+            let toml = path.with_extension("toml");
+            let dir = path.with_extension("");
+            assert!(
+                toml.exists() || dir.is_dir(),
+                "{} has no fixture",
+                path.display()
+            );
+        }
+    }
+}
+
+#[test]
+fn ok_fixtures_check_clean() {
+    for entry in entries("tests/data/ok") {
+        let checked = check_paths(std::slice::from_ref(&entry));
+        assert!(
+            checked.diagnostics.is_empty(),
+            "{}:\n{}",
+            entry.display(),
+            render_human(&checked.diagnostics, &checked.sources, false)
+        );
+        assert!(
+            !checked.workspace.decisions.is_empty() || !checked.workspace.components.is_empty()
+        );
+    }
+}
+
+#[test]
+fn shipped_manifests_check_clean() {
+    let checked = check_paths(&[PathBuf::from("heuristics")]);
+    assert!(
+        checked.diagnostics.is_empty(),
+        "{}",
+        render_human(&checked.diagnostics, &checked.sources, false)
+    );
+    let ws = &checked.workspace;
+    let mut decisions: Vec<&str> = ws.decisions.iter().map(|d| d.item.id.as_str()).collect();
+    decisions.sort_unstable();
+    assert_eq!(
+        decisions,
+        ["decide_on_objects", "decide_on_room", "take_the_best"]
+    );
+    assert_eq!(ws.data.len(), 2);
+    // Every slot of the loop has at least one component in the shipped library.
+    for slot in satisfice::compiler::manifest::Slot::ALL {
+        assert!(
+            ws.components.iter().any(|c| c.item.slot == slot),
+            "no component for {slot}"
+        );
+    }
+}
+
+#[test]
+fn several_mistakes_in_one_file_are_reported_together() {
+    let checked = check_paths(&[PathBuf::from("tests/data/err/several_mistakes.toml")]);
+    let mut codes: Vec<&str> = checked
+        .diagnostics
+        .iter()
+        .map(|d| d.code.as_str())
+        .collect();
+    codes.sort_unstable();
+    codes.dedup();
+    assert!(codes.len() >= 4, "{codes:?}");
+}
