@@ -134,3 +134,18 @@ fn schema_writes_byte_identical_files() {
     assert!(err.contains("library.schema.json") && err.contains("cargo run -- schema"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_path_that_is_neither_file_nor_folder_is_a_diagnostic() {
+    let fifo = std::env::temp_dir().join(format!("satisfice-fifo-{}", std::process::id()));
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    if !made.is_ok_and(|s| s.success()) {
+        eprintln!("mkfifo unavailable; skipping");
+        return;
+    }
+    let (code, _, err) = run(&["check", &fifo.display().to_string()]);
+    let _ = std::fs::remove_file(&fifo);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::io::read"), "{err}");
+    assert!(err.contains("neither a file nor a folder"), "{err}");
+}

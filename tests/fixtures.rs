@@ -206,3 +206,22 @@ fn several_mistakes_in_one_file_are_reported_together() {
     codes.dedup();
     assert!(codes.len() >= 4, "{codes:?}");
 }
+
+#[test]
+fn every_code_has_a_test() {
+    use satisfice::compiler::diagnostic::Code;
+    let mut covered: Vec<String> = Vec::new();
+    for entry in entries("tests/data/err") {
+        covered.extend(expectations(&entry).into_iter().map(|(code, _)| code));
+    }
+    // Exercised by tests/cli.rs instead of a fixture: they concern paths, not file contents.
+    for code in [Code::NotFound, Code::NoManifests, Code::ReadFailed] {
+        covered.push(code.as_str().to_owned());
+    }
+    for code in Code::ALL {
+        assert!(
+            covered.iter().any(|c| c == code.as_str()),
+            "{code} has no fixture in tests/data/err"
+        );
+    }
+}

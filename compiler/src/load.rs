@@ -177,6 +177,15 @@ fn collect_files(path: &FsPath, out: &mut Vec<PathBuf>) -> Result<(), Box<Diagno
         out.push(path.to_path_buf());
         return Ok(());
     }
+    if !meta.is_dir() {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::ReadFailed,
+                format!("`{}` is neither a file nor a folder", path.display()),
+            )
+            .help("pass manifest files, or folders that hold them"),
+        ));
+    }
     let entries = std::fs::read_dir(path).map_err(|e| {
         Box::new(Diagnostic::error(
             Code::ReadFailed,
