@@ -1,8 +1,79 @@
-//! The satisfice engine: runs compiled decision heuristics as flat state machines.
+//! The satisfice engine: runs compiled decision heuristics as flat state machines, in-process.
 //!
-//! This crate depends on nothing of the compiler. It will hold the `Program` (the flat state
-//! machine the compiler lowers a heuristic to), the components of the paper library, cues and
-//! the `Machine` that runs programs; for now it holds the names every stage shares.
+//! A decision closes a gap (alternatives, cues, requirements) with a loop of seven components:
+//! update alternatives, update cues, assess, aggregate, order, take, accept. The compiler lowers
+//! a heuristic to a [`Program`]: plain, serialisable data, one [`SubProgram`] per decision, each
+//! a `Vec` of [`State`]s. A [`Machine`] runs a program on the host's [`Cue`]s with a seed:
+//! no behaviour tree, no messages, and no allocation once its buffers have grown.
+//!
+//! This crate depends on nothing of the compiler (no TOML, schemas or diagnostics): a program
+//! can be loaded from JSON ([`Program::from_json`]) and run alone.
+//!
+//! # Example
+//!
+//! Decide-On-Objects from the paper, built by hand: every cue at once, Dawes' rule, Copeland
+//! ranking, take all tied for best, always accept.
+//!
+//! ```
+//! use satisfice_engine::program::*;
+//! use satisfice_engine::{Cue, Machine, Program, TableCue, PROGRAM_FORMAT_VERSION};
+//!
+//! let objects: Vec<String> = (1..=6).map(|i| format!("object_{i}")).collect();
+//! let cue = |name: &str| CueSpec { name: name.into(), validity: None, weight: 1.0, meta: None };
+//! let steps = [
+//!     Step::UpdateAlternatives(UpdateAlternatives::Keep {
+//!         policy: KeepPolicy::None,
+//!         capacity: Limit::Unlimited,
+//!     }),
+//!     Step::UpdateCues(UpdateCues::Fetch { reuse: false, iter_add: Limit::Unlimited }),
+//!     Step::Assess(Assess::AllCues),
+//!     Step::Aggregate(Aggregate::Signed(SignedPolicy::Dawes)),
+//!     Step::Order(Order::Condorcet(CondorcetPolicy::Copeland)),
+//!     Step::Take(Take::TakeBest { n: TakeCount::AllTied, random_ties: false }),
+//!     Step::Accept(Accept::Always),
+//! ];
+//! let program = Program {
+//!     format_version: PROGRAM_FORMAT_VERSION,
+//!     entry: SubProgramId(0),
+//!     max_depth: 4,
+//!     subprograms: vec![SubProgram {
+//!         name: "decide_on_objects".into(),
+//!         gap: GapSpec {
+//!             alternatives: AlternativesSpec::Named(objects),
+//!             cues: vec![cue("/visited"), cue("/in_doorway"), cue("/is_book")],
+//!             quality: vec![],
+//!         },
+//!         states: SubProgram::loop_of(steps),
+//!         start: StateId(0),
+//!         max_iterations: 10,
+//!     }],
+//! };
+//! program.validate()?;
+//!
+//! let mut visited = TableCue::new(vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0]);
+//! let mut in_doorway = TableCue::new(vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0]);
+//! let mut is_book = TableCue::new(vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6]);
+//! let mut cues: [&mut dyn Cue; 3] = [&mut visited, &mut in_doorway, &mut is_book];
+//!
+//! let mut machine = Machine::new();
+//! let decision = machine.run(&program, &mut cues, 7);
+//! assert!(decision.accepted);
+//! assert_eq!(decision.choice, &[4, 5]); // object_5 and object_6
+//! # Ok::<(), satisfice_engine::ProgramError>(())
+//! ```
+
+pub mod components;
+pub mod cue;
+pub mod machine;
+pub mod observe;
+pub mod program;
+pub mod rng;
+
+pub use cue::{Cue, CueError, TableCue, UniformCue};
+pub use machine::{Decision, Machine, Options, OwnedDecision};
+pub use observe::{Event, NoObserver, Observer, Trace, TraceEvent};
+pub use program::{Program, ProgramError, State, StateId, SubProgram, SubProgramId};
+pub use rng::Rng;
 
 use serde::{Deserialize, Serialize};
 
@@ -11,7 +82,7 @@ pub const PROGRAM_FORMAT_VERSION: u32 = 1;
 
 /// Why a decision was rejected.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(tag = "reason", rename_all = "snake_case")]
 pub enum RejectReason {
     /// UPDATE_ALTERNATIVES left the choice set empty.
     NoAlternatives,
@@ -19,11 +90,31 @@ pub enum RejectReason {
     NoCues,
     /// The iteration limit was reached without an accepted choice.
     IterationLimit,
-    /// A cue failed or returned a non-finite or wrong-length answer.
+    /// A cue failed, or returned a non-finite or wrong-length answer.
     CueFailed {
         /// The cue's name.
         cue: String,
         /// What went wrong.
         message: String,
     },
+    /// Meta-decisions nested deeper than the program allows.
+    NestingTooDeep,
+    /// The program or the problem does not fit together (run [`Program::validate`] first).
+    Malformed {
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl std::fmt::Display for RejectReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RejectReason::NoAlternatives => f.write_str("no alternatives left"),
+            RejectReason::NoCues => f.write_str("no cues left"),
+            RejectReason::IterationLimit => f.write_str("iteration limit reached"),
+            RejectReason::CueFailed { cue, message } => write!(f, "cue `{cue}` failed: {message}"),
+            RejectReason::NestingTooDeep => f.write_str("meta-decisions nested too deep"),
+            RejectReason::Malformed { message } => write!(f, "malformed: {message}"),
+        }
+    }
 }

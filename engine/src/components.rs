@@ -1,0 +1,493 @@
+//! The components of the paper library, as functions over slices.
+//!
+//! Every function writes into caller-owned buffers (cleared first) and uses caller-owned
+//! scratch, so the [`crate::Machine`] that calls them allocates nothing once its buffers have
+//! grown. Matrices are column-major: column `j` of an `n`-row matrix is `m[j * n..(j + 1) * n]`.
+//! Alternatives are `u32` indices into the gap's alternatives; positions are `u32` indices
+//! into the choice set `C`. Semantics follow `components.md` section 3.
+//!
+//! Costs, in `n = |C|` and `k` columns: `keep`, `fetch`, assess, every aggregate, majority-rule
+//! `dominating`, `take_best` and `eliminate_worst` with `all_tied` are linear; `lexicographic`,
+//! and `eliminate_worst` with a count, sort (`n log n`); `condorcet` and Pareto-front
+//! `dominating` compare pairs (quadratic).
+
+use crate::program::{
+    Accept, Aggregate, BoolOp, CondorcetPolicy, DominatingPolicy, EliminateCount, KeepPolicy,
+    Order, QualityBound, SignedPolicy, Take, TakeCount,
+};
+use crate::rng::Rng;
+
+/// Reusable scratch space for the components.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    idx: Vec<u32>,
+    scores: Vec<f64>,
+    counts: Vec<u32>,
+    flags: Vec<bool>,
+}
+
+/// `keep`: the new choice set is the kept part (previous C, previous A' or nothing), truncated
+/// to `capacity`, then refilled in gap order with alternatives not fetched before, up to
+/// `capacity` in total. `next_unfetched` is the first alternative never fetched in this decision
+/// (fetching is always in gap order, so everything before it has been fetched).
+pub fn keep(
+    policy: KeepPolicy,
+    capacity: usize,
+    prev_c: &[u32],
+    prev_taken: &[u32],
+    next_unfetched: &mut usize,
+    alternatives: usize,
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    let kept = match policy {
+        KeepPolicy::All => prev_c,
+        KeepPolicy::Taken => prev_taken,
+        KeepPolicy::None => &[],
+    };
+    out.extend(kept.iter().take(capacity).copied());
+    while out.len() < capacity && *next_unfetched < alternatives {
+        out.push(*next_unfetched as u32);
+        *next_unfetched += 1;
+    }
+}
+
+/// `fetch`: the new working set is the previous one (when `reuse`) or nothing, then up to
+/// `iter_add` cues of the gap not used before, in gap order. Newly added cues are marked used.
+pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], out: &mut Vec<u32>) {
+    out.clear();
+    if reuse {
+        out.extend_from_slice(prev_w);
+    }
+    let mut added = 0;
+    for (cue, flag) in used.iter_mut().enumerate() {
+        if added >= iter_add {
+            break;
+        }
+        if !*flag {
+            *flag = true;
+            out.push(cue as u32);
+            added += 1;
+        }
+    }
+}
+
+/// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
+/// number of columns. `weights` holds one weight per column of `M` (per cue of W).
+pub fn aggregate(
+    agg: Aggregate,
+    m: &[f64],
+    n: usize,
+    weights: &[f64],
+    out: &mut Vec<f64>,
+) -> usize {
+    out.clear();
+    if n == 0 {
+        return 0;
+    }
+    let cols = m.len() / n;
+    match agg {
+        Aggregate::Identity => {
+            out.extend_from_slice(m);
+            cols
+        }
+        Aggregate::Boolean(op) => {
+            out.resize(n, 0.0);
+            for (i, slot) in out.iter_mut().enumerate() {
+                let mut column_values = m.iter().skip(i).step_by(n);
+                let hit = match op {
+                    BoolOp::And => column_values.all(|v| *v != 0.0),
+                    BoolOp::Or => column_values.any(|v| *v != 0.0),
+                };
+                *slot = if hit { 1.0 } else { 0.0 };
+            }
+            1
+        }
+        Aggregate::Signed(policy) => {
+            out.resize(n, 0.0);
+            for column in m.chunks_exact(n) {
+                for (slot, v) in out.iter_mut().zip(column) {
+                    *slot += if *v > 0.0 {
+                        1.0
+                    } else if policy == SignedPolicy::Dawes {
+                        -1.0
+                    } else {
+                        0.0
+                    };
+                }
+            }
+            1
+        }
+        Aggregate::Sum {
+            weighted,
+            normalize,
+        } => {
+            out.resize(n, 0.0);
+            for (j, column) in m.chunks_exact(n).enumerate() {
+                let w = if weighted {
+                    weights.get(j).copied().unwrap_or(1.0)
+                } else {
+                    1.0
+                };
+                if normalize {
+                    let (lo, hi) = column
+                        .iter()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                            (lo.min(*v), hi.max(*v))
+                        });
+                    let span = hi - lo;
+                    // A constant column maps to 0, not NaN.
+                    if span > 0.0 {
+                        for (slot, v) in out.iter_mut().zip(column) {
+                            *slot += w * ((v - lo) / span);
+                        }
+                    }
+                } else {
+                    for (slot, v) in out.iter_mut().zip(column) {
+                        *slot += w * v;
+                    }
+                }
+            }
+            1
+        }
+    }
+}
+
+/// Dense ranks from scores (higher is better): `r_i` = the number of distinct scores strictly
+/// better than `scores[i]`.
+pub fn dense_ranks(scores: &[f64], idx: &mut Vec<u32>, out: &mut Vec<u32>) {
+    idx.clear();
+    idx.extend(0..scores.len() as u32);
+    idx.sort_unstable_by(|a, b| {
+        let (sa, sb) = (score_at(scores, *a), score_at(scores, *b));
+        sb.total_cmp(&sa)
+    });
+    out.clear();
+    out.resize(scores.len(), 0);
+    let mut rank = 0u32;
+    let mut prev: Option<f64> = None;
+    for &i in idx.iter() {
+        let s = score_at(scores, i);
+        if let Some(p) = prev {
+            if s != p {
+                rank += 1;
+            }
+        }
+        prev = Some(s);
+        if let Some(slot) = out.get_mut(i as usize) {
+            *slot = rank;
+        }
+    }
+}
+
+fn score_at(scores: &[f64], i: u32) -> f64 {
+    scores.get(i as usize).copied().unwrap_or(f64::NEG_INFINITY)
+}
+
+/// The value of row `i`, column `a` of a column-major matrix with `n` rows.
+fn at(e: &[f64], n: usize, i: usize, a: usize) -> f64 {
+    e.get(a * n + i).copied().unwrap_or(0.0)
+}
+
+/// `net(i, j) = Σ_a sign(E[i][a] − E[j][a])`.
+fn net(e: &[f64], n: usize, k: usize, i: usize, j: usize) -> i64 {
+    (0..k).map(|a| sign(at(e, n, i, a) - at(e, n, j, a))).sum()
+}
+
+/// `#{a : E[i][a] > E[j][a]}`.
+fn confirming(e: &[f64], n: usize, k: usize, i: usize, j: usize) -> usize {
+    (0..k).filter(|&a| at(e, n, i, a) > at(e, n, j, a)).count()
+}
+
+fn sign(x: f64) -> i64 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+/// Whether row `i` dominates row `j`: `≥` everywhere and `>` somewhere, or `>` everywhere
+/// when `strict`.
+fn dominates(e: &[f64], n: usize, k: usize, i: usize, j: usize, strict: bool) -> bool {
+    let mut better_somewhere = false;
+    for a in 0..k {
+        let (x, y) = (at(e, n, i, a), at(e, n, j, a));
+        if strict {
+            if x <= y {
+                return false;
+            }
+        } else if x < y {
+            return false;
+        } else if x > y {
+            better_somewhere = true;
+        }
+    }
+    strict || better_somewhere
+}
+
+/// ORDER: dense ranks (0 = best) for the `n` rows of the `n x k` evaluation `e`.
+pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s: &mut Scratch) {
+    out.clear();
+    if n == 0 {
+        return;
+    }
+    match order {
+        Order::Condorcet(CondorcetPolicy::Copeland) => {
+            s.scores.clear();
+            s.scores.resize(n, 0.0);
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    let d = sign(net(e, n, k, i, j) as f64) as f64;
+                    if let Some(si) = s.scores.get_mut(i) {
+                        *si += d;
+                    }
+                    if let Some(sj) = s.scores.get_mut(j) {
+                        *sj -= d;
+                    }
+                }
+            }
+            dense_ranks(&s.scores, &mut s.idx, out);
+        }
+        Order::Condorcet(policy) => {
+            let mut winner = 0usize;
+            for i in 1..n {
+                let replaces = match policy {
+                    CondorcetPolicy::ConfirmingDimensions => {
+                        confirming(e, n, k, i, winner) > confirming(e, n, k, winner, i)
+                    }
+                    _ => net(e, n, k, i, winner) > 0,
+                };
+                if replaces {
+                    winner = i;
+                }
+            }
+            out.resize(n, 1);
+            if let Some(w) = out.get_mut(winner) {
+                *w = 0;
+            }
+        }
+        Order::Lexicographic => {
+            s.idx.clear();
+            s.idx.extend(0..n as u32);
+            let cmp = |a: &u32, b: &u32| {
+                for col in 0..k {
+                    let (x, y) = (at(e, n, *a as usize, col), at(e, n, *b as usize, col));
+                    match y.total_cmp(&x) {
+                        std::cmp::Ordering::Equal => continue,
+                        other => return other,
+                    }
+                }
+                std::cmp::Ordering::Equal
+            };
+            s.idx.sort_unstable_by(cmp);
+            out.resize(n, 0);
+            let mut rank = 0u32;
+            for pos in 0..n {
+                let (Some(&cur), prev) = (
+                    s.idx.get(pos),
+                    pos.checked_sub(1).and_then(|p| s.idx.get(p)),
+                ) else {
+                    continue;
+                };
+                if let Some(&p) = prev {
+                    if cmp(&p, &cur) != std::cmp::Ordering::Equal {
+                        rank += 1;
+                    }
+                }
+                if let Some(slot) = out.get_mut(cur as usize) {
+                    *slot = rank;
+                }
+            }
+        }
+        Order::Dominating {
+            strict,
+            policy: DominatingPolicy::MajorityRule,
+        } => {
+            s.scores.clear();
+            s.scores.resize(n, 0.0);
+            for column in e.chunks_exact(n).take(k) {
+                let max = column.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b));
+                let attaining = column.iter().filter(|v| **v == max).count();
+                if strict && attaining != 1 {
+                    continue;
+                }
+                for (score, v) in s.scores.iter_mut().zip(column) {
+                    if *v == max {
+                        *score += 1.0;
+                    }
+                }
+            }
+            dense_ranks(&s.scores, &mut s.idx, out);
+        }
+        Order::Dominating {
+            strict,
+            policy: DominatingPolicy::ParetoFronts,
+        } => {
+            // Non-dominated sorting with O(n) memory: count dominators, then peel fronts,
+            // re-testing dominance instead of storing who dominates whom.
+            s.counts.clear();
+            s.counts.resize(n, 0);
+            for i in 0..n {
+                for j in 0..n {
+                    if i != j && dominates(e, n, k, j, i, strict) {
+                        if let Some(c) = s.counts.get_mut(i) {
+                            *c += 1;
+                        }
+                    }
+                }
+            }
+            out.resize(n, u32::MAX);
+            s.idx.clear();
+            s.idx
+                .extend((0..n as u32).filter(|&i| s.counts.get(i as usize) == Some(&0)));
+            let mut front = 0u32;
+            let mut start = 0usize;
+            while start < s.idx.len() {
+                let end = s.idx.len();
+                for pos in start..end {
+                    let Some(&i) = s.idx.get(pos) else { continue };
+                    if let Some(slot) = out.get_mut(i as usize) {
+                        *slot = front;
+                    }
+                }
+                for pos in start..end {
+                    let Some(&i) = s.idx.get(pos) else { continue };
+                    for j in 0..n {
+                        if out.get(j) != Some(&u32::MAX)
+                            || !dominates(e, n, k, i as usize, j, strict)
+                        {
+                            continue;
+                        }
+                        if let Some(c) = s.counts.get_mut(j) {
+                            *c -= 1;
+                            if *c == 0 {
+                                s.idx.push(j as u32);
+                            }
+                        }
+                    }
+                }
+                start = end;
+                front += 1;
+            }
+        }
+    }
+}
+
+/// TAKE: the positions in `C` of the choice, in `C` order.
+pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mut Scratch) {
+    out.clear();
+    let n = ranks.len();
+    if n == 0 {
+        return;
+    }
+    match take {
+        Take::TakeBest {
+            n: TakeCount::AllTied,
+            ..
+        } => {
+            out.extend((0..n as u32).filter(|&p| ranks.get(p as usize) == Some(&0)));
+        }
+        Take::TakeBest {
+            n: TakeCount::One,
+            random_ties,
+        } => {
+            let tied = ranks.iter().filter(|r| **r == 0).count();
+            if tied == 0 {
+                return;
+            }
+            let pick = if random_ties {
+                rng.below(tied as u64) as usize
+            } else {
+                0
+            };
+            if let Some(p) = ranks.iter().enumerate().filter(|(_, r)| **r == 0).nth(pick) {
+                out.push(p.0 as u32);
+            }
+        }
+        Take::EliminateWorst {
+            n: EliminateCount::AllTied,
+            force_take,
+            ..
+        } => {
+            let worst = ranks.iter().copied().max().unwrap_or(0);
+            if worst == 0 {
+                if force_take {
+                    out.extend(0..n as u32);
+                }
+                return;
+            }
+            out.extend(
+                (0..n as u32).filter(|&p| ranks.get(p as usize).is_some_and(|r| *r < worst)),
+            );
+        }
+        Take::EliminateWorst {
+            n: EliminateCount::Worst(count),
+            random_ties,
+            force_take,
+        } => {
+            let count = count as usize;
+            if count >= n {
+                if force_take {
+                    out.extend(0..n as u32);
+                }
+                return;
+            }
+            // Order positions worst first; among equal ranks the later position goes first,
+            // or a seeded shuffle decides when `random_ties`.
+            s.idx.clear();
+            s.idx.extend(0..n as u32);
+            if random_ties {
+                rng.shuffle(&mut s.idx);
+                s.idx.sort_by_key(|p| std::cmp::Reverse(rank_of(ranks, *p)));
+            } else {
+                s.idx.sort_unstable_by(|a, b| {
+                    rank_of(ranks, *b).cmp(&rank_of(ranks, *a)).then(b.cmp(a))
+                });
+            }
+            s.flags.clear();
+            s.flags.resize(n, true);
+            for &p in s.idx.iter().take(count) {
+                if let Some(f) = s.flags.get_mut(p as usize) {
+                    *f = false;
+                }
+            }
+            out.extend((0..n as u32).filter(|&p| s.flags.get(p as usize) == Some(&true)));
+        }
+    }
+}
+
+fn rank_of(ranks: &[u32], p: u32) -> u32 {
+    ranks.get(p as usize).copied().unwrap_or(u32::MAX)
+}
+
+/// ACCEPT. `taken` holds positions in `C`; `m` is the `n`-row assessment matrix whose columns
+/// are the cues `w` (gap cue indices); `quality` are the gap's thresholds. `satisficing` accepts
+/// a non-empty choice whose every member meets every threshold on that cue's column; a
+/// threshold on a cue that is not in the working set cannot be confirmed, so it does not accept.
+pub fn accept(
+    accept: Accept,
+    taken: &[u32],
+    m: &[f64],
+    n: usize,
+    w: &[u32],
+    quality: &[QualityBound],
+) -> bool {
+    match accept {
+        Accept::Always => true,
+        Accept::Size { rel, n: bound } => rel.holds(taken.len(), bound),
+        Accept::Satisficing => {
+            !taken.is_empty()
+                && quality.iter().all(|q| {
+                    let Some(col) = w.iter().position(|c| *c == q.cue) else {
+                        return false;
+                    };
+                    taken
+                        .iter()
+                        .all(|&p| m.get(col * n + p as usize).is_some_and(|v| q.holds(*v)))
+                })
+        }
+    }
+}

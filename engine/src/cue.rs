@@ -1,0 +1,128 @@
+//! Cues: what the host measures about alternatives.
+//!
+//! A cue maps the current choice set (alternative indices, in order) to one finite real per
+//! member, higher being better. Hosts implement [`Cue`] over their own world model; data-driven
+//! runs use the built-in [`TableCue`] (a value per alternative) and [`UniformCue`] (a seeded
+//! draw per alternative at every assessment). The machine checks every answer: a wrong length
+//! or a non-finite value rejects the decision with the cue's name in the reason.
+
+use crate::rng::Rng;
+
+/// Why a cue could not evaluate.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CueError {
+    /// What went wrong, in words.
+    pub message: String,
+}
+
+impl CueError {
+    /// An error with a message.
+    pub fn new(message: impl Into<String>) -> CueError {
+        CueError {
+            message: message.into(),
+        }
+    }
+}
+
+impl std::fmt::Display for CueError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for CueError {}
+
+/// A cue the host implements.
+pub trait Cue {
+    /// Evaluates the cue on the whole choice set. `choice` holds alternative indices (into the
+    /// gap's alternatives) in choice-set order; push one value per member onto `out`, which is
+    /// empty and reused across calls. `rng` is the run's seeded generator, for stochastic cues.
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError>;
+}
+
+/// A cue with a fixed value per alternative.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TableCue {
+    values: Vec<f64>,
+}
+
+impl TableCue {
+    /// A cue whose value for alternative `i` is `values[i]`.
+    pub fn new(values: Vec<f64>) -> TableCue {
+        TableCue { values }
+    }
+
+    /// The values, by alternative.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+}
+
+impl Cue for TableCue {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        _rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        for &a in choice {
+            match self.values.get(a as usize) {
+                Some(v) => out.push(*v),
+                None => {
+                    return Err(CueError::new(format!(
+                        "the table has {} values, but alternative {a} was asked for",
+                        self.values.len()
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A stochastic cue: a fresh uniform draw in `[min, max)` for every alternative at every
+/// assessment, from the run's seeded generator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UniformCue {
+    min: f64,
+    max: f64,
+}
+
+impl UniformCue {
+    /// A cue drawing uniformly from `[min, max)`.
+    pub fn new(min: f64, max: f64) -> UniformCue {
+        UniformCue { min, max }
+    }
+}
+
+impl Cue for UniformCue {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        let span = self.max - self.min;
+        out.extend(choice.iter().map(|_| self.min + span * rng.next_f64()));
+        Ok(())
+    }
+}
+
+impl<F> Cue for F
+where
+    F: FnMut(&[u32], &mut Rng, &mut Vec<f64>) -> Result<(), CueError>,
+{
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        self(choice, rng, out)
+    }
+}

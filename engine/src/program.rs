@@ -1,0 +1,816 @@
+//! The compiled program: a flat state machine, as plain data.
+//!
+//! A [`Program`] is a list of [`SubProgram`]s, one per decision: the entry decision and the
+//! meta-decisions it calls. Each sub-program is a `Vec` of [`State`]s indexed by [`StateId`];
+//! a state is one component step with its parameters resolved into enums, and a [`Transition`]
+//! saying where to go next. Programs are serialisable (serde) with a format version, and
+//! [`Program::validate`] rejects malformed ones with an error value, so a program loaded from
+//! a file can be run without further checks.
+
+use serde::{Deserialize, Serialize};
+
+use crate::PROGRAM_FORMAT_VERSION;
+
+/// The index of a state in its sub-program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[repr(transparent)]
+#[serde(transparent)]
+pub struct StateId(pub u32);
+
+impl StateId {
+    /// The index as `usize`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// The index of a sub-program in its program.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[repr(transparent)]
+#[serde(transparent)]
+pub struct SubProgramId(pub u32);
+
+impl SubProgramId {
+    /// The index as `usize`.
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+/// A compiled heuristic: the entry decision and the meta-decisions it calls.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Program {
+    /// The format version; must equal [`PROGRAM_FORMAT_VERSION`].
+    pub format_version: u32,
+    /// The sub-program run first.
+    pub entry: SubProgramId,
+    /// The deepest nesting of meta-decisions a run may reach (the entry is depth 0).
+    pub max_depth: u32,
+    /// Every sub-program.
+    pub subprograms: Vec<SubProgram>,
+}
+
+/// One decision: its gap and its loop of states.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SubProgram {
+    /// The decision's id (for traces and errors).
+    pub name: String,
+    /// The gap, as the engine needs it.
+    pub gap: GapSpec,
+    /// The states.
+    pub states: Vec<State>,
+    /// Where each iteration starts.
+    pub start: StateId,
+    /// The most iterations before the decision is rejected with `iteration_limit`.
+    pub max_iterations: u32,
+}
+
+/// The parts of a gap the engine needs at run time.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GapSpec {
+    /// Where the alternatives come from.
+    pub alternatives: AlternativesSpec,
+    /// The cues, in gap order.
+    pub cues: Vec<CueSpec>,
+    /// Quality thresholds, enforced by `satisficing`.
+    pub quality: Vec<QualityBound>,
+}
+
+/// Where a sub-program's alternatives come from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlternativesSpec {
+    /// A fixed list, by name.
+    Named(Vec<String>),
+    /// The host says how many when it runs the decision.
+    Host,
+    /// The calling decision's cues not used yet (meta-decisions only).
+    ParentCues,
+}
+
+/// A cue of a gap.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CueSpec {
+    /// The cue's name.
+    pub name: String,
+    /// Its validity, read by meta cues of a nested decision.
+    pub validity: Option<f64>,
+    /// Its weight for weighted sums.
+    pub weight: f64,
+    /// Set for a meta cue the engine computes itself.
+    pub meta: Option<MetaCueKind>,
+}
+
+/// Meta cues the engine computes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MetaCueKind {
+    /// The validity of each alternative, which is a cue of the calling decision.
+    Validity,
+}
+
+/// A quality threshold on one cue of the gap.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct QualityBound {
+    /// The cue, by index in the gap's cues.
+    pub cue: u32,
+    /// `above` or `at_least`.
+    pub rel: QualityRel,
+    /// The threshold.
+    pub value: f64,
+}
+
+/// How a value must compare with a quality threshold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum QualityRel {
+    /// Strictly greater.
+    Above,
+    /// Greater or equal.
+    AtLeast,
+}
+
+impl QualityBound {
+    /// Whether `v` meets the threshold.
+    pub fn holds(&self, v: f64) -> bool {
+        match self.rel {
+            QualityRel::Above => v > self.value,
+            QualityRel::AtLeast => v >= self.value,
+        }
+    }
+}
+
+/// One state: a component step and where to go after it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct State {
+    /// What the state does.
+    pub step: Step,
+    /// Where to go next.
+    pub next: Transition,
+}
+
+/// Where to go after a state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Transition {
+    /// Go on to the state.
+    Continue(StateId),
+    /// Go on, unless the set the state produced is empty: then reject with `reason`.
+    ContinueUnlessEmpty {
+        /// The next state.
+        next: StateId,
+        /// Why the decision is rejected when the set is empty.
+        reason: EmptyReason,
+    },
+    /// After ACCEPT: finish accepted, or start the next iteration at `loop_to`.
+    AcceptOrLoop {
+        /// The first state of an iteration.
+        loop_to: StateId,
+    },
+}
+
+/// The rejection a [`Transition::ContinueUnlessEmpty`] makes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EmptyReason {
+    /// The choice set is empty.
+    NoAlternatives,
+    /// The working set of cues is empty.
+    NoCues,
+}
+
+/// A component step with its parameters resolved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Step {
+    /// UPDATE_ALTERNATIVES.
+    UpdateAlternatives(UpdateAlternatives),
+    /// UPDATE_CUES.
+    UpdateCues(UpdateCues),
+    /// ASSESS.
+    Assess(Assess),
+    /// AGGREGATE.
+    Aggregate(Aggregate),
+    /// ORDER.
+    Order(Order),
+    /// TAKE.
+    Take(Take),
+    /// ACCEPT.
+    Accept(Accept),
+}
+
+impl Step {
+    /// The slot this step fills, as its position in the loop (0 = update alternatives).
+    pub fn slot_index(&self) -> usize {
+        match self {
+            Step::UpdateAlternatives(_) => 0,
+            Step::UpdateCues(_) => 1,
+            Step::Assess(_) => 2,
+            Step::Aggregate(_) => 3,
+            Step::Order(_) => 4,
+            Step::Take(_) => 5,
+            Step::Accept(_) => 6,
+        }
+    }
+}
+
+/// A limit that may be unlimited.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// No limit.
+    Unlimited,
+    /// At most this many (at least 1).
+    AtMost(u32),
+}
+
+impl Limit {
+    /// The limit as a count, `usize::MAX` when unlimited.
+    pub fn get(self) -> usize {
+        match self {
+            Limit::Unlimited => usize::MAX,
+            Limit::AtMost(n) => n as usize,
+        }
+    }
+}
+
+/// UPDATE_ALTERNATIVES components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UpdateAlternatives {
+    /// `keep`: keep part of the previous choice set, refill in gap order up to `capacity`.
+    Keep {
+        /// What is kept.
+        policy: KeepPolicy,
+        /// The most alternatives the choice set may hold.
+        capacity: Limit,
+    },
+}
+
+/// What `keep` keeps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KeepPolicy {
+    /// The previous choice set (K_A).
+    All,
+    /// The previous choice (K_A').
+    Taken,
+    /// Nothing (K_0).
+    None,
+}
+
+/// UPDATE_CUES components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum UpdateCues {
+    /// `fetch`: keep the previous working set or not, then add up to `iter_add` unused cues.
+    Fetch {
+        /// Whether the previous working set is kept.
+        reuse: bool,
+        /// The most new cues per iteration.
+        iter_add: Limit,
+    },
+    /// `take_the_best`: run a nested decision over the unused cues.
+    TakeTheBest {
+        /// The sub-program to run.
+        decision: SubProgramId,
+    },
+}
+
+/// ASSESS components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Assess {
+    /// `all_cues`: every cue of the working set on the whole choice set.
+    AllCues,
+}
+
+/// AGGREGATE components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Aggregate {
+    /// `identity`: E = M.
+    Identity,
+    /// `boolean`: one column of 0/1.
+    Boolean(BoolOp),
+    /// `signed`: one column from signs.
+    Signed(SignedPolicy),
+    /// `sum`: one column, the (weighted) sum.
+    Sum {
+        /// Whether cue weights apply.
+        weighted: bool,
+        /// Whether each column is min-max normalised first.
+        normalize: bool,
+    },
+}
+
+/// The operator of `boolean`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BoolOp {
+    /// All non-zero.
+    And,
+    /// Any non-zero.
+    Or,
+}
+
+/// The policy of `signed`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SignedPolicy {
+    /// The number of positive assessments.
+    Tallying,
+    /// Positives minus the rest (Dawes' rule).
+    Dawes,
+}
+
+/// ORDER components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Order {
+    /// `condorcet`: pairwise majorities.
+    Condorcet(CondorcetPolicy),
+    /// `lexicographic`: columns in order, later ones breaking ties.
+    Lexicographic,
+    /// `dominating`: majority rule or Pareto fronts.
+    Dominating {
+        /// Strict variant.
+        strict: bool,
+        /// Which rule.
+        policy: DominatingPolicy,
+    },
+}
+
+/// The policy of `condorcet`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CondorcetPolicy {
+    /// Copeland scores.
+    Copeland,
+    /// A running winner replaced by any challenger with a majority over it.
+    SequentialMajority,
+    /// As sequential, counting confirming dimensions.
+    ConfirmingDimensions,
+}
+
+/// The policy of `dominating`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DominatingPolicy {
+    /// Count the columns where the alternative attains the maximum.
+    MajorityRule,
+    /// Front index of non-dominated sorting.
+    ParetoFronts,
+}
+
+/// How many `take_best` takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TakeCount {
+    /// One of the best.
+    One,
+    /// All tied for best.
+    AllTied,
+}
+
+/// How many `eliminate_worst` removes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EliminateCount {
+    /// All tied for worst.
+    AllTied,
+    /// The n worst (n ≥ 1).
+    Worst(u32),
+}
+
+/// TAKE components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Take {
+    /// `take_best`.
+    TakeBest {
+        /// One or all tied.
+        n: TakeCount,
+        /// Seeded uniform pick among the tied for `one`.
+        random_ties: bool,
+    },
+    /// `eliminate_worst`.
+    EliminateWorst {
+        /// All tied for worst, or the n worst.
+        n: EliminateCount,
+        /// Seeded pick among ties at the boundary of the n worst.
+        random_ties: bool,
+        /// Keep everything when elimination would leave nothing.
+        force_take: bool,
+    },
+}
+
+/// ACCEPT components.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Accept {
+    /// Accept.
+    Always,
+    /// Non-empty, and every member meets every quality threshold.
+    Satisficing,
+    /// `|A'| rel n`.
+    Size {
+        /// The relation.
+        rel: SizeRel,
+        /// The bound.
+        n: u32,
+    },
+}
+
+/// A relation on a choice's size.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SizeRel {
+    /// `=`
+    Eq,
+    /// `≠`
+    Neq,
+    /// `<`
+    Lt,
+    /// `≤`
+    Leq,
+    /// `>`
+    Gt,
+    /// `≥`
+    Geq,
+}
+
+impl SizeRel {
+    /// Whether `size rel n` holds.
+    pub fn holds(self, size: usize, n: u32) -> bool {
+        let n = n as usize;
+        match self {
+            SizeRel::Eq => size == n,
+            SizeRel::Neq => size != n,
+            SizeRel::Lt => size < n,
+            SizeRel::Leq => size <= n,
+            SizeRel::Gt => size > n,
+            SizeRel::Geq => size >= n,
+        }
+    }
+}
+
+/// Why a program is malformed.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ProgramError {
+    /// The format version is not the one this engine reads.
+    UnknownVersion {
+        /// The version found.
+        found: u32,
+    },
+    /// The text is not a program (bad JSON, or the wrong shape).
+    Malformed(String),
+    /// A sub-program id is out of range.
+    MissingSubProgram {
+        /// Where it was referred to.
+        at: String,
+        /// The id.
+        id: u32,
+    },
+    /// A state id is out of range.
+    StateOutOfRange {
+        /// The sub-program.
+        subprogram: String,
+        /// The id.
+        id: u32,
+    },
+    /// A sub-program without an iteration bound (`max_iterations = 0`).
+    NoIterationBound {
+        /// The sub-program.
+        subprogram: String,
+    },
+    /// The states do not form the decision loop.
+    NotALoop {
+        /// The sub-program.
+        subprogram: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A reference that does not fit (a quality bound on a missing cue, a bad meta-decision).
+    Inconsistent {
+        /// The sub-program.
+        subprogram: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl std::fmt::Display for ProgramError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ProgramError::UnknownVersion { found } => write!(
+                f,
+                "program format version {found} is not supported (this engine reads version {PROGRAM_FORMAT_VERSION})"
+            ),
+            ProgramError::Malformed(m) => write!(f, "not a program: {m}"),
+            ProgramError::MissingSubProgram { at, id } => {
+                write!(f, "{at} refers to sub-program {id}, which does not exist")
+            }
+            ProgramError::StateOutOfRange { subprogram, id } => {
+                write!(
+                    f,
+                    "`{subprogram}` refers to state {id}, which does not exist"
+                )
+            }
+            ProgramError::NoIterationBound { subprogram } => {
+                write!(
+                    f,
+                    "`{subprogram}` has no iteration bound (max_iterations is 0)"
+                )
+            }
+            ProgramError::NotALoop {
+                subprogram,
+                message,
+            } => {
+                write!(f, "`{subprogram}` is not a decision loop: {message}")
+            }
+            ProgramError::Inconsistent {
+                subprogram,
+                message,
+            } => {
+                write!(f, "`{subprogram}`: {message}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ProgramError {}
+
+impl Program {
+    /// Parses a program from JSON and validates it.
+    pub fn from_json(text: &str) -> Result<Program, ProgramError> {
+        // Read the version first, so a program of another version gets that error rather than
+        // a shape error.
+        #[derive(Deserialize)]
+        struct Header {
+            format_version: u32,
+        }
+        let header: Header =
+            serde_json::from_str(text).map_err(|e| ProgramError::Malformed(e.to_string()))?;
+        if header.format_version != PROGRAM_FORMAT_VERSION {
+            return Err(ProgramError::UnknownVersion {
+                found: header.format_version,
+            });
+        }
+        let program: Program =
+            serde_json::from_str(text).map_err(|e| ProgramError::Malformed(e.to_string()))?;
+        program.validate()?;
+        Ok(program)
+    }
+
+    /// The program as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+
+    /// The entry sub-program, if the program is valid.
+    pub fn entry(&self) -> Option<&SubProgram> {
+        self.subprograms.get(self.entry.index())
+    }
+
+    /// Checks that the program can run: version, every index in range, an iteration bound on
+    /// every sub-program, states that form the seven-step decision loop, quality bounds on real
+    /// cues, and meta-decisions that take the caller's cues, call no cycle and are entered only
+    /// through `take_the_best`.
+    pub fn validate(&self) -> Result<(), ProgramError> {
+        if self.format_version != PROGRAM_FORMAT_VERSION {
+            return Err(ProgramError::UnknownVersion {
+                found: self.format_version,
+            });
+        }
+        let count = self.subprograms.len();
+        if self.entry.index() >= count {
+            return Err(ProgramError::MissingSubProgram {
+                at: "the program's entry".to_owned(),
+                id: self.entry.0,
+            });
+        }
+        let mut nested = vec![false; count];
+        for sub in &self.subprograms {
+            validate_subprogram(sub, &mut nested)?;
+        }
+        for (i, sub) in self.subprograms.iter().enumerate() {
+            let is_meta = sub.gap.alternatives == AlternativesSpec::ParentCues;
+            let inconsistent = |message: &str| ProgramError::Inconsistent {
+                subprogram: sub.name.clone(),
+                message: message.to_owned(),
+            };
+            if i == self.entry.index() && is_meta {
+                return Err(inconsistent(
+                    "the entry decision cannot take its alternatives from a calling decision",
+                ));
+            }
+            if nested[i] && !is_meta {
+                return Err(inconsistent(
+                    "a decision run by take_the_best must take the caller's cues as alternatives",
+                ));
+            }
+            if is_meta && sub.gap.cues.iter().any(|c| c.meta.is_none()) {
+                return Err(inconsistent(
+                    "a meta-decision may only use meta cues such as validity",
+                ));
+            }
+        }
+        // Meta-decisions must not call each other in a cycle.
+        let calls = |sub: &SubProgram| -> Vec<usize> {
+            sub.states
+                .iter()
+                .filter_map(|s| match s.step {
+                    Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
+                        Some(decision.index())
+                    }
+                    _ => None,
+                })
+                .collect()
+        };
+        let mut state = vec![0u8; count]; // 0 new, 1 on the stack, 2 done
+        let mut stack: Vec<(usize, usize)> = Vec::new();
+        for root in 0..count {
+            if state[root] != 0 {
+                continue;
+            }
+            stack.push((root, 0));
+            state[root] = 1;
+            while let Some((node, next)) = stack.pop() {
+                let out = calls(&self.subprograms[node]);
+                if let Some(&target) = out.get(next) {
+                    stack.push((node, next + 1));
+                    match state[target] {
+                        0 => {
+                            state[target] = 1;
+                            stack.push((target, 0));
+                        }
+                        1 => {
+                            return Err(ProgramError::Inconsistent {
+                                subprogram: self.subprograms[node].name.clone(),
+                                message: "meta-decisions call each other in a cycle".to_owned(),
+                            });
+                        }
+                        _ => {}
+                    }
+                } else {
+                    state[node] = 2;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn validate_subprogram(sub: &SubProgram, nested: &mut [bool]) -> Result<(), ProgramError> {
+    let name = || sub.name.clone();
+    if sub.max_iterations == 0 {
+        return Err(ProgramError::NoIterationBound { subprogram: name() });
+    }
+    let in_range = |id: StateId| {
+        if id.index() < sub.states.len() {
+            Ok(())
+        } else {
+            Err(ProgramError::StateOutOfRange {
+                subprogram: name(),
+                id: id.0,
+            })
+        }
+    };
+    in_range(sub.start)?;
+    for state in &sub.states {
+        match state.next {
+            Transition::Continue(next) | Transition::ContinueUnlessEmpty { next, .. } => {
+                in_range(next)?
+            }
+            Transition::AcceptOrLoop { loop_to } => in_range(loop_to)?,
+        }
+        if let Step::UpdateCues(UpdateCues::TakeTheBest { decision }) = state.step {
+            match nested.get_mut(decision.index()) {
+                Some(flag) => *flag = true,
+                None => {
+                    return Err(ProgramError::MissingSubProgram {
+                        at: format!("`{}`", sub.name),
+                        id: decision.0,
+                    });
+                }
+            }
+        }
+        let limit_ok = |l: Limit| !matches!(l, Limit::AtMost(0));
+        let ok = match state.step {
+            Step::UpdateAlternatives(UpdateAlternatives::Keep { capacity, .. }) => {
+                limit_ok(capacity)
+            }
+            Step::UpdateCues(UpdateCues::Fetch { iter_add, .. }) => limit_ok(iter_add),
+            Step::Take(Take::EliminateWorst {
+                n: EliminateCount::Worst(0),
+                ..
+            }) => false,
+            _ => true,
+        };
+        if !ok {
+            return Err(ProgramError::Inconsistent {
+                subprogram: name(),
+                message: "a count parameter is 0; counts start at 1".to_owned(),
+            });
+        }
+    }
+    // Walk one iteration from the start: the seven slots in order, ending in an ACCEPT that
+    // loops back to the start. This also rules out cycles that bypass the iteration counter.
+    let mut at = sub.start;
+    for expected in 0..7 {
+        let state = &sub.states[at.index()];
+        if state.step.slot_index() != expected {
+            return Err(ProgramError::NotALoop {
+                subprogram: name(),
+                message: format!(
+                    "state {} is step {} of the loop, expected step {}",
+                    at.0,
+                    state.step.slot_index() + 1,
+                    expected + 1
+                ),
+            });
+        }
+        let empty_reason = match expected {
+            0 => Some(EmptyReason::NoAlternatives),
+            1 => Some(EmptyReason::NoCues),
+            _ => None,
+        };
+        match (expected, state.next) {
+            (6, Transition::AcceptOrLoop { loop_to }) if loop_to == sub.start => {}
+            (6, _) => {
+                return Err(ProgramError::NotALoop {
+                    subprogram: name(),
+                    message: "the ACCEPT state must accept or loop back to the start".to_owned(),
+                });
+            }
+            (_, Transition::AcceptOrLoop { .. }) => {
+                return Err(ProgramError::NotALoop {
+                    subprogram: name(),
+                    message: "only the ACCEPT state may end an iteration".to_owned(),
+                });
+            }
+            (_, Transition::ContinueUnlessEmpty { next, reason })
+                if Some(reason) == empty_reason =>
+            {
+                at = next
+            }
+            (_, Transition::Continue(next)) if empty_reason.is_none() => at = next,
+            (_, _) => {
+                return Err(ProgramError::NotALoop {
+                    subprogram: name(),
+                    message: format!(
+                        "state {} must go on only when its set is non-empty (update steps) or unconditionally (the rest)",
+                        at.0
+                    ),
+                });
+            }
+        }
+    }
+    for q in &sub.gap.quality {
+        if q.cue as usize >= sub.gap.cues.len() || !q.value.is_finite() {
+            return Err(ProgramError::Inconsistent {
+                subprogram: name(),
+                message: format!("quality bound on cue {} does not fit the gap", q.cue),
+            });
+        }
+    }
+    for c in &sub.gap.cues {
+        if !c.weight.is_finite() || c.validity.is_some_and(|v| !v.is_finite()) {
+            return Err(ProgramError::Inconsistent {
+                subprogram: name(),
+                message: format!("cue `{}` has a non-finite weight or validity", c.name),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl SubProgram {
+    /// The canonical loop for seven steps in slot order: state `i` runs step `i`; the update
+    /// steps reject when their set is empty, and ACCEPT loops back to state 0.
+    pub fn loop_of(steps: [Step; 7]) -> Vec<State> {
+        steps
+            .into_iter()
+            .enumerate()
+            .map(|(i, step)| {
+                let next = StateId(i as u32 + 1);
+                let next = match i {
+                    0 => Transition::ContinueUnlessEmpty {
+                        next,
+                        reason: EmptyReason::NoAlternatives,
+                    },
+                    1 => Transition::ContinueUnlessEmpty {
+                        next,
+                        reason: EmptyReason::NoCues,
+                    },
+                    6 => Transition::AcceptOrLoop {
+                        loop_to: StateId(0),
+                    },
+                    _ => Transition::Continue(next),
+                };
+                State { step, next }
+            })
+            .collect()
+    }
+}
