@@ -440,8 +440,22 @@ pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mu
             s.idx.clear();
             s.idx.extend(0..n as u32);
             if random_ties {
+                // A seeded shuffle gives each position a random tie-break key.
                 rng.shuffle(&mut s.idx);
-                s.idx.sort_by_key(|p| std::cmp::Reverse(rank_of(ranks, *p)));
+                s.counts.clear();
+                s.counts.resize(n, 0);
+                for (order, &p) in s.idx.iter().enumerate() {
+                    if let Some(key) = s.counts.get_mut(p as usize) {
+                        *key = order as u32;
+                    }
+                }
+                let keys = &s.counts;
+                s.idx.sort_unstable_by_key(|p| {
+                    (
+                        std::cmp::Reverse(rank_of(ranks, *p)),
+                        keys.get(*p as usize).copied().unwrap_or(0),
+                    )
+                });
             } else {
                 s.idx.sort_unstable_by(|a, b| {
                     rank_of(ranks, *b).cmp(&rank_of(ranks, *a)).then(b.cmp(a))

@@ -1,0 +1,177 @@
+//! A second run of the same decision performs no heap allocation: the machine reuses its
+//! buffers. Counted with a global allocator that counts this thread's allocations.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+#![allow(unsafe_code, reason = "a counting global allocator needs unsafe")]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use satisfice_engine::program::*;
+use satisfice_engine::{Cue, Machine, PROGRAM_FORMAT_VERSION, Program, TableCue};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// thread-local `Cell` that allocates nothing itself.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: same layout contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        // SAFETY: forwarded unchanged.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> u64 {
+    ALLOCATIONS.with(Cell::get)
+}
+
+fn cue(name: &str, validity: f64) -> CueSpec {
+    CueSpec {
+        name: name.into(),
+        validity: Some(validity),
+        weight: 1.0,
+        meta: None,
+    }
+}
+
+/// Decide-On-Room with its Take-The-Best meta-decision, every cue a table.
+fn room() -> Program {
+    let ttb = SubProgram {
+        name: "take_the_best".into(),
+        gap: GapSpec {
+            alternatives: AlternativesSpec::ParentCues,
+            cues: vec![CueSpec {
+                name: "/validity".into(),
+                validity: None,
+                weight: 1.0,
+                meta: Some(MetaCueKind::Validity),
+            }],
+            quality: vec![QualityBound {
+                cue: 0,
+                rel: QualityRel::AtLeast,
+                value: 0.5,
+            }],
+        },
+        states: SubProgram::loop_of([
+            Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                policy: KeepPolicy::None,
+                capacity: Limit::Unlimited,
+            }),
+            Step::UpdateCues(UpdateCues::Fetch {
+                reuse: true,
+                iter_add: Limit::Unlimited,
+            }),
+            Step::Assess(Assess::AllCues),
+            Step::Aggregate(Aggregate::Identity),
+            Step::Order(Order::Lexicographic),
+            Step::Take(Take::TakeBest {
+                n: TakeCount::One,
+                random_ties: true,
+            }),
+            Step::Accept(Accept::Satisficing),
+        ]),
+        start: StateId(0),
+        max_iterations: 10,
+    };
+    let room = SubProgram {
+        name: "decide_on_room".into(),
+        gap: GapSpec {
+            alternatives: AlternativesSpec::Named(vec![
+                "office".into(),
+                "bedroom".into(),
+                "living_room".into(),
+                "kitchen".into(),
+            ]),
+            cues: vec![
+                cue("/visited", 0.8),
+                cue("/habits", 0.7),
+                cue("/doorway_status", 0.6),
+                cue("/distance", 0.6),
+            ],
+            quality: vec![],
+        },
+        states: SubProgram::loop_of([
+            Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                policy: KeepPolicy::Taken,
+                capacity: Limit::Unlimited,
+            }),
+            Step::UpdateCues(UpdateCues::TakeTheBest {
+                decision: SubProgramId(1),
+            }),
+            Step::Assess(Assess::AllCues),
+            Step::Aggregate(Aggregate::Identity),
+            Step::Order(Order::Dominating {
+                strict: false,
+                policy: DominatingPolicy::ParetoFronts,
+            }),
+            Step::Take(Take::EliminateWorst {
+                n: EliminateCount::AllTied,
+                random_ties: false,
+                force_take: true,
+            }),
+            Step::Accept(Accept::Size {
+                rel: SizeRel::Eq,
+                n: 1,
+            }),
+        ]),
+        start: StateId(0),
+        max_iterations: 16,
+    };
+    Program {
+        format_version: PROGRAM_FORMAT_VERSION,
+        entry: SubProgramId(0),
+        max_depth: 4,
+        subprograms: vec![room, ttb],
+    }
+}
+
+#[test]
+fn a_second_run_allocates_nothing() {
+    let program = room();
+    program.validate().unwrap();
+    let mut visited = TableCue::new(vec![1.0; 4]);
+    let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
+    let mut doorway = TableCue::new(vec![0.5; 4]);
+    let mut distance = TableCue::new(vec![-3.0, -7.5, -1.25, -9.0]);
+    let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
+    let mut machine = Machine::new();
+
+    // Warm up over several seeds, so both the 3- and the 4-iteration paths have grown buffers.
+    for seed in 0..8 {
+        assert!(machine.run(&program, &mut cues, seed).accepted);
+    }
+    for seed in 0..32 {
+        let before = allocations();
+        let d = machine.run(&program, &mut cues, seed);
+        let after = allocations();
+        assert!(d.accepted);
+        assert_eq!(d.choice, &[2], "living room is nearest by the table");
+        assert_eq!(after - before, 0, "seed {seed}: the run allocated");
+    }
+    // The counter does count: a fresh machine allocates on its first run.
+    let before = allocations();
+    let _ = Machine::new().run(&program, &mut cues, 0).accepted;
+    assert!(allocations() > before);
+}

@@ -1,0 +1,269 @@
+//! Property tests over random inputs: TAKE's indicator property, dense and faithful ranks,
+//! `size` acceptance, and reproducible runs.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use proptest::prelude::*;
+use satisfice_engine::components::{self, Scratch};
+use satisfice_engine::program::*;
+use satisfice_engine::{
+    Cue, Machine, Options, PROGRAM_FORMAT_VERSION, Program, Rng, TableCue, Trace, UniformCue,
+};
+
+/// Values from a small set, so ties, zeros and negatives are common.
+fn value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(-1.0),
+        Just(0.0),
+        Just(0.5),
+        Just(1.0),
+        Just(2.0),
+        -3.0..3.0f64
+    ]
+}
+
+/// A column-major `n x k` matrix.
+fn matrix() -> impl Strategy<Value = (usize, usize, Vec<f64>)> {
+    (1usize..10, 1usize..4).prop_flat_map(|(n, k)| {
+        proptest::collection::vec(value(), n * k).prop_map(move |m| (n, k, m))
+    })
+}
+
+fn at(e: &[f64], n: usize, i: usize, a: usize) -> f64 {
+    e[a * n + i]
+}
+
+fn all_takes() -> Vec<Take> {
+    let mut takes = Vec::new();
+    for n in [TakeCount::One, TakeCount::AllTied] {
+        for random_ties in [false, true] {
+            takes.push(Take::TakeBest { n, random_ties });
+        }
+    }
+    for n in [
+        EliminateCount::AllTied,
+        EliminateCount::Worst(1),
+        EliminateCount::Worst(2),
+        EliminateCount::Worst(5),
+    ] {
+        for random_ties in [false, true] {
+            for force_take in [false, true] {
+                takes.push(Take::EliminateWorst {
+                    n,
+                    random_ties,
+                    force_take,
+                });
+            }
+        }
+    }
+    takes
+}
+
+fn all_orders() -> Vec<Order> {
+    let mut orders = vec![
+        Order::Condorcet(CondorcetPolicy::Copeland),
+        Order::Condorcet(CondorcetPolicy::SequentialMajority),
+        Order::Condorcet(CondorcetPolicy::ConfirmingDimensions),
+        Order::Lexicographic,
+    ];
+    for strict in [false, true] {
+        for policy in [
+            DominatingPolicy::MajorityRule,
+            DominatingPolicy::ParetoFronts,
+        ] {
+            orders.push(Order::Dominating { strict, policy });
+        }
+    }
+    orders
+}
+
+fn dense(ranks: &[u32]) -> bool {
+    let max = ranks.iter().copied().max().unwrap_or(0);
+    (0..=max).all(|r| ranks.contains(&r))
+}
+
+/// Ranks agree with scores: better score, better rank; equal score, equal rank.
+fn agrees(ranks: &[u32], scores: &[f64]) -> bool {
+    (0..ranks.len()).all(|i| {
+        (0..ranks.len()).all(|j| match scores[i].total_cmp(&scores[j]) {
+            std::cmp::Ordering::Greater => ranks[i] < ranks[j],
+            std::cmp::Ordering::Equal => ranks[i] == ranks[j],
+            std::cmp::Ordering::Less => ranks[i] > ranks[j],
+        })
+    })
+}
+
+fn sign(x: f64) -> i64 {
+    (x > 0.0) as i64 - (x < 0.0) as i64
+}
+
+fn dominates(e: &[f64], n: usize, k: usize, i: usize, j: usize, strict: bool) -> bool {
+    if strict {
+        (0..k).all(|a| at(e, n, i, a) > at(e, n, j, a))
+    } else {
+        (0..k).all(|a| at(e, n, i, a) >= at(e, n, j, a))
+            && (0..k).any(|a| at(e, n, i, a) > at(e, n, j, a))
+    }
+}
+
+proptest! {
+    #[test]
+    fn every_take_has_the_indicator_property(
+        scores in proptest::collection::vec(value(), 1..12),
+        seed in any::<u64>(),
+    ) {
+        let mut ranks = Vec::new();
+        components::dense_ranks(&scores, &mut Vec::new(), &mut ranks);
+        for t in all_takes() {
+            let mut out = Vec::new();
+            components::take(t, &ranks, &mut Rng::new(seed), &mut out, &mut Scratch::default());
+            // In C order, without repeats.
+            prop_assert!(out.windows(2).all(|w| w[0] < w[1]), "{t:?}: {out:?}");
+            for &p in &out {
+                for q in 0..ranks.len() as u32 {
+                    if !out.contains(&q) {
+                        prop_assert!(
+                            ranks[q as usize] >= ranks[p as usize],
+                            "{t:?}: left out {q} (rank {}) but took {p} (rank {})",
+                            ranks[q as usize], ranks[p as usize]
+                        );
+                    }
+                }
+            }
+            if let Take::TakeBest { n: TakeCount::One, .. } = t {
+                prop_assert_eq!(out.len(), 1);
+            }
+            if let Take::EliminateWorst { force_take: true, .. } = t {
+                prop_assert!(!out.is_empty());
+            }
+        }
+    }
+
+    #[test]
+    fn ranks_are_dense_and_agree_with_their_scores((n, k, e) in matrix()) {
+        for o in all_orders() {
+            let mut ranks = Vec::new();
+            components::order(o, &e, n, k, &mut ranks, &mut Scratch::default());
+            prop_assert_eq!(ranks.len(), n);
+            prop_assert!(dense(&ranks), "{o:?}: {ranks:?}");
+            match o {
+                Order::Condorcet(CondorcetPolicy::Copeland) => {
+                    let net = |i: usize, j: usize| (0..k).map(|a| sign(at(&e, n, i, a) - at(&e, n, j, a))).sum::<i64>();
+                    let scores: Vec<f64> = (0..n)
+                        .map(|i| (0..n).filter(|&j| j != i).map(|j| sign(net(i, j) as f64) as f64).sum())
+                        .collect();
+                    prop_assert!(agrees(&ranks, &scores), "{ranks:?} vs {scores:?}");
+                }
+                Order::Condorcet(_) => {
+                    prop_assert_eq!(ranks.iter().filter(|r| **r == 0).count(), 1);
+                }
+                Order::Lexicographic => {
+                    for i in 0..n {
+                        for j in 0..n {
+                            let ri: Vec<f64> = (0..k).map(|a| at(&e, n, i, a)).collect();
+                            let rj: Vec<f64> = (0..k).map(|a| at(&e, n, j, a)).collect();
+                            let cmp = rj.partial_cmp(&ri).unwrap();
+                            prop_assert_eq!(ranks[i].cmp(&ranks[j]), cmp);
+                        }
+                    }
+                }
+                Order::Dominating { strict, policy: DominatingPolicy::MajorityRule } => {
+                    let scores: Vec<f64> = (0..n)
+                        .map(|i| {
+                            (0..k)
+                                .filter(|&a| {
+                                    let max = (0..n).map(|j| at(&e, n, j, a)).fold(f64::MIN, f64::max);
+                                    let count = (0..n).filter(|&j| at(&e, n, j, a) == max).count();
+                                    at(&e, n, i, a) == max && (!strict || count == 1)
+                                })
+                                .count() as f64
+                        })
+                        .collect();
+                    prop_assert!(agrees(&ranks, &scores));
+                }
+                Order::Dominating { strict, policy: DominatingPolicy::ParetoFronts } => {
+                    for i in 0..n {
+                        // Nobody in the same or a later front dominates i ...
+                        for j in 0..n {
+                            if ranks[j] >= ranks[i] {
+                                prop_assert!(!dominates(&e, n, k, j, i, strict));
+                            }
+                        }
+                        // ... and someone in the front just before does.
+                        if ranks[i] > 0 {
+                            prop_assert!((0..n).any(|j| ranks[j] == ranks[i] - 1 && dominates(&e, n, k, j, i, strict)));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn size_accepts_exactly_when_the_relation_holds(size in 0usize..6, n in 0u32..6) {
+        let taken: Vec<u32> = (0..size as u32).collect();
+        let (s, b) = (size as i64, i64::from(n));
+        let cases = [
+            (SizeRel::Eq, s == b),
+            (SizeRel::Neq, s != b),
+            (SizeRel::Lt, s < b),
+            (SizeRel::Leq, s <= b),
+            (SizeRel::Gt, s > b),
+            (SizeRel::Geq, s >= b),
+        ];
+        for (rel, holds) in cases {
+            prop_assert_eq!(components::accept(Accept::Size { rel, n }, &taken, &[], 0, &[], &[]), holds);
+        }
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_trace(
+        values in proptest::collection::vec(value(), 5),
+        seed in any::<u64>(),
+        take_index in 0usize..20,
+        order_index in 0usize..8,
+    ) {
+        let takes = all_takes();
+        let orders = all_orders();
+        let program = Program {
+            format_version: PROGRAM_FORMAT_VERSION,
+            entry: SubProgramId(0),
+            max_depth: 2,
+            subprograms: vec![SubProgram {
+                name: "random".into(),
+                gap: GapSpec {
+                    alternatives: AlternativesSpec::Named((0..5).map(|i| format!("a{i}")).collect()),
+                    cues: ["/table", "/noise"].iter().map(|n| CueSpec { name: (*n).into(), validity: None, weight: 1.0, meta: None }).collect(),
+                    quality: vec![],
+                },
+                states: SubProgram::loop_of([
+                    Step::UpdateAlternatives(UpdateAlternatives::Keep { policy: KeepPolicy::Taken, capacity: Limit::Unlimited }),
+                    Step::UpdateCues(UpdateCues::Fetch { reuse: true, iter_add: Limit::AtMost(1) }),
+                    Step::Assess(Assess::AllCues),
+                    Step::Aggregate(Aggregate::Identity),
+                    Step::Order(orders[order_index % orders.len()]),
+                    Step::Take(takes[take_index % takes.len()]),
+                    Step::Accept(Accept::Size { rel: SizeRel::Eq, n: 1 }),
+                ]),
+                start: StateId(0),
+                max_iterations: 6,
+            }],
+        };
+        prop_assert!(program.validate().is_ok());
+        let run = || {
+            let mut table = TableCue::new(values.clone());
+            let mut noise = UniformCue::new(-1.0, 1.0);
+            let mut cues: [&mut dyn Cue; 2] = [&mut table, &mut noise];
+            let mut trace = Trace::new();
+            let d = Machine::new().run_with(&program, Options::seed(seed), &mut cues, &mut trace).to_owned();
+            (d, trace.to_json())
+        };
+        let (a, b) = (run(), run());
+        prop_assert_eq!(a, b);
+    }
+}

@@ -1,0 +1,72 @@
+//! The engine depends on nothing of the compiler: its dependency tree in `Cargo.lock` (normal,
+//! build and dev dependencies alike) holds none of the compiler's crates.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::collections::{BTreeMap, BTreeSet};
+
+const FORBIDDEN: &[&str] = &[
+    "satisfice-compiler",
+    "satisfice",
+    "toml",
+    "toml_edit",
+    "toml_parser",
+    "jsonschema",
+    "miette",
+    "clap",
+    "schemars",
+];
+
+#[test]
+fn the_engine_depends_on_none_of_the_compilers_crates() {
+    let lock: toml::Table = std::fs::read_to_string("Cargo.lock")
+        .expect("Cargo.lock")
+        .parse()
+        .expect("Cargo.lock parses");
+    let packages = lock["package"].as_array().expect("packages");
+    let mut deps: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for p in packages {
+        let name = p["name"].as_str().expect("name").to_owned();
+        let list: Vec<String> = p
+            .get("dependencies")
+            .and_then(|d| d.as_array())
+            .map(|d| {
+                d.iter()
+                    // Entries are "name" or "name version" when several versions are locked.
+                    .map(|e| {
+                        e.as_str()
+                            .expect("dep")
+                            .split(' ')
+                            .next()
+                            .unwrap_or("")
+                            .to_owned()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        deps.entry(name).or_default().extend(list);
+    }
+    let mut seen = BTreeSet::new();
+    let mut stack = vec!["satisfice-engine".to_owned()];
+    while let Some(name) = stack.pop() {
+        if !seen.insert(name.clone()) {
+            continue;
+        }
+        stack.extend(deps.get(&name).cloned().unwrap_or_default());
+    }
+    assert!(
+        seen.contains("serde"),
+        "the walk found the engine's dependencies: {seen:?}"
+    );
+    for bad in FORBIDDEN {
+        assert!(
+            !seen.contains(*bad),
+            "satisfice-engine depends (directly or not) on `{bad}`"
+        );
+    }
+}
