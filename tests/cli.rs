@@ -24,21 +24,37 @@ fn run(args: &[&str]) -> (u8, String, String) {
 
 #[test]
 fn check_passes_on_the_shipped_manifests() {
-    let (code, out, err) = run(&["check", "heuristics/"]);
+    let (code, out, err) = run(&["check", "heuristics/", "--deny", "warnings"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.is_empty());
     assert!(err.contains("0 errors"), "{err}");
 }
 
-#[test]
-fn check_fails_with_every_code_on_each_error_fixture() {
-    let mut entries: Vec<_> = std::fs::read_dir("tests/data/err")
-        .expect("err dir")
+fn fixture_entries(dir: &str) -> Vec<std::path::PathBuf> {
+    let mut entries: Vec<_> = std::fs::read_dir(dir)
+        .expect("fixture dir")
         .map(|e| e.expect("entry").path())
         .filter(|p| p.is_dir() || p.extension().is_some_and(|e| e == "toml"))
         .collect();
     entries.sort();
-    for entry in entries {
+    entries
+}
+
+#[test]
+fn lint_fixtures_pass_unless_warnings_are_denied() {
+    for entry in fixture_entries("tests/data/lint") {
+        let path = entry.display().to_string();
+        let (code, _, err) = run(&["check", &path]);
+        assert_eq!(code, 0, "{path}: {err}");
+        assert!(err.contains("satisfice::lint::"), "{path}: {err}");
+        let (code, _, err) = run(&["check", "--deny", "warnings", &path]);
+        assert_eq!(code, 1, "{path}: {err}");
+    }
+}
+
+#[test]
+fn check_fails_with_every_code_on_each_error_fixture() {
+    for entry in fixture_entries("tests/data/err") {
         let path = entry.display().to_string();
         let (code, _, err) = run(&["check", &path]);
         assert_eq!(code, 1, "{path}: {err}");

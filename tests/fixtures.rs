@@ -72,9 +72,19 @@ fn snapshot_path(entry: &Path) -> PathBuf {
 
 #[test]
 fn error_fixtures_report_exactly_what_they_expect() {
+    fixtures_report_exactly_what_they_expect("tests/data/err", false);
+}
+
+#[test]
+fn lint_fixtures_report_exactly_what_they_expect() {
+    fixtures_report_exactly_what_they_expect("tests/data/lint", true);
+}
+
+/// Error fixtures must fail as they are; lint fixtures (warnings) under `--deny warnings`.
+fn fixtures_report_exactly_what_they_expect(dir: &str, deny_warnings: bool) {
     let bless = std::env::var_os("SATISFICE_BLESS").is_some();
     let mut failures = Vec::new();
-    for entry in entries("tests/data/err") {
+    for entry in entries(dir) {
         let checked = check_paths(std::slice::from_ref(&entry));
         let expected = expectations(&entry);
         assert!(
@@ -112,7 +122,18 @@ fn error_fixtures_report_exactly_what_they_expect() {
                 d.code
             );
         }
-        assert!(checked.failed(false), "{} must fail", entry.display());
+        assert!(
+            checked.failed(deny_warnings),
+            "{} must fail",
+            entry.display()
+        );
+        if deny_warnings {
+            assert!(
+                !checked.failed(false),
+                "{}: a lint fixture holds only warnings",
+                entry.display()
+            );
+        }
 
         let rendered = render_human(&checked.diagnostics, &checked.sources, false);
         let snap = snapshot_path(&entry);
@@ -139,7 +160,10 @@ fn error_fixtures_report_exactly_what_they_expect() {
 
 #[test]
 fn every_snapshot_belongs_to_a_fixture() {
-    for e in std::fs::read_dir("tests/data/err").expect("err dir") {
+    for e in std::fs::read_dir("tests/data/err")
+        .expect("err dir")
+        .chain(std::fs::read_dir("tests/data/lint").expect("lint dir"))
+    {
         let path = e.expect("entry").path();
         if path.extension().is_some_and(|e| e == "snap") {
             let toml = path.with_extension("toml");
@@ -211,11 +235,22 @@ fn several_mistakes_in_one_file_are_reported_together() {
 fn every_code_has_a_test() {
     use satisfice::compiler::diagnostic::Code;
     let mut covered: Vec<String> = Vec::new();
-    for entry in entries("tests/data/err") {
+    for entry in entries("tests/data/err")
+        .into_iter()
+        .chain(entries("tests/data/lint"))
+    {
         covered.extend(expectations(&entry).into_iter().map(|(code, _)| code));
     }
-    // Exercised by tests/cli.rs instead of a fixture: they concern paths, not file contents.
-    for code in [Code::NotFound, Code::NoManifests, Code::ReadFailed] {
+    // Exercised by tests/cli.rs instead of a fixture: they concern paths, command lines or
+    // outputs, not file contents.
+    for code in [
+        Code::NotFound,
+        Code::NoManifests,
+        Code::ReadFailed,
+        Code::NoImplementation,
+        Code::NoSuchDecision,
+        Code::OutputExists,
+    ] {
         covered.push(code.as_str().to_owned());
     }
     for code in Code::ALL {

@@ -8,3 +8,20 @@ pub const LIBRARY: &[(&str, &str)] = &[(
     "heuristics/library/paper.toml",
     include_str!("../../heuristics/library/paper.toml"),
 )];
+
+/// The shipped decisions, as `(display name, text)` pairs: the meta-decisions that
+/// components such as `take_the_best` run by default, and the paper's other two.
+pub const DECISIONS: &[(&str, &str)] = &[
+    (
+        "heuristics/decisions/take_the_best.toml",
+        include_str!("../../heuristics/decisions/take_the_best.toml"),
+    ),
+    (
+        "heuristics/decisions/decide_on_objects.toml",
+        include_str!("../../heuristics/decisions/decide_on_objects.toml"),
+    ),
+    (
+        "heuristics/decisions/decide_on_room.toml",
+        include_str!("../../heuristics/decisions/decide_on_room.toml"),
+    ),
+];

@@ -83,6 +83,7 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         &loaded.sources,
         &mut diagnostics,
     );
+    crate::lint::lint_workspace(&workspace, &loaded.sources, &mut diagnostics);
     diagnostic::sort(&mut diagnostics);
     Checked {
         sources: loaded.sources,

@@ -91,6 +91,24 @@ codes! {
     MisplacedHole => "resolve::misplaced-hole",
     /// Cue data that does not give the cue's values.
     BadCueData => "resolve::bad-cue-data",
+    /// No assembly meets the decision's requirements under its pins.
+    NoAdmissible => "select::no-admissible",
+    /// A size bound too large for requirement reasoning.
+    SizeBound => "select::size-bound",
+    /// The pinned components can never accept a choice.
+    NeverAccepts => "lint::never-accepts",
+    /// The loop repeats the same choice set and cues, so it cannot make progress.
+    NoProgress => "lint::no-progress",
+    /// A cue of the gap that the heuristic never uses.
+    UnusedCue => "lint::unused-cue",
+    /// A preference that matches no admissible assembly.
+    UnmatchedPreference => "lint::unmatched-preference",
+    /// A component the engine has no implementation of.
+    NoImplementation => "lower::no-implementation",
+    /// A decision id that no loaded manifest declares, named on the command line.
+    NoSuchDecision => "cli::no-such-decision",
+    /// An output file that exists and is not a program artifact.
+    OutputExists => "cli::output-exists",
 }
 
 impl fmt::Display for Code {

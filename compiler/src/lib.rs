@@ -39,9 +39,17 @@
 pub mod builtin;
 pub mod check;
 pub mod cli;
+pub mod compile;
 pub mod diagnostic;
+pub mod lint;
 pub mod load;
+pub mod lower;
 pub mod manifest;
+pub mod model;
 pub mod resolve;
 pub mod schema;
+pub mod search;
+pub mod select;
 pub mod source;
+
+pub use compile::{AssembleError, Catalog, Compiled};

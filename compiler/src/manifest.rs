@@ -129,9 +129,10 @@ pub struct Component {
     pub id: String,
     /// The slot the component fills.
     pub slot: Slot,
-    /// The names the paper gives the component's variants (for example `["K_A", "K_0"]`).
+    /// The names the paper gives the component or its variants: a name, or
+    /// `{ name = "K_0", when = { policy = "none" } }` for the variant with those values.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub paper: Vec<String>,
+    pub paper: Vec<PaperName>,
     /// One sentence on what the component does.
     pub summary: String,
     /// How the component's running time grows with the choice set and the cues.
@@ -148,6 +149,26 @@ pub struct Component {
     /// Components of other slots this one cannot be assembled with.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub incompatible: Vec<ComponentRef>,
+}
+
+/// A name the paper gives a component, or one of its variants.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum PaperName {
+    /// The name of every variant.
+    Always(String),
+    /// The name of the variants with these parameter values.
+    When(PaperVariant),
+}
+
+/// A paper name for the variants with some parameter values.
+#[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PaperVariant {
+    /// The name.
+    pub name: String,
+    /// The parameter values the name stands for.
+    pub when: BTreeMap<String, ParamValue>,
 }
 
 /// How a component's running time grows, in the size of the choice set `n` and the number of

@@ -286,46 +286,15 @@ impl Cx<'_> {
             seen.insert(&p.name, i);
             self.check_param(file, &ppath, c, p);
         }
+        for (i, name) in c.paper.iter().enumerate() {
+            if let crate::manifest::PaperName::When(variant) = name {
+                let wpath = path.key("paper").index(i).key("when");
+                self.check_conditions(file, &wpath, c, &variant.when);
+            }
+        }
         for (i, g) in c.guarantees.iter().enumerate() {
             let gpath = path.key("guarantees").index(i);
-            for (name, value) in &g.when {
-                match c.params.iter().find(|p| &p.name == name) {
-                    None => {
-                        let diag = Diagnostic::error(
-                            Code::BadGuarantee,
-                            format!(
-                                "guarantee condition names unknown parameter `{name}` of `{}`",
-                                c.id
-                            ),
-                        )
-                        .at(
-                            file,
-                            self.span(file, &gpath.key("when").key(name), Part::Key),
-                            "no such parameter",
-                        )
-                        .help(unknown_name_help(
-                            "parameter",
-                            name,
-                            c.params.iter().map(|p| p.name.as_str()),
-                        ));
-                        self.push(diag);
-                    }
-                    Some(p) if !in_domain(&p.domain, value) => {
-                        let diag = Diagnostic::error(
-                            Code::OutsideDomain,
-                            format!("{value} is outside the domain of `{}.{name}`", c.id),
-                        )
-                        .at(
-                            file,
-                            self.span(file, &gpath.key("when").key(name), Part::Value),
-                            "not in the domain",
-                        )
-                        .help(format!("`{name}` takes {}", describe_domain(&p.domain)));
-                        self.push(diag);
-                    }
-                    Some(_) => {}
-                }
-            }
+            self.check_conditions(file, &gpath.key("when"), c, &g.when);
             if let Some(size) = &g.size {
                 if let Ref::Param { param } = &size.rel {
                     self.check_ref(
@@ -348,6 +317,51 @@ impl Cx<'_> {
             }
         }
         self.diags.len() == before
+    }
+
+    /// Checks `when` conditions: each names a parameter of `c` and a value in its domain.
+    fn check_conditions(
+        &mut self,
+        file: FileId,
+        path: &Path,
+        c: &Component,
+        when: &BTreeMap<String, ParamValue>,
+    ) {
+        for (name, value) in when {
+            match c.params.iter().find(|p| &p.name == name) {
+                None => {
+                    let diag = Diagnostic::error(
+                        Code::BadGuarantee,
+                        format!("condition names unknown parameter `{name}` of `{}`", c.id),
+                    )
+                    .at(
+                        file,
+                        self.span(file, &path.key(name), Part::Key),
+                        "no such parameter",
+                    )
+                    .help(unknown_name_help(
+                        "parameter",
+                        name,
+                        c.params.iter().map(|p| p.name.as_str()),
+                    ));
+                    self.push(diag);
+                }
+                Some(p) if !in_domain(&p.domain, value) => {
+                    let diag = Diagnostic::error(
+                        Code::OutsideDomain,
+                        format!("{value} is outside the domain of `{}.{name}`", c.id),
+                    )
+                    .at(
+                        file,
+                        self.span(file, &path.key(name), Part::Value),
+                        "not in the domain",
+                    )
+                    .help(format!("`{name}` takes {}", describe_domain(&p.domain)));
+                    self.push(diag);
+                }
+                Some(_) => {}
+            }
+        }
     }
 
     fn check_ref(&mut self, file: FileId, path: &Path, c: &Component, name: &str, kind: RefKind) {

@@ -1,0 +1,380 @@
+//! Selection diagnostics and lints, with spans, for every decision of a workspace.
+//!
+//! `satisfice check` runs this after resolution: each decision is selected as the compiler
+//! would, a failure becomes a `select::no-admissible` error (or `lint::never-accepts` when the
+//! pins can accept nothing) that names the requirement and the pins that rule it out, and the
+//! selected assembly is linted for loops that cannot make progress, cues it never uses and
+//! preferences that matched nothing.
+
+use crate::diagnostic::{Code, Diagnostic};
+use crate::manifest::{DecisionManifest, ParamValue, QualityRelation, Slot, SlotChoice};
+use crate::model::{Library, slot_index};
+use crate::resolve::{Located, Workspace};
+use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, select};
+use crate::source::{FileId, Part, Path, Sources};
+
+/// Selects every decision of `ws` and appends selection errors and lints.
+pub fn lint_workspace(ws: &Workspace, sources: &Sources, diags: &mut Vec<Diagnostic>) {
+    let lib = Library::new(ws);
+    for d in &ws.decisions {
+        lint_decision(&lib, ws, d, sources, diags);
+    }
+}
+
+fn span(sources: &Sources, file: FileId, path: &Path, part: Part) -> std::ops::Range<usize> {
+    sources.get(file).map_or(0..0, |f| f.span(path, part))
+}
+
+fn slot_path(slot: Slot) -> Path {
+    Path::root().key("heuristic").key(slot.as_str())
+}
+
+fn lint_decision(
+    lib: &Library,
+    ws: &Workspace,
+    d: &Located<DecisionManifest>,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let file = d.file;
+    let dec = &d.item;
+    let plan = match Plan::new(lib, &dec.gap, &dec.heuristic) {
+        Ok(plan) => plan,
+        Err(e) => {
+            diags.push(select_error(file, dec, &e, sources));
+            return;
+        }
+    };
+    let selection = match select(lib, &plan, &dec.heuristic) {
+        Ok(s) => s,
+        Err(e) => {
+            diags.push(select_error(file, dec, &e, sources));
+            return;
+        }
+    };
+    for &i in &selection.unmatched {
+        let path = Path::root().key("heuristic").key("prefer").index(i);
+        diags.push(
+            Diagnostic::warning(
+                Code::UnmatchedPreference,
+                format!(
+                    "preference {} of `{}` matches no admissible assembly",
+                    i + 1,
+                    dec.id
+                ),
+            )
+            .at(
+                file,
+                span(sources, file, &path, Part::Value),
+                "matches nothing",
+            )
+            .help("drop the preference, or unpin the slot it is about"),
+        );
+    }
+    no_progress(lib, file, dec, &selection, sources, diags);
+    unused_cues(lib, ws, file, dec, &selection, sources, diags);
+}
+
+fn select_error(
+    file: FileId,
+    dec: &DecisionManifest,
+    e: &SelectError,
+    sources: &Sources,
+) -> Diagnostic {
+    let size_path = Path::root().key("gap").key("requirements").key("size");
+    match e {
+        SelectError::Model(m) => Diagnostic::error(Code::SizeBound, m.to_string())
+            .at(
+                file,
+                span(sources, file, &size_path, Part::Value),
+                "too large",
+            )
+            .help(format!(
+                "keep size bounds at or below {}",
+                crate::model::MAX_SIZE_BOUND
+            )),
+        SelectError::Unknown(m) => Diagnostic::error(Code::NoAdmissible, m.clone())
+            .at(
+                file,
+                span(sources, file, &Path::root().key("heuristic"), Part::Key),
+                "",
+            )
+            .help("check the heuristic's components"),
+        SelectError::Infeasible(why) => infeasible(file, dec, why, sources),
+    }
+}
+
+fn infeasible(
+    file: FileId,
+    dec: &DecisionManifest,
+    why: &Infeasible,
+    sources: &Sources,
+) -> Diagnostic {
+    let requirements = Path::root().key("gap").key("requirements");
+    let req_span = if dec.gap.requirements.size.is_some() {
+        span(sources, file, &requirements.key("size"), Part::Value)
+    } else {
+        span(sources, file, &requirements, Part::Key)
+    };
+    let pinned: Vec<Slot> = Slot::ALL
+        .into_iter()
+        .filter(|s| dec.heuristic.slots()[slot_index(*s)].1.is_pinned())
+        .collect();
+    if why.never_accepts() {
+        let mut diag = Diagnostic::error(
+            Code::NeverAccepts,
+            format!("`{}` can never accept a choice", dec.id),
+        );
+        for (slot, sizes) in &why.pinned_guarantees {
+            let path = slot_path(*slot);
+            diag = if diag.primary.is_none() {
+                diag.at(
+                    file,
+                    span(sources, file, &path, Part::Value),
+                    format!("allows {}", sizes_phrase(*sizes)),
+                )
+            } else {
+                diag.also(
+                    file,
+                    span(sources, file, &path, Part::Value),
+                    format!("allows {}", sizes_phrase(*sizes)),
+                )
+            };
+        }
+        return diag.help(
+            "the pinned components' size guarantees exclude each other; unpin one of them or change its parameters",
+        );
+    }
+    if why.library_cannot {
+        if why.required == crate::model::SizeSet::ALL && !why.quality {
+            return Diagnostic::error(
+                Code::NoAdmissible,
+                format!("no assembly of the library can accept a choice for `{}`", dec.id),
+            )
+            .at(
+                file,
+                span(sources, file, &Path::root().key("heuristic"), Part::Key),
+                "every combination is ruled out",
+            )
+            .help("the library's incompatibilities or size guarantees exclude every assembly; check its `incompatible` and `guarantees` annotations");
+        }
+        return Diagnostic::error(
+            Code::NoAdmissible,
+            format!(
+                "no assembly of the library meets the requirements of `{}`",
+                dec.id
+            ),
+        )
+        .at(
+            file,
+            req_span,
+            format!("requires {}", requirement_phrase(why)),
+        )
+        .help("relax the requirement, or add a component to the library that guarantees it");
+    }
+    let mut diag = Diagnostic::error(
+        Code::NoAdmissible,
+        format!("no admissible assembly for `{}` with these pins", dec.id),
+    )
+    .at(
+        file,
+        req_span,
+        format!("the gap requires {}", requirement_phrase(why)),
+    );
+    let mut suggestions = Vec::new();
+    for c in &why.culprits {
+        diag = diag.also(
+            file,
+            span(sources, file, &slot_path(c.slot), Part::Value),
+            format!("this allows {}", sizes_phrase(c.sizes)),
+        );
+        if let Some(s) = &c.suggestion {
+            suggestions.push(format!("`{} = {s}`", c.slot));
+        }
+    }
+    if why.culprits.is_empty() {
+        for slot in &pinned {
+            diag = diag.also(
+                file,
+                span(sources, file, &slot_path(*slot), Part::Value),
+                "pinned",
+            );
+        }
+        return diag.help("no single pin is to blame; leave more slots open (\"?\")");
+    }
+    diag.help(format!(
+        "because of these pins no assembly guarantees the required sizes; try {} or leave the slot open (\"?\")",
+        suggestions.join(", or ")
+    ))
+}
+
+/// A size set as a phrase: "any size", "size {1}", "size ≥ 1".
+fn sizes_phrase(set: crate::model::SizeSet) -> String {
+    if set == crate::model::SizeSet::ALL {
+        "any size".to_owned()
+    } else {
+        format!("size {}", set.describe())
+    }
+}
+
+fn requirement_phrase(why: &Infeasible) -> String {
+    let sizes = sizes_phrase(why.required);
+    if why.quality {
+        format!("{sizes} and a component that enforces the quality thresholds")
+    } else {
+        sizes
+    }
+}
+
+fn id_of<'a>(lib: &'a Library, c: &Candidate) -> &'a str {
+    lib.components
+        .get(c.choice.component)
+        .map_or("?", |m| m.def.id.as_str())
+}
+
+fn value<'a>(lib: &'a Library, c: &'a Candidate, name: &str) -> Option<&'a ParamValue> {
+    let comp = lib.components.get(c.choice.component)?;
+    let i = comp.def.params.iter().position(|p| p.name == name)?;
+    c.choice.values.get(i)
+}
+
+fn is(lib: &Library, c: &Candidate, name: &str, v: &ParamValue) -> bool {
+    value(lib, c, name) == Some(v)
+}
+
+/// `keep(all, unlimited)` with `fetch(reuse, unlimited)`: every iteration sees the same choice
+/// set and cues, so a choice rejected once is rejected until the iteration limit.
+fn no_progress(
+    lib: &Library,
+    file: FileId,
+    dec: &DecisionManifest,
+    s: &Selection,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let [ua, uc, .., accept] = &s.slots;
+    let unlimited = ParamValue::Symbol("unlimited".to_owned());
+    let stuck = id_of(lib, ua) == "keep"
+        && is(lib, ua, "policy", &ParamValue::Symbol("all".to_owned()))
+        && is(lib, ua, "capacity", &unlimited)
+        && id_of(lib, uc) == "fetch"
+        && is(lib, uc, "reuse", &ParamValue::Bool(true))
+        && is(lib, uc, "iter_add", &unlimited)
+        && id_of(lib, accept) != "always";
+    if stuck {
+        diags.push(
+            Diagnostic::warning(
+                Code::NoProgress,
+                format!("the loop of `{}` cannot make progress", dec.id),
+            )
+            .at(
+                file,
+                span(sources, file, &slot_path(Slot::Accept), Part::Value),
+                format!("`{}` may reject the first choice", id_of(lib, accept)),
+            )
+            .also(
+                file,
+                span(sources, file, &slot_path(Slot::UpdateAlternatives), Part::Value),
+                "keeps the same choice set",
+            )
+            .also(
+                file,
+                span(sources, file, &slot_path(Slot::UpdateCues), Part::Value),
+                "keeps the same cues",
+            )
+            .help("every iteration repeats the first; keep `taken` alternatives, add cues one at a time (`iter_add = 1`), or accept `always`"),
+        );
+    }
+}
+
+/// Cues the heuristic can never use: beyond what `fetch` reaches within the iteration limit,
+/// or, with `take_the_best`, without a validity or below its threshold.
+fn unused_cues(
+    lib: &Library,
+    ws: &Workspace,
+    file: FileId,
+    dec: &DecisionManifest,
+    s: &Selection,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let uc = &s.slots[slot_index(Slot::UpdateCues)];
+    let cue_path = |i: usize| Path::root().key("gap").key("cues").index(i).key("id");
+    let mut warn = |i: usize, why: String| {
+        let name = dec.gap.cues.get(i).map_or("?", |c| c.id.as_str());
+        diags.push(
+            Diagnostic::warning(
+                Code::UnusedCue,
+                format!("cue `{name}` is never used by `{}`", dec.id),
+            )
+            .at(file, span(sources, file, &cue_path(i), Part::Value), why)
+            .help("drop the cue from the gap, or change the heuristic so it can reach it"),
+        );
+    };
+    match id_of(lib, uc) {
+        "fetch" => {
+            if let Some(ParamValue::Int(per)) = value(lib, uc, "iter_add") {
+                let iterations = u64::from(
+                    dec.heuristic
+                        .max_iterations
+                        .unwrap_or(crate::lower::DEFAULT_MAX_ITERATIONS),
+                );
+                let reach = iterations.saturating_mul(u64::try_from(*per).unwrap_or(0));
+                for i in 0..dec.gap.cues.len() {
+                    if i as u64 >= reach && dec.gap.cues.get(i).is_some_and(|c| c.meta.is_none()) {
+                        warn(
+                            i,
+                            format!("`fetch` adds {per} per iteration for {iterations} iterations"),
+                        );
+                    }
+                }
+            }
+        }
+        "take_the_best" => {
+            let Some(nested) = uc.nested.as_deref().and_then(|n| ws.decision(n)) else {
+                return;
+            };
+            for (i, cue) in dec.gap.cues.iter().enumerate() {
+                if cue.meta.is_some() {
+                    continue;
+                }
+                let Some(validity) = cue.validity else {
+                    warn(
+                        i,
+                        format!("declares no validity, which `{}` needs", nested.item.id),
+                    );
+                    continue;
+                };
+                for q in &nested.item.gap.requirements.quality {
+                    let is_validity = nested
+                        .item
+                        .gap
+                        .cues
+                        .iter()
+                        .any(|c| c.id == q.cue && c.meta.is_some());
+                    let passes = match q.rel {
+                        QualityRelation::Above => validity > q.value,
+                        QualityRelation::AtLeast => validity >= q.value,
+                    };
+                    if is_validity && !passes {
+                        warn(
+                            i,
+                            format!(
+                                "validity {validity} is below the threshold {} of `{}`",
+                                q.value, nested.item.id
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+        _ => {}
+    }
+}
+
+impl SlotChoice {
+    /// Whether the choice pins a component (rather than leaving the slot open).
+    pub fn is_pinned(&self) -> bool {
+        !matches!(self, SlotChoice::Name(n) if n == crate::manifest::HOLE)
+    }
+}

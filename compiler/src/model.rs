@@ -1,0 +1,474 @@
+//! The library model: components as search variables, and what they guarantee.
+//!
+//! [`Library`] is built once from a resolved [`Workspace`]'s components. For a gap,
+//! [`Library::options`] lists every value of every slot variable: one [`Choice`] per component
+//! and combination of its parameters' enumerated values (a parameter is active only when its
+//! component is chosen; a parameter bound to the size requirement takes the gap's `n`). Each
+//! choice carries its guarantees folded into a [`SizeSet`] and a quality flag, so requirement
+//! reasoning over an assembly is a few bit operations.
+
+use std::collections::BTreeMap;
+
+use crate::manifest::{
+    Binding, Component, Gap, PaperName, ParamValue, Ref, Relation, SizeRelation, Slot,
+};
+use crate::resolve::{Workspace, enumerated};
+
+/// A set of choice sizes. Bit `i` (for `i < 127`) is size `i`; bit 127 stands for every size
+/// from 127 up. Every set built from relations with bounds below 127 is constant on that tail,
+/// so the representation is exact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct SizeSet(pub u128);
+
+/// The largest size bound the model represents exactly.
+pub const MAX_SIZE_BOUND: u32 = 126;
+
+impl SizeSet {
+    /// Every size.
+    pub const ALL: SizeSet = SizeSet(u128::MAX);
+    /// No size.
+    pub const EMPTY: SizeSet = SizeSet(0);
+
+    /// `{ k : k rel n }`, or `None` when `n` is larger than [`MAX_SIZE_BOUND`].
+    pub fn relation(rel: Relation, n: u32) -> Option<SizeSet> {
+        if n > MAX_SIZE_BOUND {
+            return None;
+        }
+        let bit = 1u128 << n;
+        let below = bit - 1; // sizes 0..n
+        Some(SizeSet(match rel {
+            Relation::Eq => bit,
+            Relation::Neq => !bit,
+            Relation::Lt => below,
+            Relation::Leq => below | bit,
+            Relation::Gt => !(below | bit),
+            Relation::Geq => !below,
+        }))
+    }
+
+    /// The intersection.
+    pub fn and(self, other: SizeSet) -> SizeSet {
+        SizeSet(self.0 & other.0)
+    }
+
+    /// Whether no size is in the set.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether every size of `self` is in `other`.
+    pub fn within(self, other: SizeSet) -> bool {
+        self.0 & !other.0 == 0
+    }
+
+    /// Whether size `k` is in the set.
+    pub fn contains(self, k: usize) -> bool {
+        let bit = k.min(127);
+        self.0 & (1u128 << bit) != 0
+    }
+
+    /// The set in words, such as `{1}`, `≥ 1` or `{0, 2, ...}`.
+    pub fn describe(self) -> String {
+        if self == SizeSet::ALL {
+            return "any size".to_owned();
+        }
+        if self.is_empty() {
+            return "no size".to_owned();
+        }
+        let members: Vec<usize> = (0..127).filter(|&k| self.contains(k)).collect();
+        let tail = self.contains(127);
+        if tail {
+            // The smallest k from which every size is in the set.
+            let mut from = 127usize;
+            while from > 0 && self.contains(from - 1) {
+                from -= 1;
+            }
+            let below: Vec<String> = members
+                .iter()
+                .filter(|&&k| k < from)
+                .map(|k| k.to_string())
+                .collect();
+            if below.is_empty() {
+                format!("≥ {from}")
+            } else {
+                format!("{{{}}} or ≥ {from}", below.join(", "))
+            }
+        } else {
+            let list: Vec<String> = members.iter().map(|k| k.to_string()).collect();
+            format!("{{{}}}", list.join(", "))
+        }
+    }
+}
+
+/// The size set a gap's size requirement allows (every size when it has none).
+pub fn required_sizes(gap: &Gap) -> Option<SizeSet> {
+    match &gap.requirements.size {
+        None => Some(SizeSet::ALL),
+        Some(req) => {
+            let rel = match req.rel {
+                SizeRelation::Eq => Relation::Eq,
+                SizeRelation::Leq => Relation::Leq,
+                SizeRelation::Geq => Relation::Geq,
+            };
+            SizeSet::relation(rel, req.n)
+        }
+    }
+}
+
+/// One component of the model.
+#[derive(Clone, Debug)]
+pub struct ComponentModel {
+    /// The manifest declaration.
+    pub def: Component,
+    /// Indices of components it cannot be assembled with (both directions).
+    pub incompatible: Vec<usize>,
+}
+
+/// The library as search variables.
+#[derive(Clone, Debug, Default)]
+pub struct Library {
+    /// Every component, in load order.
+    pub components: Vec<ComponentModel>,
+    /// Component indices per slot (in [`Slot::ALL`] order), in declaration order.
+    pub by_slot: [Vec<usize>; 7],
+}
+
+/// A value for one slot variable: a component and a value for each of its parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Choice {
+    /// The component's index in [`Library::components`].
+    pub component: usize,
+    /// One value per parameter, in declaration order.
+    pub values: Vec<ParamValue>,
+    /// The sizes the component allows, from its applicable size guarantees.
+    pub sizes: SizeSet,
+    /// Whether it enforces the gap's quality requirements.
+    pub enforces_quality: bool,
+}
+
+/// The options of every slot for one gap.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// Choices per slot, in [`Slot::ALL`] order.
+    pub slots: [Vec<Choice>; 7],
+}
+
+/// Why the model cannot represent something.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ModelError {
+    /// A size bound larger than [`MAX_SIZE_BOUND`].
+    BoundTooLarge {
+        /// The component, or `None` for the gap.
+        component: Option<String>,
+        /// The bound.
+        n: u64,
+    },
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::BoundTooLarge { component, n } => write!(
+                f,
+                "size bound {n}{} is larger than {MAX_SIZE_BOUND}, the largest supported",
+                component
+                    .as_ref()
+                    .map(|c| format!(" in `{c}`"))
+                    .unwrap_or_default()
+            ),
+        }
+    }
+}
+
+/// Slot index in loop order.
+pub fn slot_index(slot: Slot) -> usize {
+    match slot {
+        Slot::UpdateAlternatives => 0,
+        Slot::UpdateCues => 1,
+        Slot::Assess => 2,
+        Slot::Aggregate => 3,
+        Slot::Order => 4,
+        Slot::Take => 5,
+        Slot::Accept => 6,
+    }
+}
+
+impl Library {
+    /// Builds the model from a workspace's components.
+    pub fn new(ws: &Workspace) -> Library {
+        let mut lib = Library::default();
+        for c in &ws.components {
+            lib.by_slot[slot_index(c.item.slot)].push(lib.components.len());
+            lib.components.push(ComponentModel {
+                def: c.item.clone(),
+                incompatible: Vec::new(),
+            });
+        }
+        let index: BTreeMap<&str, usize> = lib
+            .components
+            .iter()
+            .enumerate()
+            .map(|(i, c)| (c.def.id.as_str(), i))
+            .collect();
+        let mut pairs = Vec::new();
+        for (i, c) in lib.components.iter().enumerate() {
+            for r in &c.def.incompatible {
+                if let Some(&j) = index.get(r.component.as_str()) {
+                    pairs.push((i, j));
+                }
+            }
+        }
+        for (i, j) in pairs {
+            for (a, b) in [(i, j), (j, i)] {
+                if let Some(c) = lib.components.get_mut(a) {
+                    if !c.incompatible.contains(&b) {
+                        c.incompatible.push(b);
+                    }
+                }
+            }
+        }
+        lib
+    }
+
+    /// The index of the component with this id.
+    pub fn find(&self, id: &str) -> Option<usize> {
+        self.components.iter().position(|c| c.def.id == id)
+    }
+
+    /// How many parameters the library declares.
+    pub fn declared_params(&self) -> usize {
+        self.components.iter().map(|c| c.def.params.len()).sum()
+    }
+
+    /// The value a parameter bound to the gap takes.
+    fn bound_value(param: &crate::manifest::Param, gap: &Gap) -> Option<ParamValue> {
+        match param.bind {
+            Some(Binding::SizeRequirement) => match &gap.requirements.size {
+                Some(req) => Some(ParamValue::Int(i64::from(req.n))),
+                None => param.default.clone(),
+            },
+            None => None,
+        }
+    }
+
+    /// The values a parameter may take in search: bound to the gap, or its enumerated set
+    /// with the default first.
+    pub fn param_values(param: &crate::manifest::Param, gap: &Gap) -> Vec<ParamValue> {
+        if let Some(v) = Library::bound_value(param, gap) {
+            return vec![v];
+        }
+        let mut values = enumerated(param).unwrap_or_default();
+        if let Some(d) = &param.default {
+            if let Some(pos) = values.iter().position(|v| v == d) {
+                let d = values.remove(pos);
+                values.insert(0, d);
+            }
+        }
+        values
+    }
+
+    /// Every option of every slot for `gap`: each component with each combination of its
+    /// parameters' values (defaults first, so the first option is the default variant).
+    pub fn options(&self, gap: &Gap) -> Result<Options, ModelError> {
+        let mut options = Options::default();
+        for (slot, ids) in self.by_slot.iter().enumerate() {
+            for &ci in ids {
+                let Some(c) = self.components.get(ci) else {
+                    continue;
+                };
+                let lists: Vec<Vec<ParamValue>> = c
+                    .def
+                    .params
+                    .iter()
+                    .map(|p| Library::param_values(p, gap))
+                    .collect();
+                for values in product(&lists) {
+                    let choice = self.choice(ci, values)?;
+                    if let Some(list) = options.slots.get_mut(slot) {
+                        list.push(choice);
+                    }
+                }
+            }
+        }
+        Ok(options)
+    }
+
+    /// A choice of component `ci` with these parameter values, its guarantees folded in.
+    pub fn choice(&self, ci: usize, values: Vec<ParamValue>) -> Result<Choice, ModelError> {
+        let mut sizes = SizeSet::ALL;
+        let mut enforces_quality = false;
+        if let Some(c) = self.components.get(ci) {
+            let value_of = |name: &str| {
+                c.def
+                    .params
+                    .iter()
+                    .position(|p| p.name == name)
+                    .and_then(|i| values.get(i))
+            };
+            for g in &c.def.guarantees {
+                let applies = g.when.iter().all(|(k, v)| value_of(k) == Some(v));
+                if !applies {
+                    continue;
+                }
+                enforces_quality |= g.enforces_quality;
+                if let Some(size) = &g.size {
+                    let rel = match &size.rel {
+                        Ref::Literal(r) => Some(*r),
+                        Ref::Param { param } => match value_of(param) {
+                            Some(ParamValue::Symbol(s)) => Relation::from_name(s),
+                            _ => None,
+                        },
+                    };
+                    let n = match &size.n {
+                        Ref::Literal(n) => Some(u64::from(*n)),
+                        Ref::Param { param } => match value_of(param) {
+                            Some(ParamValue::Int(n)) => u64::try_from(*n).ok(),
+                            _ => None,
+                        },
+                    };
+                    // A guarantee whose parameters hold no usable value promises nothing.
+                    if let (Some(rel), Some(n)) = (rel, n) {
+                        let set = u32::try_from(n)
+                            .ok()
+                            .and_then(|n| SizeSet::relation(rel, n))
+                            .ok_or_else(|| ModelError::BoundTooLarge {
+                                component: Some(c.def.id.clone()),
+                                n,
+                            })?;
+                        sizes = sizes.and(set);
+                    }
+                }
+            }
+        }
+        Ok(Choice {
+            component: ci,
+            values,
+            sizes,
+            enforces_quality,
+        })
+    }
+
+    /// The paper's name for a choice, or the component id with its parameters.
+    pub fn describe(&self, choice: &Choice) -> String {
+        let Some(c) = self.components.get(choice.component) else {
+            return "?".to_owned();
+        };
+        let value_of = |name: &str| {
+            c.def
+                .params
+                .iter()
+                .position(|p| p.name == name)
+                .and_then(|i| choice.values.get(i))
+        };
+        let mut named: Option<&str> = None;
+        let mut covered: Vec<&str> = Vec::new();
+        for p in &c.def.paper {
+            match p {
+                PaperName::Always(n) => {
+                    if named.is_none() {
+                        named = Some(n);
+                    }
+                }
+                PaperName::When(v) => {
+                    if v.when.iter().all(|(k, val)| value_of(k) == Some(val)) {
+                        named = Some(&v.name);
+                        covered = v.when.keys().map(String::as_str).collect();
+                        break;
+                    }
+                }
+            }
+        }
+        // Parameters the name does not already say, and that differ from their default.
+        let extra: Vec<String> = c
+            .def
+            .params
+            .iter()
+            .zip(&choice.values)
+            .filter(|(p, v)| {
+                !covered.contains(&p.name.as_str())
+                    && (named.is_none() || p.default.as_ref() != Some(*v) || p.bind.is_some())
+            })
+            .map(|(p, v)| format!("{}={}", p.name, plain(v)))
+            .collect();
+        let base = named.unwrap_or(&c.def.id);
+        if extra.is_empty() {
+            base.to_owned()
+        } else {
+            format!("{base}({})", extra.join(", "))
+        }
+    }
+}
+
+impl Library {
+    /// A choice as a manifest would pin it: `"id"`, or `{ component = "id", p = v, ... }`
+    /// with the parameters that differ from their defaults.
+    pub fn manifest_form(&self, choice: &Choice) -> String {
+        let Some(c) = self.components.get(choice.component) else {
+            return "\"?\"".to_owned();
+        };
+        let params: Vec<String> = c
+            .def
+            .params
+            .iter()
+            .zip(&choice.values)
+            .filter(|(p, v)| p.bind.is_none() && p.default.as_ref() != Some(*v))
+            .map(|(p, v)| format!("{} = {v}", p.name))
+            .collect();
+        if params.is_empty() {
+            format!("\"{}\"", c.def.id)
+        } else {
+            format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
+        }
+    }
+}
+
+/// A value without quotes.
+pub fn plain(v: &ParamValue) -> String {
+    match v {
+        ParamValue::Symbol(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Every combination of one value from each list, in order (the first list varies slowest).
+pub fn product(lists: &[Vec<ParamValue>]) -> Vec<Vec<ParamValue>> {
+    let mut out: Vec<Vec<ParamValue>> = vec![Vec::new()];
+    for list in lists {
+        let mut next = Vec::with_capacity(out.len() * list.len());
+        for prefix in &out {
+            for v in list {
+                let mut combo = prefix.clone();
+                combo.push(v.clone());
+                next.push(combo);
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relations_make_exact_sets() {
+        let eq1 = SizeSet::relation(Relation::Eq, 1).unwrap();
+        let geq1 = SizeSet::relation(Relation::Geq, 1).unwrap();
+        let neq1 = SizeSet::relation(Relation::Neq, 1).unwrap();
+        let lt1 = SizeSet::relation(Relation::Lt, 1).unwrap();
+        assert!(eq1.within(geq1));
+        assert!(!geq1.within(eq1));
+        assert!(eq1.and(neq1).is_empty());
+        assert!(lt1.and(geq1).is_empty());
+        assert_eq!(geq1.describe(), "≥ 1");
+        assert_eq!(eq1.describe(), "{1}");
+        assert_eq!(neq1.describe(), "{0} or ≥ 2");
+        assert!(
+            SizeSet::relation(Relation::Gt, 126)
+                .unwrap()
+                .contains(10_000)
+        );
+        assert!(SizeSet::relation(Relation::Eq, 127).is_none());
+    }
+}

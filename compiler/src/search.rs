@@ -1,0 +1,217 @@
+//! Constraint search over the library model: every valid assembly, and which are admissible.
+//!
+//! The variables are the seven slots; a slot's values are its [`Choice`]s (a component with a
+//! value for each of its parameters, so parameters are active only when their component is
+//! chosen). The constraints are the components' declared incompatibilities. [`search`] walks
+//! the space depth-first in slot order and calls back for every solution; the admissibility
+//! test of `components.md` section 4 ([`Requirement::admits`]) is a filter over solutions, and
+//! [`first`] finds the first solution that passes one, pruning branches whose sizes are
+//! already empty.
+
+use crate::manifest::Gap;
+use crate::model::{Choice, Library, SizeSet, required_sizes};
+
+/// What a gap requires of an assembly, in the model's terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Requirement {
+    /// The sizes an accepted choice may have.
+    pub sizes: SizeSet,
+    /// Whether the gap has quality thresholds (which a component must enforce).
+    pub quality: bool,
+}
+
+impl Requirement {
+    /// No requirement at all.
+    pub const NONE: Requirement = Requirement {
+        sizes: SizeSet::ALL,
+        quality: false,
+    };
+
+    /// The requirement of a gap, or `None` when its size bound is too large for the model.
+    pub fn of(gap: &Gap) -> Option<Requirement> {
+        Some(Requirement {
+            sizes: required_sizes(gap)?,
+            quality: !gap.requirements.quality.is_empty(),
+        })
+    }
+
+    /// Whether an assembly (one choice per slot) is admissible: the sizes it can accept are
+    /// not empty and lie within the required ones, and a component enforces any quality
+    /// requirement.
+    pub fn admits(&self, assembly: &[&Choice; 7]) -> bool {
+        let sizes = sizes_of(assembly);
+        !sizes.is_empty()
+            && sizes.within(self.sizes)
+            && (!self.quality || assembly.iter().any(|c| c.enforces_quality))
+    }
+}
+
+/// The sizes an accepted choice of this assembly can have: the intersection of every
+/// component's size guarantee.
+pub fn sizes_of(assembly: &[&Choice; 7]) -> SizeSet {
+    assembly.iter().fold(SizeSet::ALL, |s, c| s.and(c.sizes))
+}
+
+/// Whether the search goes on after a solution.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Look for more.
+    Continue,
+    /// Stop here.
+    Stop,
+}
+
+/// Calls `visit` with every valid assembly of `domains` (the choices allowed per slot), in
+/// slot order with each slot's choices in their given order. Returns whether it was stopped.
+pub fn search<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    mut visit: impl FnMut(&[&'c Choice; 7]) -> Flow,
+) -> bool {
+    let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
+    let Ok(mut current) = <[&Choice; 7]>::try_from(first) else {
+        return false;
+    };
+    descend(lib, domains, 0, &mut current, &mut visit) == Flow::Stop
+}
+
+fn descend<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    slot: usize,
+    current: &mut [&'c Choice; 7],
+    visit: &mut dyn FnMut(&[&'c Choice; 7]) -> Flow,
+) -> Flow {
+    let Some(domain) = domains.get(slot) else {
+        return visit(current);
+    };
+    for &choice in domain {
+        let compatible = current.iter().take(slot).all(|earlier| {
+            lib.components
+                .get(choice.component)
+                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
+        });
+        if !compatible {
+            continue;
+        }
+        if let Some(slot_value) = current.get_mut(slot) {
+            *slot_value = choice;
+        }
+        if descend(lib, domains, slot + 1, current, visit) == Flow::Stop {
+            return Flow::Stop;
+        }
+    }
+    Flow::Continue
+}
+
+/// The first admissible assembly of `domains`, searching in order and pruning every branch
+/// whose sizes are already empty (intersections only shrink).
+pub fn first<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    requirement: &Requirement,
+) -> Option<[&'c Choice; 7]> {
+    let mut found = None;
+    let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
+    let Ok(mut current) = <[&Choice; 7]>::try_from(first) else {
+        return None;
+    };
+    prune(
+        lib,
+        domains,
+        0,
+        SizeSet::ALL,
+        &mut current,
+        requirement,
+        &mut found,
+    );
+    found
+}
+
+fn prune<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    slot: usize,
+    sizes: SizeSet,
+    current: &mut [&'c Choice; 7],
+    requirement: &Requirement,
+    found: &mut Option<[&'c Choice; 7]>,
+) {
+    let Some(domain) = domains.get(slot) else {
+        if requirement.admits(current) {
+            *found = Some(*current);
+        }
+        return;
+    };
+    for &choice in domain {
+        let narrowed = sizes.and(choice.sizes);
+        if narrowed.is_empty() {
+            continue;
+        }
+        let compatible = current.iter().take(slot).all(|earlier| {
+            lib.components
+                .get(choice.component)
+                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
+        });
+        if !compatible {
+            continue;
+        }
+        if let Some(slot_value) = current.get_mut(slot) {
+            *slot_value = choice;
+        }
+        prune(
+            lib,
+            domains,
+            slot + 1,
+            narrowed,
+            current,
+            requirement,
+            found,
+        );
+        if found.is_some() {
+            return;
+        }
+    }
+}
+
+/// Figures about a space of assemblies.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Census {
+    /// Choices per slot.
+    pub per_slot: [usize; 7],
+    /// Valid assemblies.
+    pub total: u64,
+    /// The most parameters active in one assembly.
+    pub max_active_params: usize,
+    /// Assemblies admissible for the requirement given to [`census`].
+    pub admissible: u64,
+}
+
+/// Counts a space: every valid assembly, the most active parameters, and the admissible ones.
+pub fn census(lib: &Library, domains: &[Vec<&Choice>; 7], requirement: &Requirement) -> Census {
+    let mut census = Census::default();
+    for (n, d) in census.per_slot.iter_mut().zip(domains.iter()) {
+        *n = d.len();
+    }
+    search(lib, domains, |a| {
+        census.total += 1;
+        let active: usize = a.iter().map(|c| c.values.len()).sum();
+        census.max_active_params = census.max_active_params.max(active);
+        if requirement.admits(a) {
+            census.admissible += 1;
+        }
+        Flow::Continue
+    });
+    census
+}
+
+/// Every choice of every slot, as search domains.
+pub fn full_domains(options: &crate::model::Options) -> [Vec<&Choice>; 7] {
+    std::array::from_fn(|s| {
+        options
+            .slots
+            .get(s)
+            .map(|list| list.iter().collect())
+            .unwrap_or_default()
+    })
+}

@@ -1,0 +1,417 @@
+//! Selection: from a decision's pins, holes and preferences to one admissible assembly.
+//!
+//! The policy, deterministic and documented in README.md:
+//!
+//! 1. Every slot starts with its candidates: the pinned component with each combination of
+//!    its open parameters, or, for a hole (`"?"`), every choice of the library. Within a slot,
+//!    candidates are in library order, each parameter's default first.
+//! 2. Preferences apply in the order written, strongest first. Each narrows its slot to the
+//!    candidates it matches, but only if some admissible assembly remains; otherwise it is
+//!    skipped (and linted as unmatched).
+//! 3. Of what is left, the first admissible assembly in slot order wins: so every slot gets
+//!    the earliest candidate that still lets the later slots meet the requirements.
+//!
+//! When nothing is admissible, [`Infeasible`] says why: whether the library can meet the gap at
+//! all, what the pinned components guarantee, and which pins, left open, would make it work.
+
+use crate::manifest::{Gap, HOLE, Heuristic, ParamValue, Slot, SlotChoice};
+use crate::model::{Choice, Library, ModelError, SizeSet, slot_index};
+use crate::search::{Requirement, first};
+
+/// A slot candidate: a choice, and for a meta-decision component the decision it runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// The component and its parameter values.
+    pub choice: Choice,
+    /// The nested decision, for a component that runs one.
+    pub nested: Option<String>,
+}
+
+/// Why a slot got its component.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Why {
+    /// The manifest pins the component (and the open parameters took the first admissible
+    /// values).
+    Pinned,
+    /// A preference chose it (index into `prefer`).
+    Preferred(usize),
+    /// The first admissible candidate in library order.
+    Default,
+}
+
+/// The outcome of selection.
+#[derive(Clone, Debug)]
+pub struct Selection {
+    /// The chosen candidate per slot, in loop order.
+    pub slots: [Candidate; 7],
+    /// Why each slot got it.
+    pub why: [Why; 7],
+    /// Preferences that matched no admissible assembly (indices into `prefer`).
+    pub unmatched: Vec<usize>,
+}
+
+/// A pinned slot that rules out every admissible assembly.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Culprit {
+    /// The slot.
+    pub slot: Slot,
+    /// The sizes the pinned component allows.
+    pub sizes: SizeSet,
+    /// A choice for the slot that would work.
+    pub suggestion: Option<String>,
+}
+
+/// Why no assembly is admissible.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Infeasible {
+    /// The sizes the gap requires.
+    pub required: SizeSet,
+    /// Whether the gap has quality requirements.
+    pub quality: bool,
+    /// True when no assembly of the whole library meets the gap.
+    pub library_cannot: bool,
+    /// The sizes the pinned components allow together.
+    pub pinned_sizes: SizeSet,
+    /// The pinned slots that restrict sizes, with the sizes each allows.
+    pub pinned_guarantees: Vec<(Slot, SizeSet)>,
+    /// Pinned slots that, left open, would make the decision admissible.
+    pub culprits: Vec<Culprit>,
+}
+
+impl Infeasible {
+    /// True when the pinned components can never accept any choice.
+    pub fn never_accepts(&self) -> bool {
+        self.pinned_sizes.is_empty()
+    }
+}
+
+impl std::fmt::Display for Infeasible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if self.never_accepts() {
+            return f.write_str("the pinned components can never accept a choice");
+        }
+        if self.library_cannot {
+            return write!(
+                f,
+                "no assembly of the library meets the gap's requirements (sizes {}{})",
+                self.required.describe(),
+                if self.quality {
+                    ", quality thresholds"
+                } else {
+                    ""
+                }
+            );
+        }
+        write!(
+            f,
+            "no admissible assembly: the pins allow sizes {}, the gap requires {}{}",
+            self.pinned_sizes.describe(),
+            self.required.describe(),
+            if self.quality {
+                " and a component that enforces its quality thresholds"
+            } else {
+                ""
+            }
+        )
+    }
+}
+
+/// Why selection failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SelectError {
+    /// The model cannot represent the gap or library.
+    Model(ModelError),
+    /// A name that does not resolve (only possible for heuristics built in code).
+    Unknown(String),
+    /// Nothing is admissible.
+    Infeasible(Infeasible),
+}
+
+impl std::fmt::Display for SelectError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SelectError::Model(e) => e.fmt(f),
+            SelectError::Unknown(m) => f.write_str(m),
+            SelectError::Infeasible(i) => i.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for SelectError {}
+
+/// A decision's search problem: candidates per slot and the requirement.
+#[derive(Clone, Debug)]
+pub struct Plan {
+    /// Candidates per slot.
+    pub slots: [Vec<Candidate>; 7],
+    /// Whether each slot was pinned.
+    pub pinned: [bool; 7],
+    /// The gap's requirement.
+    pub requirement: Requirement,
+    /// The whole library's choices per slot, for explanations.
+    pub library: [Vec<Candidate>; 7],
+}
+
+fn nested_default(lib: &Library, ci: usize) -> Option<String> {
+    lib.components
+        .get(ci)
+        .and_then(|c| c.def.nested.as_ref())
+        .map(|n| n.default.clone())
+}
+
+/// A pinned component: its id, its nested decision if named, and its set parameters.
+type Pin<'a> = (&'a str, Option<&'a str>, Vec<(&'a str, &'a ParamValue)>);
+
+/// The component and parameter settings of a slot choice, `None` for a hole.
+fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
+    match choice {
+        SlotChoice::Name(n) if n == HOLE => None,
+        SlotChoice::Name(n) => Some((n.as_str(), None, Vec::new())),
+        SlotChoice::Pinned(p) => Some((
+            p.component.as_str(),
+            p.decision.as_deref(),
+            p.params
+                .iter()
+                .filter(|(_, v)| !matches!(v, ParamValue::Symbol(s) if s == HOLE))
+                .map(|(k, v)| (k.as_str(), v))
+                .collect(),
+        )),
+    }
+}
+
+impl Plan {
+    /// Builds the plan of a heuristic for a gap.
+    pub fn new(lib: &Library, gap: &Gap, heuristic: &Heuristic) -> Result<Plan, SelectError> {
+        let options = lib.options(gap).map_err(SelectError::Model)?;
+        let requirement = Requirement::of(gap).ok_or_else(|| {
+            SelectError::Model(ModelError::BoundTooLarge {
+                component: None,
+                n: gap.requirements.size.map_or(0, |s| u64::from(s.n)),
+            })
+        })?;
+        let library: [Vec<Candidate>; 7] = std::array::from_fn(|s| {
+            options
+                .slots
+                .get(s)
+                .map(|list| {
+                    list.iter()
+                        .map(|c| Candidate {
+                            nested: nested_default(lib, c.component),
+                            choice: c.clone(),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default()
+        });
+        let mut slots: [Vec<Candidate>; 7] = library.clone();
+        let mut pinned = [false; 7];
+        for (slot, choice) in heuristic.slots() {
+            let Some((id, decision, params)) = pin_of(choice) else {
+                continue;
+            };
+            let s = slot_index(slot);
+            let ci = lib
+                .find(id)
+                .ok_or_else(|| SelectError::Unknown(format!("unknown component `{id}`")))?;
+            let Some(component) = lib.components.get(ci) else {
+                continue;
+            };
+            if component.def.slot != slot {
+                return Err(SelectError::Unknown(format!(
+                    "component `{id}` fills `{}`, not `{slot}`",
+                    component.def.slot
+                )));
+            }
+            let mut lists = Vec::new();
+            for p in &component.def.params {
+                match params.iter().find(|(k, _)| *k == p.name) {
+                    Some((_, v)) => lists.push(vec![(*v).clone()]),
+                    None => lists.push(Library::param_values(p, gap)),
+                }
+            }
+            if let Some((k, _)) = params
+                .iter()
+                .find(|(k, _)| !component.def.params.iter().any(|p| p.name == *k))
+            {
+                return Err(SelectError::Unknown(format!(
+                    "component `{id}` has no parameter `{k}`"
+                )));
+            }
+            let nested = decision
+                .map(str::to_owned)
+                .or_else(|| nested_default(lib, ci));
+            let mut candidates = Vec::new();
+            for values in crate::model::product(&lists) {
+                candidates.push(Candidate {
+                    choice: lib.choice(ci, values).map_err(SelectError::Model)?,
+                    nested: nested.clone(),
+                });
+            }
+            if let Some(list) = slots.get_mut(s) {
+                *list = candidates;
+            }
+            if let Some(flag) = pinned.get_mut(s) {
+                *flag = true;
+            }
+        }
+        Ok(Plan {
+            slots,
+            pinned,
+            requirement,
+            library,
+        })
+    }
+
+    /// How many assemblies the plan allows, and how many of them are admissible.
+    pub fn census(&self, lib: &Library) -> crate::search::Census {
+        let domains: [Vec<&Choice>; 7] =
+            std::array::from_fn(|s| self.slots[s].iter().map(|c| &c.choice).collect());
+        crate::search::census(lib, &domains, &self.requirement)
+    }
+}
+
+fn choices<'c>(domains: &[Vec<&'c Candidate>; 7]) -> [Vec<&'c Choice>; 7] {
+    std::array::from_fn(|s| domains[s].iter().map(|c| &c.choice).collect())
+}
+
+fn feasible(lib: &Library, domains: &[Vec<&Candidate>; 7], req: &Requirement) -> bool {
+    first(lib, &choices(domains), req).is_some()
+}
+
+/// Whether a candidate matches a preference.
+pub fn matches(lib: &Library, preference: &SlotChoice, candidate: &Candidate) -> bool {
+    let Some((id, decision, params)) = pin_of(preference) else {
+        return false;
+    };
+    let Some(component) = lib.components.get(candidate.choice.component) else {
+        return false;
+    };
+    component.def.id == id
+        && decision.is_none_or(|d| candidate.nested.as_deref() == Some(d))
+        && params.iter().all(|(k, v)| {
+            component
+                .def
+                .params
+                .iter()
+                .position(|p| p.name == *k)
+                .and_then(|i| candidate.choice.values.get(i))
+                == Some(*v)
+        })
+}
+
+/// The slot a preference is about.
+pub fn preference_slot(lib: &Library, preference: &SlotChoice) -> Option<Slot> {
+    let (id, _, _) = pin_of(preference)?;
+    lib.find(id)
+        .and_then(|ci| lib.components.get(ci))
+        .map(|c| c.def.slot)
+}
+
+/// Selects an assembly for a heuristic; see the module docs for the policy.
+pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selection, SelectError> {
+    let mut domains: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.slots[s].iter().collect());
+    let req = &plan.requirement;
+    if !feasible(lib, &domains, req) {
+        return Err(SelectError::Infeasible(diagnose(lib, plan)));
+    }
+    let mut why: [Why; 7] = std::array::from_fn(|s| {
+        if plan.pinned[s] {
+            Why::Pinned
+        } else {
+            Why::Default
+        }
+    });
+    let mut unmatched = Vec::new();
+    for (i, preference) in heuristic.prefer.iter().enumerate() {
+        let Some(slot) = preference_slot(lib, preference) else {
+            unmatched.push(i);
+            continue;
+        };
+        let s = slot_index(slot);
+        let narrowed: Vec<&Candidate> = domains[s]
+            .iter()
+            .copied()
+            .filter(|c| matches(lib, preference, c))
+            .collect();
+        if narrowed.is_empty() {
+            unmatched.push(i);
+            continue;
+        }
+        let mut trial = domains.clone();
+        trial[s] = narrowed;
+        if feasible(lib, &trial, req) {
+            domains = trial;
+            if why[s] != Why::Pinned && !matches!(why[s], Why::Preferred(_)) {
+                why[s] = Why::Preferred(i);
+            }
+        } else {
+            unmatched.push(i);
+        }
+    }
+    let found = first(lib, &choices(&domains), req)
+        .ok_or_else(|| SelectError::Infeasible(diagnose(lib, plan)))?;
+    let slots: [Candidate; 7] = std::array::from_fn(|s| {
+        domains[s]
+            .iter()
+            .find(|c| std::ptr::eq(&c.choice, found[s]))
+            .map(|c| (*c).clone())
+            .unwrap_or_else(|| Candidate {
+                choice: found[s].clone(),
+                nested: None,
+            })
+    });
+    Ok(Selection {
+        slots,
+        why,
+        unmatched,
+    })
+}
+
+/// Explains why a plan has no admissible assembly.
+pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
+    let req = &plan.requirement;
+    let library: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.library[s].iter().collect());
+    let library_cannot = !feasible(lib, &library, req);
+    let mut pinned_sizes = SizeSet::ALL;
+    let mut pinned_guarantees = Vec::new();
+    for s in 0..7 {
+        if plan.pinned[s] {
+            let union = plan.slots[s]
+                .iter()
+                .fold(SizeSet::EMPTY, |u, c| SizeSet(u.0 | c.choice.sizes.0));
+            pinned_sizes = pinned_sizes.and(union);
+            if union != SizeSet::ALL {
+                pinned_guarantees.push((Slot::ALL[s], union));
+            }
+        }
+    }
+    let mut culprits = Vec::new();
+    if !library_cannot {
+        for s in 0..7 {
+            if !plan.pinned[s] {
+                continue;
+            }
+            let mut relaxed: [Vec<&Candidate>; 7] =
+                std::array::from_fn(|t| plan.slots[t].iter().collect());
+            relaxed[s] = plan.library[s].iter().collect();
+            if let Some(found) = first(lib, &choices(&relaxed), req) {
+                let sizes = plan.slots[s]
+                    .iter()
+                    .fold(SizeSet::EMPTY, |u, c| SizeSet(u.0 | c.choice.sizes.0));
+                culprits.push(Culprit {
+                    slot: Slot::ALL[s],
+                    sizes,
+                    suggestion: Some(lib.manifest_form(found[s])),
+                });
+            }
+        }
+    }
+    Infeasible {
+        required: req.sizes,
+        quality: req.quality,
+        library_cannot,
+        pinned_sizes,
+        pinned_guarantees,
+        culprits,
+    }
+}
