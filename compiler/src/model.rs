@@ -240,11 +240,12 @@ impl Library {
         self.components.iter().map(|c| c.def.params.len()).sum()
     }
 
-    /// The value a parameter bound to the gap takes.
-    fn bound_value(param: &crate::manifest::Param, gap: &Gap) -> Option<ParamValue> {
+    /// The value a parameter bound to the gap takes; `size_n` is the `n` of the gap's size
+    /// requirement, if it has one.
+    fn bound_value(param: &crate::manifest::Param, size_n: Option<u32>) -> Option<ParamValue> {
         match param.bind {
-            Some(Binding::SizeRequirement) => match &gap.requirements.size {
-                Some(req) => Some(ParamValue::Int(i64::from(req.n))),
+            Some(Binding::SizeRequirement) => match size_n {
+                Some(n) => Some(ParamValue::Int(i64::from(n))),
                 None => param.default.clone(),
             },
             None => None,
@@ -253,8 +254,8 @@ impl Library {
 
     /// The values a parameter may take in search: bound to the gap, or its enumerated set
     /// with the default first.
-    pub fn param_values(param: &crate::manifest::Param, gap: &Gap) -> Vec<ParamValue> {
-        if let Some(v) = Library::bound_value(param, gap) {
+    pub fn param_values(param: &crate::manifest::Param, size_n: Option<u32>) -> Vec<ParamValue> {
+        if let Some(v) = Library::bound_value(param, size_n) {
             return vec![v];
         }
         let mut values = enumerated(param).unwrap_or_default();
@@ -267,9 +268,10 @@ impl Library {
         values
     }
 
-    /// Every option of every slot for `gap`: each component with each combination of its
-    /// parameters' values (defaults first, so the first option is the default variant).
-    pub fn options(&self, gap: &Gap) -> Result<Options, ModelError> {
+    /// Every option of every slot for a gap whose size requirement has this `n` (if any):
+    /// each component with each combination of its parameters' values (defaults first, so
+    /// the first option is the default variant).
+    pub fn options(&self, size_n: Option<u32>) -> Result<Options, ModelError> {
         let mut options = Options::default();
         for (slot, ids) in self.by_slot.iter().enumerate() {
             for &ci in ids {
@@ -280,7 +282,7 @@ impl Library {
                     .def
                     .params
                     .iter()
-                    .map(|p| Library::param_values(p, gap))
+                    .map(|p| Library::param_values(p, size_n))
                     .collect();
                 for values in product(&lists) {
                     let choice = self.choice(ci, values)?;

@@ -182,7 +182,8 @@ fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
 impl Plan {
     /// Builds the plan of a heuristic for a gap.
     pub fn new(lib: &Library, gap: &Gap, heuristic: &Heuristic) -> Result<Plan, SelectError> {
-        let options = lib.options(gap).map_err(SelectError::Model)?;
+        let size_n = gap.requirements.size.map(|s| s.n);
+        let options = lib.options(size_n).map_err(SelectError::Model)?;
         let requirement = Requirement::of(gap).ok_or_else(|| {
             SelectError::Model(ModelError::BoundTooLarge {
                 component: None,
@@ -226,7 +227,7 @@ impl Plan {
             for p in &component.def.params {
                 match params.iter().find(|(k, _)| *k == p.name) {
                     Some((_, v)) => lists.push(vec![(*v).clone()]),
-                    None => lists.push(Library::param_values(p, gap)),
+                    None => lists.push(Library::param_values(p, size_n)),
                 }
             }
             if let Some((k, _)) = params

@@ -1,0 +1,547 @@
+//! What `enumerate`, `run` and `explain` print, as data and as text.
+//!
+//! Each report is a serialisable struct (the `--format json` output) built from a workspace,
+//! and a plain-text rendering of it for people. Nothing here prints: the CLI does.
+
+use serde::Serialize;
+
+use satisfice_engine::{OwnedDecision, Trace, TraceEvent};
+
+use crate::compile::Compiled;
+use crate::manifest::{DecisionManifest, Gap, QualityRelation, Slot};
+use crate::model::{Library, SizeSet, required_sizes};
+use crate::search::{Flow, Requirement, census, full_domains, search};
+use crate::select::{Plan, Selection, Why};
+
+/// The library's figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct LibraryReport {
+    /// Per slot: its name, how many choices it has and its components.
+    pub slots: Vec<SlotReport>,
+    /// Valid assemblies.
+    pub assemblies: u64,
+    /// Parameters the library declares.
+    pub declared_params: usize,
+    /// The most parameters active in one assembly.
+    pub max_active_params: usize,
+}
+
+/// One slot of [`LibraryReport`].
+#[derive(Clone, Debug, Serialize)]
+pub struct SlotReport {
+    /// The slot.
+    pub slot: String,
+    /// Choices (component and parameter values) for the slot.
+    pub choices: usize,
+    /// Its components, in library order.
+    pub components: Vec<String>,
+}
+
+/// A decision's figures.
+#[derive(Clone, Debug, Serialize)]
+pub struct DecisionReport {
+    /// The decision's id.
+    pub id: String,
+    /// Its requirement in words.
+    pub requirement: String,
+    /// Assemblies of the whole library admissible for its gap.
+    pub admissible: u64,
+    /// Admissible assemblies under its pins.
+    pub admissible_with_pins: u64,
+}
+
+/// The output of `satisfice enumerate`.
+#[derive(Clone, Debug, Serialize)]
+pub struct EnumerateReport {
+    /// The library.
+    pub library: LibraryReport,
+    /// The decisions.
+    pub decisions: Vec<DecisionReport>,
+    /// For one decision: its admissible assemblies under its pins, in the paper's names, up to
+    /// the limit.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub assemblies: Option<AssemblyList>,
+}
+
+/// Listed assemblies.
+#[derive(Clone, Debug, Serialize)]
+pub struct AssemblyList {
+    /// The decision.
+    pub decision: String,
+    /// How many there are in all.
+    pub total: u64,
+    /// The first ones, each as one name per slot.
+    pub listed: Vec<Vec<String>>,
+}
+
+/// A gap's requirement in words.
+pub fn requirement_text(gap: &Gap) -> String {
+    let mut parts = Vec::new();
+    if let Some(sizes) = required_sizes(gap) {
+        if sizes != SizeSet::ALL {
+            parts.push(format!("size {}", sizes.describe()));
+        }
+    }
+    for q in &gap.requirements.quality {
+        let rel = match q.rel {
+            QualityRelation::Above => ">",
+            QualityRelation::AtLeast => "≥",
+        };
+        parts.push(format!("{} {rel} {}", q.cue, q.value));
+    }
+    if parts.is_empty() {
+        "none".to_owned()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// Builds the `enumerate` report. `listing` names a decision whose admissible assemblies are
+/// listed, up to `limit`.
+pub fn enumerate(
+    lib: &Library,
+    decisions: &[&DecisionManifest],
+    listing: Option<&DecisionManifest>,
+    limit: usize,
+) -> Result<EnumerateReport, String> {
+    let options = lib.options(None).map_err(|e| e.to_string())?;
+    let domains = full_domains(&options);
+    let all = census(lib, &domains, &Requirement::NONE);
+    let slots = Slot::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, slot)| SlotReport {
+            slot: slot.as_str().to_owned(),
+            choices: all.per_slot[i],
+            components: lib.by_slot[i]
+                .iter()
+                .filter_map(|&c| lib.components.get(c).map(|m| m.def.id.clone()))
+                .collect(),
+        })
+        .collect();
+    let library = LibraryReport {
+        slots,
+        assemblies: all.total,
+        declared_params: lib.declared_params(),
+        max_active_params: all.max_active_params,
+    };
+    let mut reports = Vec::new();
+    for d in decisions {
+        let size_n = d.gap.requirements.size.map(|s| s.n);
+        let options = lib
+            .options(size_n)
+            .map_err(|e| format!("`{}`: {e}", d.id))?;
+        let requirement =
+            Requirement::of(&d.gap).ok_or_else(|| format!("`{}`: size bound too large", d.id))?;
+        let full = census(lib, &full_domains(&options), &requirement);
+        let plan = Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| format!("`{}`: {e}", d.id))?;
+        reports.push(DecisionReport {
+            id: d.id.clone(),
+            requirement: requirement_text(&d.gap),
+            admissible: full.admissible,
+            admissible_with_pins: plan.census(lib).admissible,
+        });
+    }
+    let assemblies = match listing {
+        Some(d) => {
+            let plan =
+                Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| format!("`{}`: {e}", d.id))?;
+            let domains: [Vec<&crate::model::Choice>; 7] =
+                std::array::from_fn(|s| plan.slots[s].iter().map(|c| &c.choice).collect());
+            let mut listed = Vec::new();
+            let mut total = 0u64;
+            search(lib, &domains, |a| {
+                if plan.requirement.admits(a) {
+                    total += 1;
+                    if listed.len() < limit {
+                        listed.push(a.iter().map(|c| lib.describe(c)).collect());
+                    }
+                }
+                Flow::Continue
+            });
+            Some(AssemblyList {
+                decision: d.id.clone(),
+                total,
+                listed,
+            })
+        }
+        None => None,
+    };
+    Ok(EnumerateReport {
+        library,
+        decisions: reports,
+        assemblies,
+    })
+}
+
+/// The `enumerate` report as text.
+pub fn render_enumerate(r: &EnumerateReport) -> String {
+    let mut out = String::new();
+    let product: Vec<String> = r
+        .library
+        .slots
+        .iter()
+        .map(|s| s.choices.to_string())
+        .collect();
+    out.push_str(&format!(
+        "library: {} assemblies ({})\n",
+        r.library.assemblies,
+        product.join(" x ")
+    ));
+    out.push_str(&format!(
+        "parameters: {} declared, at most {} active in one assembly\n\n",
+        r.library.declared_params, r.library.max_active_params
+    ));
+    out.push_str(&format!("  {:<20} {:>7}  components\n", "slot", "choices"));
+    for s in &r.library.slots {
+        out.push_str(&format!(
+            "  {:<20} {:>7}  {}\n",
+            s.slot,
+            s.choices,
+            s.components.join(", ")
+        ));
+    }
+    if !r.decisions.is_empty() {
+        out.push_str(&format!(
+            "\n  {:<20} {:<24} {:>10} {:>10}\n",
+            "decision", "requirement", "admissible", "with pins"
+        ));
+        for d in &r.decisions {
+            out.push_str(&format!(
+                "  {:<20} {:<24} {:>10} {:>10}\n",
+                d.id, d.requirement, d.admissible, d.admissible_with_pins
+            ));
+        }
+    }
+    if let Some(list) = &r.assemblies {
+        out.push_str(&format!(
+            "\nadmissible assemblies of {} with its pins: {} (showing {})\n",
+            list.decision,
+            list.total,
+            list.listed.len()
+        ));
+        for (i, a) in list.listed.iter().enumerate() {
+            out.push_str(&format!("  {:>4}  {}\n", i + 1, a.join("  ")));
+        }
+    }
+    out
+}
+
+/// The output of `satisfice run`.
+#[derive(Clone, Debug, Serialize)]
+pub struct RunReport {
+    /// The decision.
+    pub decision: String,
+    /// The seed.
+    pub seed: u64,
+    /// Whether the choice was accepted.
+    pub accepted: bool,
+    /// The choice, by name.
+    pub choice: Vec<String>,
+    /// Iterations.
+    pub iterations: u32,
+    /// Nested decisions run.
+    pub nested_runs: u32,
+    /// Why it was rejected, in words.
+    pub reason: Option<String>,
+}
+
+impl RunReport {
+    /// A report of a decision's outcome.
+    pub fn new(decision: &str, seed: u64, names: &[String], d: &OwnedDecision) -> RunReport {
+        RunReport {
+            decision: decision.to_owned(),
+            seed,
+            accepted: d.accepted,
+            choice: d
+                .choice
+                .iter()
+                .map(|&a| {
+                    names
+                        .get(a as usize)
+                        .cloned()
+                        .unwrap_or_else(|| a.to_string())
+                })
+                .collect(),
+            iterations: d.iterations,
+            nested_runs: d.nested_runs,
+            reason: d.reason.as_ref().map(ToString::to_string),
+        }
+    }
+}
+
+/// The `run` report as text.
+pub fn render_run(r: &RunReport) -> String {
+    let verdict = if r.accepted { "accepted" } else { "rejected" };
+    let mut out = format!(
+        "{}: {verdict} after {} iteration{} (seed {})\n",
+        r.decision,
+        r.iterations,
+        if r.iterations == 1 { "" } else { "s" },
+        r.seed
+    );
+    if let Some(reason) = &r.reason {
+        out.push_str(&format!("reason: {reason}\n"));
+    }
+    out.push_str(&format!(
+        "choice: {}\n",
+        if r.choice.is_empty() {
+            "(none)".to_owned()
+        } else {
+            r.choice.join(", ")
+        }
+    ));
+    if r.nested_runs > 0 {
+        out.push_str(&format!("meta-decisions run: {}\n", r.nested_runs));
+    }
+    out
+}
+
+fn why_text(why: Why, d: &DecisionManifest) -> String {
+    match why {
+        Why::Pinned => "pinned".to_owned(),
+        Why::Preferred(i) => format!(
+            "preference {} ({})",
+            i + 1,
+            d.heuristic
+                .prefer
+                .get(i)
+                .map(choice_text)
+                .unwrap_or_default()
+        ),
+        Why::Default => "first admissible in library order".to_owned(),
+    }
+}
+
+fn choice_text(c: &crate::manifest::SlotChoice) -> String {
+    match c {
+        crate::manifest::SlotChoice::Name(n) => n.clone(),
+        crate::manifest::SlotChoice::Pinned(p) => {
+            let mut parts: Vec<String> =
+                p.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            if let Some(d) = &p.decision {
+                parts.insert(0, format!("decision = \"{d}\""));
+            }
+            if parts.is_empty() {
+                p.component.clone()
+            } else {
+                format!("{} with {}", p.component, parts.join(", "))
+            }
+        }
+    }
+}
+
+/// Why each slot of each decision of a compiled program got its component, as text.
+pub fn render_selection(lib: &Library, decisions: &[(&DecisionManifest, &Selection)]) -> String {
+    let mut out = String::new();
+    for (d, selection) in decisions {
+        let name = d
+            .name
+            .as_deref()
+            .map(|n| format!(" ({n})"))
+            .unwrap_or_default();
+        out.push_str(&format!(
+            "{}{name}: requirement {}\n",
+            d.id,
+            requirement_text(&d.gap)
+        ));
+        let names: Vec<String> = selection
+            .slots
+            .iter()
+            .map(|c| lib.describe(&c.choice))
+            .collect();
+        out.push_str(&format!("  assembly: {}\n", names.join("  ")));
+        for (i, slot) in Slot::ALL.iter().enumerate() {
+            let c = &selection.slots[i];
+            let mut form = lib.manifest_form(&c.choice);
+            if let Some(n) = &c.nested {
+                form.push_str(&format!(" running `{n}`"));
+            }
+            out.push_str(&format!(
+                "  {:<20} {:<48} {}\n",
+                slot.as_str(),
+                form,
+                why_text(selection.why[i], d)
+            ));
+        }
+        for &i in &selection.unmatched {
+            out.push_str(&format!(
+                "  preference {} matched no admissible assembly\n",
+                i + 1
+            ));
+        }
+    }
+    out
+}
+
+/// Admissible counts for `explain`'s header.
+pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Option<(u64, u64)> {
+    let options = lib.options(d.gap.requirements.size.map(|s| s.n)).ok()?;
+    let requirement = Requirement::of(&d.gap)?;
+    let full = census(lib, &full_domains(&options), &requirement).admissible;
+    let plan = Plan::new(lib, &d.gap, &d.heuristic).ok()?;
+    Some((full, plan.census(lib).admissible))
+}
+
+/// A number, short: integers without decimals, others with up to three.
+pub fn number(v: f64) -> String {
+    if v.fract() == 0.0 && v.abs() < 1e15 {
+        format!("{v:.0}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+/// A traced run of the entry decision as tables, one per iteration.
+pub fn render_trace(compiled: &Compiled, alternatives: &[String], trace: &Trace) -> String {
+    let entry = compiled.program.subprograms.first();
+    let cue_names: Vec<String> = entry
+        .map(|s| s.gap.cues.iter().map(|c| c.name.clone()).collect())
+        .unwrap_or_default();
+    let mut out = String::new();
+    let mut c: Vec<u32> = Vec::new();
+    let mut w: Vec<u32> = Vec::new();
+    let mut m: Vec<Vec<f64>> = Vec::new();
+    let mut e: Vec<Vec<f64>> = Vec::new();
+    let mut ranks: Vec<u32> = Vec::new();
+    let mut taken: Vec<u32> = Vec::new();
+    let mut nested: Vec<String> = Vec::new();
+    let name = |a: u32| {
+        alternatives
+            .get(a as usize)
+            .cloned()
+            .unwrap_or_else(|| a.to_string())
+    };
+    for event in &trace.events {
+        match event {
+            TraceEvent::Iteration {
+                depth: 0,
+                iteration,
+            } => {
+                out.push_str(&format!("iteration {iteration}\n"));
+                nested.clear();
+            }
+            TraceEvent::Finish {
+                depth: 1,
+                accepted,
+                iterations,
+                reason,
+            } => nested.push(if *accepted {
+                format!("chosen by a meta-decision in {iterations} iteration(s)")
+            } else {
+                format!(
+                    "the meta-decision was rejected: {}",
+                    reason.as_ref().map(ToString::to_string).unwrap_or_default()
+                )
+            }),
+            TraceEvent::Alternatives {
+                depth: 0,
+                choice_set,
+            } => c = choice_set.clone(),
+            TraceEvent::Cues {
+                depth: 0,
+                working_set,
+            } => {
+                w = working_set.clone();
+                let names: Vec<&str> = w
+                    .iter()
+                    .filter_map(|&j| cue_names.get(j as usize).map(String::as_str))
+                    .collect();
+                let note = nested.pop().map(|n| format!(" ({n})")).unwrap_or_default();
+                out.push_str(&format!(
+                    "  cues: {}{note}\n",
+                    if names.is_empty() {
+                        "(none)".to_owned()
+                    } else {
+                        names.join(", ")
+                    }
+                ));
+            }
+            TraceEvent::Assessed { depth: 0, matrix } => m = matrix.clone(),
+            TraceEvent::Aggregated { depth: 0, matrix } => e = matrix.clone(),
+            TraceEvent::Ordered { depth: 0, ranks: r } => ranks = r.clone(),
+            TraceEvent::Taken { depth: 0, choice } => taken = choice.clone(),
+            TraceEvent::Accept { depth: 0, accepted } => {
+                out.push_str(&table(&c, &w, &cue_names, &m, &e, &ranks, &taken, &name));
+                out.push_str(&format!(
+                    "  accept: {} ({} taken)\n",
+                    if *accepted { "yes" } else { "no" },
+                    taken.len()
+                ));
+            }
+            TraceEvent::Finish {
+                depth: 0,
+                accepted,
+                reason,
+                iterations,
+            } => {
+                out.push_str(&format!(
+                    "{} after {iterations} iteration(s){}\n",
+                    if *accepted { "accepted" } else { "rejected" },
+                    reason
+                        .as_ref()
+                        .map(|r| format!(": {r}"))
+                        .unwrap_or_default()
+                ));
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
+#[allow(clippy::too_many_arguments)]
+fn table(
+    c: &[u32],
+    w: &[u32],
+    cue_names: &[String],
+    m: &[Vec<f64>],
+    e: &[Vec<f64>],
+    ranks: &[u32],
+    taken: &[u32],
+    name: &dyn Fn(u32) -> String,
+) -> String {
+    let mut header: Vec<String> = vec!["alternative".to_owned()];
+    header.extend(
+        w.iter()
+            .map(|&j| cue_names.get(j as usize).cloned().unwrap_or_default()),
+    );
+    let e_cols = e.first().map_or(0, Vec::len);
+    let identity = m == e;
+    if !identity {
+        header.extend((1..=e_cols).map(|k| format!("E{k}")));
+    }
+    header.push("rank".to_owned());
+    header.push("taken".to_owned());
+    let mut rows: Vec<Vec<String>> = vec![header];
+    for (i, &a) in c.iter().enumerate() {
+        let mut row = vec![name(a)];
+        row.extend(m.get(i).into_iter().flatten().map(|v| number(*v)));
+        if !identity {
+            row.extend(e.get(i).into_iter().flatten().map(|v| number(*v)));
+        }
+        row.push(ranks.get(i).map(ToString::to_string).unwrap_or_default());
+        row.push(if taken.contains(&a) { "yes" } else { "" }.to_owned());
+        rows.push(row);
+    }
+    let cols = rows.iter().map(Vec::len).max().unwrap_or(0);
+    let widths: Vec<usize> = (0..cols)
+        .map(|j| {
+            rows.iter()
+                .map(|r| r.get(j).map_or(0, |s| s.chars().count()))
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut out = String::new();
+    for row in rows {
+        let cells: Vec<String> = row
+            .iter()
+            .enumerate()
+            .map(|(j, s)| format!("{s:<width$}", width = widths.get(j).copied().unwrap_or(0)))
+            .collect();
+        out.push_str(&format!("    {}\n", cells.join("  ").trim_end()));
+    }
+    out
+}
