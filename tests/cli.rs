@@ -7,20 +7,9 @@
     reason = "tests fail by panicking"
 )]
 
-use satisfice::compiler::cli;
+mod common;
 
-fn run(args: &[&str]) -> (u8, String, String) {
-    let mut out = Vec::new();
-    let mut err = Vec::new();
-    let mut argv = vec!["satisfice"];
-    argv.extend_from_slice(args);
-    let code = cli::run(argv, &mut out, &mut err, false);
-    (
-        code,
-        String::from_utf8(out).expect("utf-8 stdout"),
-        String::from_utf8(err).expect("utf-8 stderr"),
-    )
-}
+use common::run;
 
 #[test]
 fn check_passes_on_the_shipped_manifests() {

@@ -1,5 +1,7 @@
 //! The engine depends on nothing of the compiler: its dependency tree in `Cargo.lock` (normal,
-//! build and dev dependencies alike) holds none of the compiler's crates.
+//! build, dev and optional dependencies alike) holds none of the compiler's crates. (schemars,
+//! behind the engine's optional `schema` feature, is allowed: it only describes the program
+//! format.)
 
 #![allow(
     clippy::unwrap_used,
@@ -19,7 +21,6 @@ const FORBIDDEN: &[&str] = &[
     "jsonschema",
     "miette",
     "clap",
-    "schemars",
 ];
 
 #[test]

@@ -5,6 +5,20 @@
 //! components may call. [`Catalog::assemble`] selects an assembly for a gap and heuristic given
 //! as Rust values and lowers it, with its meta-decisions, to an engine [`Program`], without
 //! parsing any TOML: this is how a host assembles new heuristics at run time.
+//!
+//! ```
+//! use satisfice_compiler::Catalog;
+//! use satisfice_compiler::manifest::{Alternatives, Heuristic};
+//!
+//! let catalog = Catalog::shipped()?;
+//! // A new gap: Decide-On-Room's, over three other rooms.
+//! let room = catalog.decision("decide_on_room").expect("shipped");
+//! let mut gap = room.gap.clone();
+//! gap.alternatives = Alternatives::List(vec!["attic".into(), "cellar".into(), "garage".into()]);
+//! let program = catalog.assemble("search_upstairs", &gap, &room.heuristic)?;
+//! assert_eq!(program.subprograms.len(), 2); // the decision and its take-the-best
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use std::collections::BTreeMap;
 

@@ -31,6 +31,7 @@ pub fn all() -> Vec<SchemaFile> {
         generate::<LibraryManifest>("library.schema.json"),
         generate::<DecisionManifest>("decision.schema.json"),
         generate::<DataManifest>("data.schema.json"),
+        generate::<satisfice_engine::Program>("program.schema.json"),
     ]
 }
 

@@ -82,6 +82,7 @@ pub const PROGRAM_FORMAT_VERSION: u32 = 1;
 
 /// Why a decision was rejected.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum RejectReason {
     /// UPDATE_ALTERNATIVES left the choice set empty.

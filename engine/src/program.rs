@@ -13,6 +13,7 @@ use crate::PROGRAM_FORMAT_VERSION;
 
 /// The index of a state in its sub-program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[repr(transparent)]
 #[serde(transparent)]
 pub struct StateId(pub u32);
@@ -26,6 +27,7 @@ impl StateId {
 
 /// The index of a sub-program in its program.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[repr(transparent)]
 #[serde(transparent)]
 pub struct SubProgramId(pub u32);
@@ -39,6 +41,7 @@ impl SubProgramId {
 
 /// A compiled heuristic: the entry decision and the meta-decisions it calls.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Program {
     /// The format version; must equal [`PROGRAM_FORMAT_VERSION`].
     pub format_version: u32,
@@ -52,6 +55,7 @@ pub struct Program {
 
 /// One decision: its gap and its loop of states.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SubProgram {
     /// The decision's id (for traces and errors).
     pub name: String,
@@ -67,6 +71,7 @@ pub struct SubProgram {
 
 /// The parts of a gap the engine needs at run time.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GapSpec {
     /// Where the alternatives come from.
     pub alternatives: AlternativesSpec,
@@ -78,6 +83,7 @@ pub struct GapSpec {
 
 /// Where a sub-program's alternatives come from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum AlternativesSpec {
     /// A fixed list, by name.
@@ -90,6 +96,7 @@ pub enum AlternativesSpec {
 
 /// A cue of a gap.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CueSpec {
     /// The cue's name.
     pub name: String,
@@ -103,6 +110,7 @@ pub struct CueSpec {
 
 /// Meta cues the engine computes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum MetaCueKind {
     /// The validity of each alternative, which is a cue of the calling decision.
@@ -111,6 +119,7 @@ pub enum MetaCueKind {
 
 /// A quality threshold on one cue of the gap.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct QualityBound {
     /// The cue, by index in the gap's cues.
     pub cue: u32,
@@ -122,6 +131,7 @@ pub struct QualityBound {
 
 /// How a value must compare with a quality threshold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum QualityRel {
     /// Strictly greater.
@@ -142,6 +152,7 @@ impl QualityBound {
 
 /// One state: a component step and where to go after it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct State {
     /// What the state does.
     pub step: Step,
@@ -151,6 +162,7 @@ pub struct State {
 
 /// Where to go after a state.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Transition {
     /// Go on to the state.
@@ -171,6 +183,7 @@ pub enum Transition {
 
 /// The rejection a [`Transition::ContinueUnlessEmpty`] makes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum EmptyReason {
     /// The choice set is empty.
@@ -181,6 +194,7 @@ pub enum EmptyReason {
 
 /// A component step with its parameters resolved.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Step {
     /// UPDATE_ALTERNATIVES.
@@ -216,6 +230,7 @@ impl Step {
 
 /// A limit that may be unlimited.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Limit {
     /// No limit.
@@ -236,6 +251,7 @@ impl Limit {
 
 /// UPDATE_ALTERNATIVES components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum UpdateAlternatives {
     /// `keep`: keep part of the previous choice set, refill in gap order up to `capacity`.
@@ -249,6 +265,7 @@ pub enum UpdateAlternatives {
 
 /// What `keep` keeps.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum KeepPolicy {
     /// The previous choice set (K_A).
@@ -261,6 +278,7 @@ pub enum KeepPolicy {
 
 /// UPDATE_CUES components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum UpdateCues {
     /// `fetch`: keep the previous working set or not, then add up to `iter_add` unused cues.
@@ -279,6 +297,7 @@ pub enum UpdateCues {
 
 /// ASSESS components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Assess {
     /// `all_cues`: every cue of the working set on the whole choice set.
@@ -287,6 +306,7 @@ pub enum Assess {
 
 /// AGGREGATE components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Aggregate {
     /// `identity`: E = M.
@@ -306,6 +326,7 @@ pub enum Aggregate {
 
 /// The operator of `boolean`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum BoolOp {
     /// All non-zero.
@@ -316,6 +337,7 @@ pub enum BoolOp {
 
 /// The policy of `signed`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SignedPolicy {
     /// The number of positive assessments.
@@ -326,6 +348,7 @@ pub enum SignedPolicy {
 
 /// ORDER components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Order {
     /// `condorcet`: pairwise majorities.
@@ -343,6 +366,7 @@ pub enum Order {
 
 /// The policy of `condorcet`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum CondorcetPolicy {
     /// Copeland scores.
@@ -355,6 +379,7 @@ pub enum CondorcetPolicy {
 
 /// The policy of `dominating`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum DominatingPolicy {
     /// Count the columns where the alternative attains the maximum.
@@ -365,6 +390,7 @@ pub enum DominatingPolicy {
 
 /// How many `take_best` takes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum TakeCount {
     /// One of the best.
@@ -375,6 +401,7 @@ pub enum TakeCount {
 
 /// How many `eliminate_worst` removes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum EliminateCount {
     /// All tied for worst.
@@ -385,6 +412,7 @@ pub enum EliminateCount {
 
 /// TAKE components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Take {
     /// `take_best`.
@@ -407,6 +435,7 @@ pub enum Take {
 
 /// ACCEPT components.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Accept {
     /// Accept.
@@ -424,6 +453,7 @@ pub enum Accept {
 
 /// A relation on a choice's size.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SizeRel {
     /// `=`

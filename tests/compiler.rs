@@ -1,0 +1,395 @@
+//! The compiler over the shipped manifests: the figures of the paper's library, cross-checked
+//! by an independent brute-force count; selection of Decide-On-Room; lowering, artifacts and
+//! the run-time `Catalog` API.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::path::PathBuf;
+
+use satisfice::compiler::Catalog;
+use satisfice::compiler::check::{Checked, check_paths};
+use satisfice::compiler::manifest::{
+    Component, DecisionManifest, DomainItem, Gap, ParamValue, QualityRelation, Ref, Relation,
+    SizeRelation,
+};
+use satisfice::compiler::model::Library;
+use satisfice::compiler::report;
+use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
+
+fn shipped() -> Checked {
+    let checked = check_paths(&[PathBuf::from("heuristics")]);
+    assert!(checked.diagnostics.is_empty(), "{:?}", checked.diagnostics);
+    checked
+}
+
+fn decision<'a>(checked: &'a Checked, id: &str) -> &'a DecisionManifest {
+    &checked.workspace.decision(id).unwrap().item
+}
+
+// ---- an independent brute-force count ---------------------------------------------------------
+
+/// The values a parameter takes in the count: the gap's `n` when bound to it, else its
+/// enumerated set, else every value of its (finite) domain.
+fn values(p: &satisfice::compiler::manifest::Param, size_n: Option<u32>) -> Vec<ParamValue> {
+    if p.bind.is_some() {
+        return vec![
+            size_n.map_or_else(|| p.default.clone().unwrap(), |n| ParamValue::Int(n.into())),
+        ];
+    }
+    if let Some(e) = &p.enumerate {
+        return e.clone();
+    }
+    p.domain
+        .iter()
+        .flat_map(|d| match d {
+            DomainItem::Bool(b) => vec![ParamValue::Bool(*b)],
+            DomainItem::Symbol(s) => vec![ParamValue::Symbol(s.clone())],
+            DomainItem::Range(r) => (r.min.unwrap()..=r.max.unwrap())
+                .map(ParamValue::Int)
+                .collect(),
+        })
+        .collect()
+}
+
+/// Every variant (component, values) of one slot.
+fn variants(components: &[&Component], size_n: Option<u32>) -> Vec<(Component, Vec<ParamValue>)> {
+    let mut out = Vec::new();
+    for c in components {
+        let mut combos: Vec<Vec<ParamValue>> = vec![vec![]];
+        for p in &c.params {
+            combos = combos
+                .into_iter()
+                .flat_map(|prefix| {
+                    values(p, size_n).into_iter().map(move |v| {
+                        let mut next = prefix.clone();
+                        next.push(v);
+                        next
+                    })
+                })
+                .collect();
+        }
+        out.extend(combos.into_iter().map(|v| ((*c).clone(), v)));
+    }
+    out
+}
+
+fn holds(rel: Relation, k: i64, n: i64) -> bool {
+    match rel {
+        Relation::Eq => k == n,
+        Relation::Neq => k != n,
+        Relation::Lt => k < n,
+        Relation::Leq => k <= n,
+        Relation::Gt => k > n,
+        Relation::Geq => k >= n,
+    }
+}
+
+/// Whether a variant lets a choice of size `k` through, and whether it enforces quality.
+fn allows(c: &Component, vals: &[ParamValue], k: i64) -> (bool, bool) {
+    let value = |name: &str| {
+        c.params
+            .iter()
+            .position(|p| p.name == name)
+            .map(|i| &vals[i])
+    };
+    let mut ok = true;
+    let mut quality = false;
+    for g in &c.guarantees {
+        if !g.when.iter().all(|(name, v)| value(name) == Some(v)) {
+            continue;
+        }
+        quality |= g.enforces_quality;
+        if let Some(size) = &g.size {
+            let rel = match &size.rel {
+                Ref::Literal(r) => *r,
+                Ref::Param { param } => match value(param) {
+                    Some(ParamValue::Symbol(s)) => Relation::from_name(s).unwrap(),
+                    other => panic!("{other:?}"),
+                },
+            };
+            let n = match &size.n {
+                Ref::Literal(n) => i64::from(*n),
+                Ref::Param { param } => match value(param) {
+                    Some(ParamValue::Int(n)) => *n,
+                    other => panic!("{other:?}"),
+                },
+            };
+            ok &= holds(rel, k, n);
+        }
+    }
+    (ok, quality)
+}
+
+/// Counts assemblies and admissible ones by trying every combination and every size up to
+/// 40 (every bound in these manifests is far below that).
+fn brute_force(checked: &Checked, gap: Option<&Gap>) -> (u64, u64) {
+    let size_n = gap.and_then(|g| g.requirements.size.map(|s| s.n));
+    let slots = satisfice::compiler::manifest::Slot::ALL.map(|slot| {
+        let comps: Vec<&Component> = checked
+            .workspace
+            .components
+            .iter()
+            .map(|c| &c.item)
+            .filter(|c| c.slot == slot)
+            .collect();
+        variants(&comps, size_n)
+    });
+    let required = |k: i64| match gap.and_then(|g| g.requirements.size) {
+        None => true,
+        Some(req) => {
+            let n = i64::from(req.n);
+            match req.rel {
+                SizeRelation::Eq => k == n,
+                SizeRelation::Leq => k <= n,
+                SizeRelation::Geq => k >= n,
+            }
+        }
+    };
+    let needs_quality = gap.is_some_and(|g| !g.requirements.quality.is_empty());
+    let (mut total, mut admissible) = (0u64, 0u64);
+    let mut index = [0usize; 7];
+    'all: loop {
+        total += 1;
+        let chosen: Vec<&(Component, Vec<ParamValue>)> =
+            (0..7).map(|s| &slots[s][index[s]]).collect();
+        let accepts = |k: i64| chosen.iter().all(|(c, v)| allows(c, v, k).0);
+        let sizes: Vec<i64> = (0..=40).filter(|&k| accepts(k)).collect();
+        let quality = chosen.iter().any(|(c, v)| allows(c, v, 0).1);
+        if !sizes.is_empty() && sizes.iter().all(|&k| required(k)) && (!needs_quality || quality) {
+            admissible += 1;
+        }
+        for s in (0..7).rev() {
+            index[s] += 1;
+            if index[s] < slots[s].len() {
+                continue 'all;
+            }
+            index[s] = 0;
+        }
+        break;
+    }
+    (total, admissible)
+}
+
+#[test]
+fn enumerate_computes_the_papers_figures_and_brute_force_agrees() {
+    let checked = shipped();
+    let lib = Library::new(&checked.workspace);
+    let decisions: Vec<&DecisionManifest> = checked
+        .workspace
+        .decisions
+        .iter()
+        .map(|d| &d.item)
+        .collect();
+    let r = report::enumerate(&lib, &decisions, None, 0).unwrap();
+
+    let (total, _) = brute_force(&checked, None);
+    assert_eq!(r.library.assemblies, total);
+    let declared: usize = checked
+        .workspace
+        .components
+        .iter()
+        .map(|c| c.item.params.len())
+        .sum();
+    assert_eq!(r.library.declared_params, declared);
+    let most_per_slot: usize = satisfice::compiler::manifest::Slot::ALL
+        .iter()
+        .map(|slot| {
+            checked
+                .workspace
+                .components
+                .iter()
+                .filter(|c| c.item.slot == *slot)
+                .map(|c| c.item.params.len())
+                .max()
+                .unwrap_or(0)
+        })
+        .sum();
+    assert_eq!(r.library.max_active_params, most_per_slot);
+    for d in &r.decisions {
+        let gap = &decision(&checked, &d.id).gap;
+        let (_, admissible) = brute_force(&checked, Some(gap));
+        assert_eq!(d.admissible, admissible, "{}", d.id);
+    }
+
+    // The paper's figures (section 4.4) and components.md's admissible counts.
+    assert_eq!(
+        (
+            r.library.assemblies,
+            r.library.declared_params,
+            r.library.max_active_params
+        ),
+        (15552, 18, 13)
+    );
+    let counts: Vec<(&str, u64)> = r
+        .decisions
+        .iter()
+        .map(|d| (d.id.as_str(), d.admissible))
+        .collect();
+    assert_eq!(
+        counts,
+        [
+            ("decide_on_objects", 12312),
+            ("decide_on_room", 5832),
+            ("take_the_best", 648)
+        ]
+    );
+}
+
+#[test]
+fn decide_on_room_is_assembled_as_in_the_papers_table_1() {
+    let checked = shipped();
+    let catalog = Catalog::new(&checked.workspace);
+    let compiled = catalog.compile("decide_on_room").unwrap();
+    let lib = catalog.library();
+    let (name, selection) = &compiled.selections[0];
+    assert_eq!(name, "decide_on_room");
+    let names: Vec<String> = selection
+        .slots
+        .iter()
+        .map(|c| lib.describe(&c.choice))
+        .collect();
+    // K_A', TTB, A_||, I, Dom, EW_inf, Siz (= 1).
+    assert_eq!(
+        names,
+        ["K_A'", "TTB", "A_par", "I", "Dom", "EW_inf", "Siz(n=1)"]
+    );
+    assert_eq!(selection.slots[1].nested.as_deref(), Some("take_the_best"));
+    assert!(selection.unmatched.is_empty());
+    assert_eq!(compiled.selections[1].0, "take_the_best");
+    assert_eq!(compiled.program.subprograms.len(), 2);
+    assert_eq!(compiled.program.max_depth, 1);
+}
+
+fn room_cues() -> (TableCue, TableCue, TableCue, UniformCue) {
+    (
+        TableCue::new(vec![1.0; 4]),
+        TableCue::new(vec![0.0, 1.0, 1.0, 0.0]),
+        TableCue::new(vec![0.5; 4]),
+        UniformCue::new(-10.0, 0.0),
+    )
+}
+
+fn run_room(program: &Program, seed: u64) -> (satisfice::engine::OwnedDecision, String) {
+    let (mut a, mut b, mut c, mut d) = room_cues();
+    let mut cues: [&mut dyn Cue; 4] = [&mut a, &mut b, &mut c, &mut d];
+    let mut trace = Trace::new();
+    let outcome = Machine::new()
+        .run_with(program, Options::seed(seed), &mut cues, &mut trace)
+        .to_owned();
+    (outcome, trace.to_json())
+}
+
+#[test]
+fn compiled_decisions_reproduce_the_scenario() {
+    let checked = shipped();
+    let catalog = Catalog::new(&checked.workspace);
+    let room = catalog.compile("decide_on_room").unwrap().program;
+    let mut iterations = Vec::new();
+    for seed in 0..200 {
+        let (d, _) = run_room(&room, seed);
+        assert!(d.accepted);
+        assert!(d.choice == [1] || d.choice == [2]);
+        assert_eq!(d.nested_runs, d.iterations);
+        iterations.push(d.iterations);
+    }
+    assert!(iterations.iter().all(|&i| i == 3 || i == 4));
+    assert!(iterations.contains(&3) && iterations.contains(&4));
+
+    let objects = catalog.compile("decide_on_objects").unwrap().program;
+    let mut distance = UniformCue::new(-10.0, 0.0);
+    let mut visited = TableCue::new(vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0]);
+    let mut doorway = TableCue::new(vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0]);
+    let mut book = TableCue::new(vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6]);
+    let mut cues: [&mut dyn Cue; 4] = [&mut distance, &mut visited, &mut doorway, &mut book];
+    let mut machine = Machine::new();
+    let d = machine.run(&objects, &mut cues, 9);
+    assert!(d.accepted);
+    assert_eq!(d.choice, &[4, 5]);
+}
+
+#[test]
+fn a_compiled_artifact_runs_exactly_like_the_program_in_memory() {
+    let checked = shipped();
+    let catalog = Catalog::new(&checked.workspace);
+    for id in ["decide_on_room", "decide_on_objects"] {
+        let program = catalog.compile(id).unwrap().program;
+        let loaded = Program::from_json(&program.to_json()).unwrap();
+        assert_eq!(loaded, program);
+        if id == "decide_on_room" {
+            for seed in 0..20 {
+                assert_eq!(run_room(&program, seed), run_room(&loaded, seed));
+            }
+        }
+    }
+}
+
+#[test]
+fn the_catalog_assembles_new_gaps_at_run_time() {
+    let catalog = Catalog::shipped().unwrap();
+    let room = catalog.decision("decide_on_room").unwrap().clone();
+    // The shipped heuristic, assembled from Rust values, equals the compiled decision.
+    let assembled = catalog
+        .assemble("decide_on_room", &room.gap, &room.heuristic)
+        .unwrap();
+    assert_eq!(
+        assembled,
+        catalog.compile("decide_on_room").unwrap().program
+    );
+
+    // A new gap: three rooms, a threshold on habits, everything left to the compiler.
+    let mut gap = room.gap.clone();
+    gap.alternatives = satisfice::compiler::manifest::Alternatives::List(vec![
+        "attic".into(),
+        "cellar".into(),
+        "garage".into(),
+    ]);
+    gap.requirements.quality = vec![satisfice::compiler::manifest::QualityRequirement {
+        cue: "/habits".into(),
+        rel: QualityRelation::AtLeast,
+        value: 0.5,
+    }];
+    let heuristic: satisfice::compiler::manifest::Heuristic = toml::from_str(
+        r#"
+update_alternatives = "?"
+update_cues = "?"
+assess = "?"
+aggregate = "?"
+order = "?"
+take = "?"
+accept = "?"
+"#,
+    )
+    .unwrap();
+    let program = catalog.assemble("new_room", &gap, &heuristic).unwrap();
+    program.validate().unwrap();
+    let selection = catalog.select(&gap, &heuristic).unwrap();
+    let lib = catalog.library();
+    let ids: Vec<&str> = selection
+        .slots
+        .iter()
+        .map(|c| lib.components[c.choice.component].def.id.as_str())
+        .collect();
+    // A quality requirement with exactly one room: only `satisficing` enforces it, and it
+    // needs a TAKE that guarantees one.
+    assert_eq!(ids[5], "take_best");
+    assert_eq!(ids[6], "satisficing");
+
+    // A gap the library cannot meet is an error value, not a panic.
+    let mut impossible = gap.clone();
+    impossible.requirements.size = Some(satisfice::compiler::manifest::SizeRequirement {
+        rel: SizeRelation::Eq,
+        n: 0,
+    });
+    let err = catalog
+        .assemble("impossible", &impossible, &heuristic)
+        .unwrap_err();
+    assert!(
+        err.to_string().contains("no assembly of the library"),
+        "{err}"
+    );
+}
