@@ -39,6 +39,22 @@ pub enum Command {
     Run(RunArgs),
     /// Show why each slot got its component and, with data, each iteration of a run.
     Explain(ExplainArgs),
+    /// The paper's book-search robot: its experiment (Table 2), then one search mission.
+    Demo(DemoArgs),
+}
+
+/// Arguments of `satisfice demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Runs of the paper's experiment.
+    #[arg(long, default_value_t = 50)]
+    pub trials: usize,
+    /// The first seed; trial i uses seed + i, and the mission uses seed.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// The room the book is in (office, bedroom, living_room, kitchen), or `none`.
+    #[arg(long, default_value = "bedroom")]
+    pub book: String,
 }
 
 /// Where manifests come from, for the commands that compile.
@@ -198,6 +214,7 @@ where
         Command::Compile(args) => run_compile(&args, err, colour),
         Command::Run(args) => run_run(&args, out, err, colour),
         Command::Explain(args) => run_explain(&args, out, err, colour),
+        Command::Demo(args) => run_demo(&args, out, err, colour),
     }
 }
 
@@ -599,5 +616,60 @@ fn run_schema(args: &SchemaArgs, err: &mut dyn Write) -> u8 {
         }
         let _ = writeln!(err, "wrote {}", path.display());
     }
+    0
+}
+
+fn run_demo(args: &DemoArgs, out: &mut dyn Write, err: &mut dyn Write, colour: bool) -> u8 {
+    use crate::robot::{ROOMS, Robot, World};
+    let book = match args.book.as_str() {
+        "none" => None,
+        room if ROOMS.contains(&room) => Some(room),
+        other => {
+            return report_error(
+                err,
+                colour,
+                Diagnostic::error(Code::NoSuchDecision, format!("no room `{other}`")).help(
+                    unknown_name_help("room", other, ROOMS.iter().copied().chain(["none"])),
+                ),
+            );
+        }
+    };
+    let mut robot = match Robot::new() {
+        Ok(r) => r,
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            return 1;
+        }
+    };
+    let _ = writeln!(
+        out,
+        "Started: Decide-On-Objects compiled, Decide-On-Room assembled at run time in {:.1} µs\n",
+        robot.assembly_time.as_secs_f64() * 1e6
+    );
+    let step = (args.trials / 10).max(1);
+    let show_progress = args.trials >= 1000;
+    let experiment = robot.experiment(args.trials, args.seed, |done| {
+        if show_progress && (done % step == 0 || done == args.trials) {
+            let _ = writeln!(err, "  experiment: {done}/{} trials", args.trials);
+        }
+    });
+    match experiment {
+        Ok(e) => {
+            let _ = write!(out, "{}", e.render());
+        }
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            return 1;
+        }
+    }
+    let world = World::paper(book);
+    let where_ = book.map_or("nowhere".to_owned(), |r| format!("object_5 in the {r}"));
+    let _ = writeln!(
+        out,
+        "\nOne mission (the book is {where_}, seed {}):",
+        args.seed
+    );
+    let mission = robot.mission(world, args.seed);
+    let _ = write!(out, "{}", mission.render());
     0
 }

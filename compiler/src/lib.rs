@@ -36,6 +36,13 @@
 //! assert_eq!(checked.workspace.decisions[0].item.id, "pick");
 //! ```
 
+// The book-search robot is an example program (`examples/book_search/`) that uses only the
+// public API; `satisfice demo` runs the same file, so it names this crate by its own name.
+extern crate self as satisfice_compiler;
+
+#[path = "../../examples/book_search/robot.rs"]
+pub mod robot;
+
 pub mod builtin;
 pub mod check;
 pub mod cli;
