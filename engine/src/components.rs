@@ -24,6 +24,7 @@ pub struct Scratch {
     scores: Vec<f64>,
     counts: Vec<u32>,
     flags: Vec<bool>,
+    sorted: Vec<f64>,
 }
 
 /// `keep`: the new choice set is the kept part (previous C, previous A' or nothing), truncated
@@ -154,34 +155,18 @@ pub fn aggregate(
 }
 
 /// Dense ranks from scores (higher is better): `r_i` = the number of distinct scores strictly
-/// better than `scores[i]`.
-pub fn dense_ranks(scores: &[f64], idx: &mut Vec<u32>, out: &mut Vec<u32>) {
-    idx.clear();
-    idx.extend(0..scores.len() as u32);
-    idx.sort_unstable_by(|a, b| {
-        let (sa, sb) = (score_at(scores, *a), score_at(scores, *b));
-        sb.total_cmp(&sa)
-    });
+/// better than `scores[i]`. `sorted` is scratch.
+pub fn dense_ranks(scores: &[f64], sorted: &mut Vec<f64>, out: &mut Vec<u32>) {
+    sorted.clear();
+    sorted.extend_from_slice(scores);
+    sorted.sort_unstable_by(|a, b| b.total_cmp(a));
+    sorted.dedup();
     out.clear();
-    out.resize(scores.len(), 0);
-    let mut rank = 0u32;
-    let mut prev: Option<f64> = None;
-    for &i in idx.iter() {
-        let s = score_at(scores, i);
-        if let Some(p) = prev {
-            if s != p {
-                rank += 1;
-            }
-        }
-        prev = Some(s);
-        if let Some(slot) = out.get_mut(i as usize) {
-            *slot = rank;
-        }
-    }
-}
-
-fn score_at(scores: &[f64], i: u32) -> f64 {
-    scores.get(i as usize).copied().unwrap_or(f64::NEG_INFINITY)
+    out.extend(
+        scores
+            .iter()
+            .map(|s| sorted.partition_point(|v| v > s) as u32),
+    );
 }
 
 /// The value of row `i`, column `a` of a column-major matrix with `n` rows.
@@ -234,6 +219,41 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
     if n == 0 {
         return;
     }
+    // With one measure, Copeland scores, lexicographic order and Pareto fronts all rank by
+    // that measure (each score grows with the value), so rank it directly.
+    let by_value = matches!(
+        order,
+        Order::Condorcet(CondorcetPolicy::Copeland)
+            | Order::Lexicographic
+            | Order::Dominating {
+                policy: DominatingPolicy::ParetoFronts,
+                ..
+            }
+    );
+    if k == 1 && by_value {
+        dense_ranks(e.get(..n).unwrap_or(e), &mut s.sorted, out);
+        return;
+    }
+    // With one measure, majority rule ranks the maximum 0 and the rest 1 (all 0 when strict
+    // and the maximum is shared).
+    if let (
+        1,
+        Order::Dominating {
+            strict,
+            policy: DominatingPolicy::MajorityRule,
+        },
+    ) = (k, order)
+    {
+        let column = e.get(..n).unwrap_or(e);
+        let max = column.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b));
+        let shared = column.iter().filter(|v| **v == max).count() > 1;
+        out.extend(
+            column
+                .iter()
+                .map(|v| u32::from(*v != max && !(strict && shared))),
+        );
+        return;
+    }
     match order {
         Order::Condorcet(CondorcetPolicy::Copeland) => {
             s.scores.clear();
@@ -249,7 +269,7 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
                     }
                 }
             }
-            dense_ranks(&s.scores, &mut s.idx, out);
+            dense_ranks(&s.scores, &mut s.sorted, out);
         }
         Order::Condorcet(policy) => {
             let mut winner = 0usize;
@@ -320,7 +340,7 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
                     }
                 }
             }
-            dense_ranks(&s.scores, &mut s.idx, out);
+            dense_ranks(&s.scores, &mut s.sorted, out);
         }
         Order::Dominating {
             strict,

@@ -35,8 +35,10 @@ impl std::error::Error for CueError {}
 /// A cue the host implements.
 pub trait Cue {
     /// Evaluates the cue on the whole choice set. `choice` holds alternative indices (into the
-    /// gap's alternatives) in choice-set order; push one value per member onto `out`, which is
-    /// empty and reused across calls. `rng` is the run's seeded generator, for stochastic cues.
+    /// gap's alternatives) in choice-set order; push one value per member onto `out`, in that
+    /// order, and leave what `out` already holds alone (the machine appends the column to its
+    /// assessment matrix and checks it). `rng` is the run's seeded generator, for stochastic
+    /// cues.
     fn evaluate(
         &mut self,
         choice: &[u32],

@@ -112,7 +112,6 @@ struct Frame {
     e: Vec<f64>,
     e_cols: usize,
     ranks: Vec<u32>,
-    cue_out: Vec<f64>,
     weights: Vec<f64>,
     scratch: Scratch,
     accepted: bool,
@@ -522,7 +521,8 @@ fn assess(
         let Some(spec) = sub.gap.cues.get(j as usize) else {
             return Err(malformed("a cue index is out of range"));
         };
-        frame.cue_out.clear();
+        // Cues append their column straight onto M; what they appended is checked.
+        let start = frame.m.len();
         let evaluated = match spec.meta {
             Some(MetaCueKind::Validity) => {
                 for &a in &frame.c {
@@ -545,12 +545,12 @@ fn assess(
                             message: format!("cue `{parent_cue}` declares no validity"),
                         });
                     }
-                    frame.cue_out.push(v);
+                    frame.m.push(v);
                 }
                 Ok(())
             }
             None => match cues.get_mut(j as usize) {
-                Some(cue) => cue.evaluate(&frame.c, rng, &mut frame.cue_out),
+                Some(cue) => cue.evaluate(&frame.c, rng, &mut frame.m),
                 None => Err(CueError::new("no implementation was supplied for this cue")),
             },
         };
@@ -560,24 +560,24 @@ fn assess(
                 message: e.message,
             });
         }
-        if frame.cue_out.len() != n {
+        let column = frame.m.get(start..).unwrap_or(&[]);
+        if frame.m.len() < start || column.len() != n {
             return Err(RejectReason::CueFailed {
                 cue: spec.name.clone(),
                 message: format!(
                     "returned {} values for {n} alternatives",
-                    frame.cue_out.len()
+                    frame.m.len().saturating_sub(start)
                 ),
             });
         }
-        if let Some(pos) = frame.cue_out.iter().position(|v| !v.is_finite()) {
-            let value = frame.cue_out.get(pos).copied().unwrap_or(f64::NAN);
+        if let Some(pos) = column.iter().position(|v| !v.is_finite()) {
+            let value = column.get(pos).copied().unwrap_or(f64::NAN);
             let alternative = frame.c.get(pos).copied().unwrap_or(0);
             return Err(RejectReason::CueFailed {
                 cue: spec.name.clone(),
                 message: format!("returned {value} for alternative {alternative}"),
             });
         }
-        frame.m.extend_from_slice(&frame.cue_out);
         frame.weights.push(spec.weight);
     }
     Ok(())

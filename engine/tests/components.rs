@@ -248,6 +248,9 @@ fn dense_ranks_count_distinct_better_scores() {
     let mut out = Vec::new();
     components::dense_ranks(&[3.0, 1.0, 3.0, 2.0, -1.0], &mut idx, &mut out);
     assert_eq!(out, [0, 2, 0, 1, 3]);
+    // Zero and negative zero are the same score.
+    components::dense_ranks(&[0.0, -0.0, 1.0], &mut idx, &mut out);
+    assert_eq!(out, [1, 1, 0]);
 }
 
 #[test]

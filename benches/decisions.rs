@@ -1,0 +1,143 @@
+//! The paper's decisions end to end, engine only, on the paper's facts, side by side with the
+//! same decisions written by hand (the floor) and run as bonsai-bt trees (tree ticking).
+//!
+//! `cargo bench --bench decisions`
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "benchmark set-up fails loudly"
+)]
+
+mod common;
+
+use std::hint::black_box;
+
+use common::{
+    Distance, Hand, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED,
+    Table,
+};
+use criterion::{Criterion, criterion_group, criterion_main};
+use satisfice::engine::{Cue, Machine, Rng};
+
+fn decide_on_objects(c: &mut Criterion) {
+    let (objects, _, _) = common::programs();
+    let mut g = c.benchmark_group("decide_on_objects");
+    let mut machine = Machine::new();
+    let mut seed = 0u64;
+    g.bench_function("engine", |b| {
+        let (mut d, mut v, mut w, mut k) = (
+            Distance,
+            Table(&OBJ_VISITED),
+            Table(&OBJ_DOORWAY),
+            Table(&OBJ_BOOK),
+        );
+        let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(machine.run(&objects, &mut cues, seed).choice.len())
+        })
+    });
+    let mut hand = Hand::default();
+    g.bench_function("hand_written", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(hand.objects(&mut Rng::new(seed)).len())
+        })
+    });
+    let mut tree = common::objects_tree();
+    g.bench_function("bonsai_bt", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(tree.run(seed, 10))
+        })
+    });
+    g.finish();
+}
+
+fn decide_on_room(c: &mut Criterion) {
+    let (_, room, fixed) = common::programs();
+    let mut g = c.benchmark_group("decide_on_room");
+    let mut machine = Machine::new();
+    let mut seed = 0u64;
+    let mut hand = Hand::default();
+    let (mut v, mut h, mut d, mut dist) = (
+        Table(&ROOM_VISITED),
+        Table(&ROOM_HABITS),
+        Table(&ROOM_DOORWAY),
+        Distance,
+    );
+    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    g.bench_function("engine_take_the_best", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(machine.run(&room, &mut cues, seed).choice.len())
+        })
+    });
+    g.bench_function("hand_written_take_the_best", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(hand.room(&mut Rng::new(seed), false))
+        })
+    });
+    g.bench_function("engine_fixed_order", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(machine.run(&fixed, &mut cues, seed).choice.len())
+        })
+    });
+    g.bench_function("hand_written_fixed_order", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(hand.room(&mut Rng::new(seed), true))
+        })
+    });
+    let mut tree = common::room_tree();
+    g.bench_function("bonsai_bt_fixed_order", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(tree.run(seed, 16))
+        })
+    });
+    g.finish();
+}
+
+/// Take-The-Best alone: one meta-decision over the four room cues, as Decide-On-Room's
+/// first iteration runs it; measured as the room decision with a one-iteration limit minus
+/// nothing else is not possible, so it runs inside a minimal caller: a room decision whose
+/// gap has one room (accepted in one iteration).
+fn take_the_best(c: &mut Criterion) {
+    let (_, room, _) = common::programs();
+    let mut one_room = room.clone();
+    one_room.subprograms[0].gap.alternatives =
+        satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
+    one_room.validate().unwrap();
+    let mut g = c.benchmark_group("take_the_best");
+    let mut machine = Machine::new();
+    let mut seed = 0u64;
+    let (mut v, mut h, mut d, mut dist) = (
+        Table(&ROOM_VISITED),
+        Table(&ROOM_HABITS),
+        Table(&ROOM_DOORWAY),
+        Distance,
+    );
+    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    g.bench_function("engine_in_a_one_room_decision", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(machine.run(&one_room, &mut cues, seed).nested_runs)
+        })
+    });
+    g.bench_function("hand_written", |b| {
+        let used = [false; 4];
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(Hand::take_the_best(&used, &mut Rng::new(seed)))
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, decide_on_objects, decide_on_room, take_the_best);
+criterion_main!(benches);
