@@ -124,6 +124,10 @@ pub struct ComponentModel {
     pub incompatible: Vec<usize>,
 }
 
+/// Selection candidates per slot, by the size bound they were built for.
+type CandidateCache =
+    std::collections::HashMap<Option<u32>, std::sync::Arc<[Vec<crate::select::Candidate>; 7]>>;
+
 /// The library as search variables.
 #[derive(Clone, Debug, Default)]
 pub struct Library {
@@ -131,6 +135,9 @@ pub struct Library {
     pub components: Vec<ComponentModel>,
     /// Component indices per slot (in [`Slot::ALL`] order), in declaration order.
     pub by_slot: [Vec<usize>; 7],
+    /// Every slot's candidates depend only on the gap's size bound, so selection builds them
+    /// once per bound (run-time assembly would otherwise spend most of its time here).
+    cache: std::sync::Arc<std::sync::Mutex<CandidateCache>>,
 }
 
 /// A value for one slot variable: a component and a value for each of its parameters.
@@ -228,6 +235,27 @@ impl Library {
             }
         }
         lib
+    }
+
+    /// The cached candidates for a size bound.
+    pub fn cached_candidates(
+        &self,
+        size_n: Option<u32>,
+    ) -> Option<std::sync::Arc<[Vec<crate::select::Candidate>; 7]>> {
+        self.cache.lock().ok()?.get(&size_n).cloned()
+    }
+
+    /// Caches candidates for a size bound, returning the shared copy.
+    pub fn cache_candidates(
+        &self,
+        size_n: Option<u32>,
+        candidates: [Vec<crate::select::Candidate>; 7],
+    ) -> std::sync::Arc<[Vec<crate::select::Candidate>; 7]> {
+        let shared = std::sync::Arc::new(candidates);
+        if let Ok(mut cache) = self.cache.lock() {
+            cache.insert(size_n, shared.clone());
+        }
+        shared
     }
 
     /// The index of the component with this id.

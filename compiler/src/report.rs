@@ -147,7 +147,7 @@ pub fn enumerate(
             let plan =
                 Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| format!("`{}`: {e}", d.id))?;
             let domains: [Vec<&crate::model::Choice>; 7] =
-                std::array::from_fn(|s| plan.slots[s].iter().map(|c| &c.choice).collect());
+                std::array::from_fn(|s| plan.slot(s).iter().map(|c| &c.choice).collect());
             let mut listed = Vec::new();
             let mut total = 0u64;
             search(lib, &domains, |a| {

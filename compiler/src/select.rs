@@ -142,14 +142,40 @@ impl std::error::Error for SelectError {}
 /// A decision's search problem: candidates per slot and the requirement.
 #[derive(Clone, Debug)]
 pub struct Plan {
-    /// Candidates per slot.
-    pub slots: [Vec<Candidate>; 7],
+    /// Candidates of the pinned slots (`None` for a hole, which takes the library's).
+    pinned_slots: [Option<Vec<Candidate>>; 7],
     /// Whether each slot was pinned.
     pub pinned: [bool; 7],
     /// The gap's requirement.
     pub requirement: Requirement,
-    /// The whole library's choices per slot, for explanations.
-    pub library: [Vec<Candidate>; 7],
+    /// The whole library's choices per slot (shared, computed once per size bound).
+    pub library: std::sync::Arc<[Vec<Candidate>; 7]>,
+}
+
+/// The library's candidates for a size bound, computed once and shared.
+fn library_candidates(
+    lib: &Library,
+    size_n: Option<u32>,
+) -> Result<std::sync::Arc<[Vec<Candidate>; 7]>, SelectError> {
+    if let Some(hit) = lib.cached_candidates(size_n) {
+        return Ok(hit);
+    }
+    let options = lib.options(size_n).map_err(SelectError::Model)?;
+    let candidates: [Vec<Candidate>; 7] = std::array::from_fn(|s| {
+        options
+            .slots
+            .get(s)
+            .map(|list| {
+                list.iter()
+                    .map(|c| Candidate {
+                        nested: nested_default(lib, c.component),
+                        choice: c.clone(),
+                    })
+                    .collect()
+            })
+            .unwrap_or_default()
+    });
+    Ok(lib.cache_candidates(size_n, candidates))
 }
 
 fn nested_default(lib: &Library, ci: usize) -> Option<String> {
@@ -183,28 +209,14 @@ impl Plan {
     /// Builds the plan of a heuristic for a gap.
     pub fn new(lib: &Library, gap: &Gap, heuristic: &Heuristic) -> Result<Plan, SelectError> {
         let size_n = gap.requirements.size.map(|s| s.n);
-        let options = lib.options(size_n).map_err(SelectError::Model)?;
         let requirement = Requirement::of(gap).ok_or_else(|| {
             SelectError::Model(ModelError::BoundTooLarge {
                 component: None,
                 n: gap.requirements.size.map_or(0, |s| u64::from(s.n)),
             })
         })?;
-        let library: [Vec<Candidate>; 7] = std::array::from_fn(|s| {
-            options
-                .slots
-                .get(s)
-                .map(|list| {
-                    list.iter()
-                        .map(|c| Candidate {
-                            nested: nested_default(lib, c.component),
-                            choice: c.clone(),
-                        })
-                        .collect()
-                })
-                .unwrap_or_default()
-        });
-        let mut slots: [Vec<Candidate>; 7] = library.clone();
+        let library = library_candidates(lib, size_n)?;
+        let mut slots: [Option<Vec<Candidate>>; 7] = Default::default();
         let mut pinned = [false; 7];
         for (slot, choice) in heuristic.slots() {
             let Some((id, decision, params)) = pin_of(choice) else {
@@ -249,24 +261,32 @@ impl Plan {
                 });
             }
             if let Some(list) = slots.get_mut(s) {
-                *list = candidates;
+                *list = Some(candidates);
             }
             if let Some(flag) = pinned.get_mut(s) {
                 *flag = true;
             }
         }
         Ok(Plan {
-            slots,
+            pinned_slots: slots,
             pinned,
             requirement,
             library,
         })
     }
 
+    /// The candidates of slot `s`.
+    pub fn slot(&self, s: usize) -> &[Candidate] {
+        match self.pinned_slots.get(s) {
+            Some(Some(pinned)) => pinned,
+            _ => self.library.get(s).map_or(&[], Vec::as_slice),
+        }
+    }
+
     /// How many assemblies the plan allows, and how many of them are admissible.
     pub fn census(&self, lib: &Library) -> crate::search::Census {
         let domains: [Vec<&Choice>; 7] =
-            std::array::from_fn(|s| self.slots[s].iter().map(|c| &c.choice).collect());
+            std::array::from_fn(|s| self.slot(s).iter().map(|c| &c.choice).collect());
         crate::search::census(lib, &domains, &self.requirement)
     }
 }
@@ -310,7 +330,7 @@ pub fn preference_slot(lib: &Library, preference: &SlotChoice) -> Option<Slot> {
 
 /// Selects an assembly for a heuristic; see the module docs for the policy.
 pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selection, SelectError> {
-    let mut domains: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.slots[s].iter().collect());
+    let mut domains: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.slot(s).iter().collect());
     let req = &plan.requirement;
     if !feasible(lib, &domains, req) {
         return Err(SelectError::Infeasible(diagnose(lib, plan)));
@@ -377,7 +397,8 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
     let mut pinned_guarantees = Vec::new();
     for s in 0..7 {
         if plan.pinned[s] {
-            let union = plan.slots[s]
+            let union = plan
+                .slot(s)
                 .iter()
                 .fold(SizeSet::EMPTY, |u, c| SizeSet(u.0 | c.choice.sizes.0));
             pinned_sizes = pinned_sizes.and(union);
@@ -393,10 +414,11 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
                 continue;
             }
             let mut relaxed: [Vec<&Candidate>; 7] =
-                std::array::from_fn(|t| plan.slots[t].iter().collect());
+                std::array::from_fn(|t| plan.slot(t).iter().collect());
             relaxed[s] = plan.library[s].iter().collect();
             if let Some(found) = first(lib, &choices(&relaxed), req) {
-                let sizes = plan.slots[s]
+                let sizes = plan
+                    .slot(s)
                     .iter()
                     .fold(SizeSet::EMPTY, |u, c| SizeSet(u.0 | c.choice.sizes.0));
                 culprits.push(Culprit {
