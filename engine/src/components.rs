@@ -11,6 +11,7 @@
 //! and `eliminate_worst` with a count, sort (`n log n`); `condorcet` and Pareto-front
 //! `dominating` compare pairs (quadratic).
 
+use crate::cue::{Cue, CueError};
 use crate::program::{
     Accept, Aggregate, BoolOp, CondorcetPolicy, DominatingPolicy, EliminateCount, KeepPolicy,
     Order, QualityBound, SignedPolicy, Take, TakeCount,
@@ -73,6 +74,40 @@ pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], ou
     }
 }
 
+/// ASSESS, one cue: appends the cue's column for `choice` onto the assessment matrix `m`
+/// and checks it (see [`check_column`]).
+pub fn assess_column(
+    cue: &mut dyn Cue,
+    choice: &[u32],
+    rng: &mut Rng,
+    m: &mut Vec<f64>,
+) -> Result<(), CueError> {
+    let start = m.len();
+    cue.evaluate(choice, rng, m)?;
+    check_column(m, start, choice)
+}
+
+/// Checks the column a cue appended to `m` from `start`: one finite value per member of
+/// `choice`.
+pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueError> {
+    let column = m.get(start..).unwrap_or(&[]);
+    if m.len() < start || column.len() != choice.len() {
+        return Err(CueError::new(format!(
+            "returned {} values for {} alternatives",
+            m.len().saturating_sub(start),
+            choice.len()
+        )));
+    }
+    if let Some(pos) = column.iter().position(|v| !v.is_finite()) {
+        let value = column.get(pos).copied().unwrap_or(f64::NAN);
+        let alternative = choice.get(pos).copied().unwrap_or(0);
+        return Err(CueError::new(format!(
+            "returned {value} for alternative {alternative}"
+        )));
+    }
+    Ok(())
+}
+
 /// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
 /// number of columns. `weights` holds one weight per column of `M` (per cue of W).
 pub fn aggregate(
@@ -93,14 +128,22 @@ pub fn aggregate(
             cols
         }
         Aggregate::Boolean(op) => {
-            out.resize(n, 0.0);
-            for (i, slot) in out.iter_mut().enumerate() {
-                let mut column_values = m.iter().skip(i).step_by(n);
-                let hit = match op {
-                    BoolOp::And => column_values.all(|v| *v != 0.0),
-                    BoolOp::Or => column_values.any(|v| *v != 0.0),
-                };
-                *slot = if hit { 1.0 } else { 0.0 };
+            // Column by column, so every pass reads contiguous memory.
+            let (start, hit) = match op {
+                BoolOp::And => (1.0, 0.0),
+                BoolOp::Or => (0.0, 1.0),
+            };
+            out.resize(n, start);
+            for column in m.chunks_exact(n) {
+                for (slot, v) in out.iter_mut().zip(column) {
+                    let flips = match op {
+                        BoolOp::And => *v == 0.0,
+                        BoolOp::Or => *v != 0.0,
+                    };
+                    if flips {
+                        *slot = hit;
+                    }
+                }
             }
             1
         }

@@ -72,6 +72,13 @@ impl Cue for TableCue {
         _rng: &mut Rng,
         out: &mut Vec<f64>,
     ) -> Result<(), CueError> {
+        // The whole gap in order (a choice set kept whole) is one copy.
+        let whole = choice.iter().enumerate().all(|(i, &a)| a as usize == i);
+        if let (true, Some(values)) = (whole, self.values.get(..choice.len())) {
+            out.extend_from_slice(values);
+            return Ok(());
+        }
+        out.reserve(choice.len());
         for &a in choice {
             match self.values.get(a as usize) {
                 Some(v) => out.push(*v),

@@ -514,7 +514,6 @@ fn assess(
     rng: &mut Rng,
     cues: &mut [&mut dyn Cue],
 ) -> Result<(), RejectReason> {
-    let n = frame.c.len();
     frame.m.clear();
     frame.weights.clear();
     for &j in &frame.w {
@@ -554,28 +553,11 @@ fn assess(
                 None => Err(CueError::new("no implementation was supplied for this cue")),
             },
         };
-        if let Err(e) = evaluated {
+        let checked = evaluated.and_then(|()| components::check_column(&frame.m, start, &frame.c));
+        if let Err(e) = checked {
             return Err(RejectReason::CueFailed {
                 cue: spec.name.clone(),
                 message: e.message,
-            });
-        }
-        let column = frame.m.get(start..).unwrap_or(&[]);
-        if frame.m.len() < start || column.len() != n {
-            return Err(RejectReason::CueFailed {
-                cue: spec.name.clone(),
-                message: format!(
-                    "returned {} values for {n} alternatives",
-                    frame.m.len().saturating_sub(start)
-                ),
-            });
-        }
-        if let Some(pos) = column.iter().position(|v| !v.is_finite()) {
-            let value = column.get(pos).copied().unwrap_or(f64::NAN);
-            let alternative = frame.c.get(pos).copied().unwrap_or(0);
-            return Err(RejectReason::CueFailed {
-                cue: spec.name.clone(),
-                message: format!("returned {value} for alternative {alternative}"),
             });
         }
         frame.weights.push(spec.weight);
