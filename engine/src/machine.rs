@@ -12,8 +12,8 @@ use crate::components::{self, Scratch};
 use crate::cue::{Cue, CueError};
 use crate::observe::{Event, NoObserver, Observer};
 use crate::program::{
-    AlternativesSpec, EmptyReason, MetaCueKind, Program, Step, SubProgram, SubProgramId,
-    Transition, UpdateAlternatives, UpdateCues,
+    AlternativesSpec, EmptyReason, KeepPolicy, MetaCueKind, Program, Step, SubProgram,
+    SubProgramId, Transition, UpdateAlternatives, UpdateCues,
 };
 use crate::rng::Rng;
 
@@ -333,11 +333,20 @@ fn iterate<O: Observer>(
             let n = frame.c.len();
             match state.step {
                 Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) => {
-                    std::mem::swap(&mut frame.c, &mut frame.c_prev);
+                    // Only `keep all` reads the previous choice set. It is copied rather than
+                    // swapped: swapping would leave one buffer without capacity after an odd
+                    // number of iterations, and the next run would grow it again.
+                    let prev: &[u32] = if policy == KeepPolicy::All {
+                        frame.c_prev.clear();
+                        frame.c_prev.extend_from_slice(&frame.c);
+                        &frame.c_prev
+                    } else {
+                        &[]
+                    };
                     components::keep(
                         policy,
                         capacity.get(),
-                        &frame.c_prev,
+                        prev,
                         &frame.taken,
                         &mut frame.next_unfetched,
                         frame.alternatives,
@@ -349,21 +358,21 @@ fn iterate<O: Observer>(
                     });
                 }
                 Step::UpdateCues(UpdateCues::Fetch { reuse, iter_add }) => {
-                    std::mem::swap(&mut frame.w, &mut frame.w_prev);
-                    components::fetch(
-                        reuse,
-                        iter_add.get(),
-                        &frame.w_prev,
-                        &mut frame.used,
-                        &mut frame.w,
-                    );
+                    // Only reuse reads the previous working set.
+                    let prev: &[u32] = if reuse {
+                        frame.w_prev.clear();
+                        frame.w_prev.extend_from_slice(&frame.w);
+                        &frame.w_prev
+                    } else {
+                        &[]
+                    };
+                    components::fetch(reuse, iter_add.get(), prev, &mut frame.used, &mut frame.w);
                     observer.event(Event::Cues {
                         depth,
                         working_set: &frame.w,
                     });
                 }
                 Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
-                    std::mem::swap(&mut frame.w, &mut frame.w_prev);
                     frame.w.clear();
                     if depth >= program.max_depth {
                         return Err(RejectReason::NestingTooDeep);

@@ -19,6 +19,7 @@ struct Counting;
 
 thread_local! {
     static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+    static BYTES: Cell<u64> = const { Cell::new(0) };
 }
 
 // SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
@@ -26,6 +27,7 @@ thread_local! {
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        BYTES.with(|c| c.set(c.get() + layout.size() as u64));
         // SAFETY: same layout contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -35,6 +37,7 @@ unsafe impl GlobalAlloc for Counting {
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        BYTES.with(|c| c.set(c.get() + new_size as u64));
         // SAFETY: forwarded unchanged.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -174,4 +177,97 @@ fn a_second_run_allocates_nothing() {
     let before = allocations();
     let _ = Machine::new().run(&program, &mut cues, 0).accepted;
     assert!(allocations() > before);
+}
+
+#[test]
+fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
+    let (n, k) = (100_000usize, 64usize);
+    let program = Program {
+        format_version: PROGRAM_FORMAT_VERSION,
+        entry: SubProgramId(0),
+        max_depth: 1,
+        subprograms: vec![SubProgram {
+            name: "large".into(),
+            gap: GapSpec {
+                alternatives: AlternativesSpec::Host,
+                cues: (0..k)
+                    .map(|j| CueSpec {
+                        name: format!("/c{j}"),
+                        validity: None,
+                        weight: 1.0,
+                        meta: None,
+                    })
+                    .collect(),
+                quality: vec![],
+            },
+            states: SubProgram::loop_of([
+                Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                    policy: KeepPolicy::All,
+                    capacity: Limit::Unlimited,
+                }),
+                Step::UpdateCues(UpdateCues::Fetch {
+                    reuse: false,
+                    iter_add: Limit::Unlimited,
+                }),
+                Step::Assess(Assess::AllCues),
+                Step::Aggregate(Aggregate::Sum {
+                    weighted: true,
+                    normalize: true,
+                }),
+                Step::Order(Order::Lexicographic),
+                Step::Take(Take::TakeBest {
+                    n: TakeCount::AllTied,
+                    random_ties: false,
+                }),
+                Step::Accept(Accept::Always),
+            ]),
+            start: StateId(0),
+            max_iterations: 3,
+        }],
+    };
+    program.validate().unwrap();
+    let mut tables: Vec<TableCue> = (0..k)
+        .map(|j| {
+            TableCue::new(
+                (0..n)
+                    .map(|i| ((i * 7 + j * 13) % 101) as f64 - 50.0)
+                    .collect(),
+            )
+        })
+        .collect();
+    let mut cues: Vec<&mut dyn Cue> = tables.iter_mut().map(|t| t as &mut dyn Cue).collect();
+    let options = satisfice_engine::Options {
+        seed: 1,
+        alternatives: Some(n),
+    };
+    let mut machine = Machine::new();
+    let before = BYTES.with(Cell::get);
+    let d = machine
+        .run_with(
+            &program,
+            options,
+            &mut cues,
+            &mut satisfice_engine::NoObserver,
+        )
+        .to_owned();
+    let allocated = BYTES.with(Cell::get) - before;
+    assert!(d.accepted && !d.choice.is_empty());
+    // The matrix is n x k values; the machine needs it, a one-column evaluation and a few
+    // per-alternative buffers. Growth by doubling at most doubles each buffer.
+    let matrix = (n * k * 8) as u64;
+    assert!(
+        allocated < 3 * matrix,
+        "allocated {allocated} bytes for a {matrix}-byte matrix"
+    );
+    // A second run reuses it all.
+    let before = BYTES.with(Cell::get);
+    let _ = machine
+        .run_with(
+            &program,
+            options,
+            &mut cues,
+            &mut satisfice_engine::NoObserver,
+        )
+        .accepted;
+    assert_eq!(BYTES.with(Cell::get) - before, 0);
 }

@@ -1,0 +1,79 @@
+//! The same decision, data and seed give a byte-identical JSON trace across runs and threads.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use satisfice::compiler::Catalog;
+use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
+
+fn trace(program: &Program, seed: u64) -> String {
+    let mut visited = TableCue::new(vec![1.0; 4]);
+    let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
+    let mut doorway = TableCue::new(vec![0.5; 4]);
+    let mut distance = UniformCue::new(-10.0, 0.0);
+    let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
+    let mut trace = Trace::new();
+    Machine::new().run_with(program, Options::seed(seed), &mut cues, &mut trace);
+    trace.to_json()
+}
+
+#[test]
+fn traces_are_byte_identical_across_runs_and_threads() {
+    let program = Catalog::shipped()
+        .unwrap()
+        .compile("decide_on_room")
+        .unwrap()
+        .program;
+    let seeds: Vec<u64> = (0..32).collect();
+    let here: Vec<String> = seeds.iter().map(|&s| trace(&program, s)).collect();
+    // Again in this thread, with a machine that has run other decisions before.
+    let again: Vec<String> = seeds
+        .iter()
+        .rev()
+        .map(|&s| trace(&program, s))
+        .rev()
+        .collect();
+    assert_eq!(here, again);
+    // And on four threads at once, each with its own machine.
+    let threads: Vec<_> = (0..4)
+        .map(|_| {
+            let program = program.clone();
+            let seeds = seeds.clone();
+            std::thread::spawn(move || {
+                seeds
+                    .iter()
+                    .map(|&s| trace(&program, s))
+                    .collect::<Vec<_>>()
+            })
+        })
+        .collect();
+    for t in threads {
+        assert_eq!(t.join().unwrap(), here);
+    }
+    // Seeds matter: not every trace is the same.
+    assert!(here.iter().any(|t| *t != here[0]));
+}
+
+#[test]
+fn a_reused_machine_gives_the_same_trace_as_a_fresh_one() {
+    let program = Catalog::shipped()
+        .unwrap()
+        .compile("decide_on_room")
+        .unwrap()
+        .program;
+    let mut machine = Machine::new();
+    for seed in 0..16 {
+        let mut visited = TableCue::new(vec![1.0; 4]);
+        let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
+        let mut doorway = TableCue::new(vec![0.5; 4]);
+        let mut distance = UniformCue::new(-10.0, 0.0);
+        let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
+        let mut t = Trace::new();
+        machine.run_with(&program, Options::seed(seed), &mut cues, &mut t);
+        assert_eq!(t.to_json(), trace(&program, seed));
+    }
+}

@@ -1,0 +1,188 @@
+//! Static versus dynamic agreement: what requirement reasoning promises holds at run time.
+//!
+//! For gaps with size and quality requirements, every assembly of the library is lowered and
+//! run on random problems (random numbers of alternatives, cue values with many ties, zeros
+//! and negatives). An assembly the compiler calls admissible must never accept a choice that
+//! breaks the requirement; one whose sizes are empty ("can never accept") must never accept.
+//! CI runs a sample; `SATISFICE_SOUNDNESS_ALL=1 cargo test --release --test soundness` runs
+//! every one of the 15552 assemblies for every gap.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use satisfice::compiler::Catalog;
+use satisfice::compiler::lower::{self, Lowerable};
+use satisfice::compiler::manifest::{
+    Alternatives, AlternativesFrom, AlternativesSource, CueDecl, Gap, QualityRelation,
+    QualityRequirement, Requirements, SizeRelation, SizeRequirement,
+};
+use satisfice::compiler::model::Choice;
+use satisfice::compiler::search::{Flow, Requirement, full_domains, search, sizes_of};
+use satisfice::compiler::select::{Candidate, Selection, Why};
+use satisfice::engine::{Cue, Machine, Options, Rng, TableCue};
+
+fn gap(size: Option<(SizeRelation, u32)>, quality: Option<f64>) -> Gap {
+    let cue = |id: &str, validity: f64| CueDecl {
+        id: id.into(),
+        about: None,
+        validity: Some(validity),
+        weight: Some(0.5),
+        meta: None,
+    };
+    Gap {
+        alternatives: Alternatives::From(AlternativesSource {
+            from: AlternativesFrom::Host,
+        }),
+        cues: vec![cue("/a", 0.9), cue("/b", 0.7), cue("/c", 0.6)],
+        requirements: Requirements {
+            size: size.map(|(rel, n)| SizeRequirement { rel, n }),
+            quality: quality
+                .map(|value| QualityRequirement {
+                    cue: "/a".into(),
+                    rel: QualityRelation::AtLeast,
+                    value,
+                })
+                .into_iter()
+                .collect(),
+        },
+    }
+}
+
+fn size_ok(size: Option<(SizeRelation, u32)>, k: usize) -> bool {
+    match size {
+        None => true,
+        Some((SizeRelation::Eq, n)) => k == n as usize,
+        Some((SizeRelation::Leq, n)) => k <= n as usize,
+        Some((SizeRelation::Geq, n)) => k >= n as usize,
+    }
+}
+
+/// Values with many ties, zeros and negatives.
+fn value(rng: &mut Rng) -> f64 {
+    [-1.0, 0.0, 0.0, 0.5, 1.0, 2.0][rng.below(6) as usize]
+}
+
+#[test]
+fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_when_empty() {
+    let all = std::env::var_os("SATISFICE_SOUNDNESS_ALL").is_some();
+    let stride = if all { 1 } else { 53 };
+    let problems = if all { 40 } else { 12 };
+    let catalog = Catalog::shipped().unwrap();
+    let lib = catalog.library();
+    let ttb = catalog.decision("take_the_best").unwrap().clone();
+    let ttb_selection = catalog.select(&ttb.gap, &ttb.heuristic).unwrap();
+    let gaps = [
+        (None, None),
+        (Some((SizeRelation::Eq, 1)), None),
+        (Some((SizeRelation::Leq, 2)), None),
+        (Some((SizeRelation::Geq, 2)), None),
+        (Some((SizeRelation::Eq, 1)), Some(0.0)),
+    ];
+    let mut machine = Machine::new();
+    let (mut checked_admissible, mut checked_never, mut accepted) = (0u64, 0u64, 0u64);
+    for (size, quality) in gaps {
+        let gap = gap(size, quality);
+        let requirement = Requirement::of(&gap).unwrap();
+        let options = lib.options(size.map(|(_, n)| n)).unwrap();
+        let domains = full_domains(&options);
+        let mut index = 0u64;
+        search(lib, &domains, |assembly: &[&Choice; 7]| {
+            index += 1;
+            let admissible = requirement.admits(assembly);
+            let never = sizes_of(assembly).is_empty();
+            if index % stride != 0 || !(admissible || never) {
+                return Flow::Continue;
+            }
+            let slots: [Candidate; 7] = std::array::from_fn(|s| Candidate {
+                choice: assembly[s].clone(),
+                nested: lib.components[assembly[s].component]
+                    .def
+                    .nested
+                    .as_ref()
+                    .map(|n| n.default.clone()),
+            });
+            let selection = Selection {
+                slots,
+                why: [Why::Default; 7],
+                unmatched: vec![],
+            };
+            let decisions = [
+                Lowerable {
+                    name: "random",
+                    gap: &gap,
+                    selection: &selection,
+                    max_iterations: Some(6),
+                },
+                Lowerable {
+                    name: "take_the_best",
+                    gap: &ttb.gap,
+                    selection: &ttb_selection,
+                    max_iterations: None,
+                },
+            ];
+            let program =
+                lower::program(lib, &decisions, |id| (id == "take_the_best").then_some(1)).unwrap();
+            program.validate().unwrap();
+            let mut rng = Rng::new(index);
+            for p in 0..problems {
+                let n = 1 + rng.below(7) as usize;
+                let tables: Vec<Vec<f64>> = (0..3)
+                    .map(|_| (0..n).map(|_| value(&mut rng)).collect())
+                    .collect();
+                let (mut a, mut b, mut c) = (
+                    TableCue::new(tables[0].clone()),
+                    TableCue::new(tables[1].clone()),
+                    TableCue::new(tables[2].clone()),
+                );
+                let mut cues: [&mut dyn Cue; 3] = [&mut a, &mut b, &mut c];
+                let d = machine.run_with(
+                    &program,
+                    Options {
+                        seed: p,
+                        alternatives: Some(n),
+                    },
+                    &mut cues,
+                    &mut satisfice::engine::NoObserver,
+                );
+                if never {
+                    assert!(
+                        !d.accepted,
+                        "assembly {index} can never accept, but accepted {:?}",
+                        d.choice
+                    );
+                }
+                if admissible && d.accepted {
+                    accepted += 1;
+                    assert!(
+                        size_ok(size, d.choice.len()),
+                        "assembly {index} ({:?}) accepted {} alternatives for {size:?}",
+                        assembly.iter().map(|c| lib.describe(c)).collect::<Vec<_>>(),
+                        d.choice.len()
+                    );
+                    if let Some(t) = quality {
+                        for &alt in d.choice {
+                            assert!(
+                                tables[0][alt as usize] >= t,
+                                "assembly {index} broke the quality threshold"
+                            );
+                        }
+                    }
+                }
+            }
+            if admissible {
+                checked_admissible += 1;
+            } else {
+                checked_never += 1;
+            }
+            Flow::Continue
+        });
+    }
+    assert!(checked_admissible > 100, "{checked_admissible}");
+    assert!(checked_never > 10, "{checked_never}");
+    // The promises were put to the test: many admissible runs accepted a choice.
+    assert!(accepted > 1000, "{accepted}");
+}
