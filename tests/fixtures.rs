@@ -260,3 +260,15 @@ fn every_code_has_a_test() {
         );
     }
 }
+
+#[test]
+fn every_code_has_a_catalogue_entry() {
+    use satisfice::compiler::diagnostic::Code;
+    let catalogue = std::fs::read_to_string("ERRORS.md").expect("ERRORS.md");
+    for code in Code::ALL {
+        assert!(
+            catalogue.contains(&format!("### `{}`", code.as_str())),
+            "{code} has no entry in ERRORS.md"
+        );
+    }
+}
