@@ -7,7 +7,7 @@
 //! preferences that matched nothing.
 
 use crate::diagnostic::{Code, Diagnostic};
-use crate::manifest::{DecisionManifest, ParamValue, QualityRelation, Slot, SlotChoice};
+use crate::manifest::{DecisionManifest, ParamValue, QualityRelation, Slot};
 use crate::model::{Library, slot_index};
 use crate::resolve::{Located, Workspace};
 use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, select};
@@ -369,12 +369,5 @@ fn unused_cues(
             }
         }
         _ => {}
-    }
-}
-
-impl SlotChoice {
-    /// Whether the choice pins a component (rather than leaving the slot open).
-    pub fn is_pinned(&self) -> bool {
-        !matches!(self, SlotChoice::Name(n) if n == crate::manifest::HOLE)
     }
 }

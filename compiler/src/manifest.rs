@@ -560,6 +560,13 @@ pub enum SlotChoice {
 /// The hole marker.
 pub const HOLE: &str = "?";
 
+impl SlotChoice {
+    /// Whether the choice pins a component (rather than leaving the slot open).
+    pub fn is_pinned(&self) -> bool {
+        !matches!(self, SlotChoice::Name(n) if n == HOLE)
+    }
+}
+
 /// A pinned component with parameter settings.
 #[derive(Clone, Debug, Serialize, Deserialize, JsonSchema)]
 pub struct PinnedComponent {

@@ -127,19 +127,17 @@ pub fn enumerate(
     };
     let mut reports = Vec::new();
     for d in decisions {
-        let size_n = d.gap.requirements.size.map(|s| s.n);
-        let options = lib
-            .options(size_n)
-            .map_err(|e| format!("`{}`: {e}", d.id))?;
-        let requirement =
-            Requirement::of(&d.gap).ok_or_else(|| format!("`{}`: size bound too large", d.id))?;
-        let full = census(lib, &full_domains(&options), &requirement);
-        let plan = Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| format!("`{}`: {e}", d.id))?;
+        let (admissible, admissible_with_pins) = admissible_counts(lib, d).ok_or_else(|| {
+            format!(
+                "`{}`: its size bound is too large for requirement reasoning",
+                d.id
+            )
+        })?;
         reports.push(DecisionReport {
             id: d.id.clone(),
             requirement: requirement_text(&d.gap),
-            admissible: full.admissible,
-            admissible_with_pins: plan.census(lib).admissible,
+            admissible,
+            admissible_with_pins,
         });
     }
     let assemblies = match listing {
