@@ -12,6 +12,8 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+mod common;
+
 use satisfice_engine::program::*;
 use satisfice_engine::{Cue, Machine, PROGRAM_FORMAT_VERSION, Program, TableCue};
 
@@ -50,104 +52,14 @@ fn allocations() -> u64 {
     ALLOCATIONS.with(Cell::get)
 }
 
-fn cue(name: &str, validity: f64) -> CueSpec {
-    CueSpec {
-        name: name.into(),
-        validity: Some(validity),
-        weight: 1.0,
-        meta: None,
-    }
-}
-
-/// Decide-On-Room with its Take-The-Best meta-decision, every cue a table.
+/// Decide-On-Room with its Take-The-Best meta-decision, ordering by Pareto fronts.
 fn room() -> Program {
-    let ttb = SubProgram {
-        name: "take_the_best".into(),
-        gap: GapSpec {
-            alternatives: AlternativesSpec::ParentCues,
-            cues: vec![CueSpec {
-                name: "/validity".into(),
-                validity: None,
-                weight: 1.0,
-                meta: Some(MetaCueKind::Validity),
-            }],
-            quality: vec![QualityBound {
-                cue: 0,
-                rel: QualityRel::AtLeast,
-                value: 0.5,
-            }],
-        },
-        states: SubProgram::loop_of([
-            Step::UpdateAlternatives(UpdateAlternatives::Keep {
-                policy: KeepPolicy::None,
-                capacity: Limit::Unlimited,
-            }),
-            Step::UpdateCues(UpdateCues::Fetch {
-                reuse: true,
-                iter_add: Limit::Unlimited,
-            }),
-            Step::Assess(Assess::AllCues),
-            Step::Aggregate(Aggregate::Identity),
-            Step::Order(Order::Lexicographic),
-            Step::Take(Take::TakeBest {
-                n: TakeCount::One,
-                random_ties: true,
-            }),
-            Step::Accept(Accept::Satisficing),
-        ]),
-        start: StateId(0),
-        max_iterations: 10,
-    };
-    let room = SubProgram {
-        name: "decide_on_room".into(),
-        gap: GapSpec {
-            alternatives: AlternativesSpec::Named(vec![
-                "office".into(),
-                "bedroom".into(),
-                "living_room".into(),
-                "kitchen".into(),
-            ]),
-            cues: vec![
-                cue("/visited", 0.8),
-                cue("/habits", 0.7),
-                cue("/doorway_status", 0.6),
-                cue("/distance", 0.6),
-            ],
-            quality: vec![],
-        },
-        states: SubProgram::loop_of([
-            Step::UpdateAlternatives(UpdateAlternatives::Keep {
-                policy: KeepPolicy::Taken,
-                capacity: Limit::Unlimited,
-            }),
-            Step::UpdateCues(UpdateCues::TakeTheBest {
-                decision: SubProgramId(1),
-            }),
-            Step::Assess(Assess::AllCues),
-            Step::Aggregate(Aggregate::Identity),
-            Step::Order(Order::Dominating {
-                strict: false,
-                policy: DominatingPolicy::ParetoFronts,
-            }),
-            Step::Take(Take::EliminateWorst {
-                n: EliminateCount::AllTied,
-                random_ties: false,
-                force_take: true,
-            }),
-            Step::Accept(Accept::Size {
-                rel: SizeRel::Eq,
-                n: 1,
-            }),
-        ]),
-        start: StateId(0),
-        max_iterations: 16,
-    };
-    Program {
-        format_version: PROGRAM_FORMAT_VERSION,
-        entry: SubProgramId(0),
-        max_depth: 4,
-        subprograms: vec![room, ttb],
-    }
+    let mut program = common::room_program();
+    program.subprograms[0].states[4].step = Step::Order(Order::Dominating {
+        strict: false,
+        policy: DominatingPolicy::ParetoFronts,
+    });
+    program
 }
 
 #[test]
