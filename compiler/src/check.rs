@@ -34,27 +34,36 @@ impl Checked {
     }
 }
 
+/// The schema validators, compiled once per process (compiling them costs milliseconds).
+fn validators() -> Result<&'static Validators, String> {
+    static VALIDATORS: std::sync::OnceLock<Result<Validators, String>> = std::sync::OnceLock::new();
+    VALIDATORS
+        .get_or_init(Validators::new)
+        .as_ref()
+        .map_err(Clone::clone)
+}
+
 /// Checks manifest files and folders.
 pub fn check_paths(paths: &[PathBuf]) -> Checked {
-    let validators = match Validators::new() {
+    let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
     };
-    let loaded = Loaded::from_paths(paths, &validators);
-    finish(loaded, &validators)
+    let loaded = Loaded::from_paths(paths, validators);
+    finish(loaded, validators)
 }
 
 /// Checks manifests given as `(name, text)` pairs, as if they were files.
 pub fn check_texts(texts: &[(&str, &str)]) -> Checked {
-    let validators = match Validators::new() {
+    let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
     };
     let mut loaded = Loaded::default();
     for (name, text) in texts {
-        loaded.load_text(name, (*text).to_owned(), &validators);
+        loaded.load_text(name, (*text).to_owned(), validators);
     }
-    finish(loaded, &validators)
+    finish(loaded, validators)
 }
 
 fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {

@@ -1,0 +1,20 @@
+//! Manifest text → check → compile: nothing the user writes may panic the compiler.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let checked = satisfice_compiler::check::check_texts(&[("fuzz.toml", text)]);
+    let _ =
+        satisfice_compiler::diagnostic::render_human(&checked.diagnostics, &checked.sources, false);
+    let _ = satisfice_compiler::diagnostic::render_json(&checked.diagnostics, &checked.sources);
+    let catalog = satisfice_compiler::Catalog::new(&checked.workspace);
+    for d in &checked.workspace.decisions {
+        if let Ok(compiled) = catalog.compile(&d.item.id) {
+            assert!(compiled.program.validate().is_ok());
+        }
+    }
+});
