@@ -244,6 +244,24 @@ fn program_files_that_are_not_programs_are_rejected() {
         Program::from_json(&edited),
         Err(ProgramError::Malformed(_))
     ));
+    // JSON of another schema (a cue data manifest) is no program either.
+    let other_schema =
+        r#"{"kind": "data", "decision": "pick", "cues": [{"id": "/score", "values": {"a": 1.0}}]}"#;
+    let err = Program::from_json(other_schema).unwrap_err();
+    assert!(matches!(err, ProgramError::Malformed(_)), "{err:?}");
+    // The errors say what is wrong.
+    assert!(err.to_string().starts_with("not a program: "), "{err}");
+    let err = Program::from_json(&other).unwrap_err().to_string();
+    assert!(
+        err.contains("version 2") && err.contains("version 1"),
+        "{err}"
+    );
+    // A program that parses but does not validate is rejected too.
+    let unbounded = good.replacen("\"max_iterations\": 5", "\"max_iterations\": 0", 1);
+    assert!(matches!(
+        Program::from_json(&unbounded),
+        Err(ProgramError::NoIterationBound { .. })
+    ));
 }
 
 fn run_one(p: &Program, cue: &mut dyn Cue, options: Options) -> satisfice_engine::OwnedDecision {
