@@ -319,6 +319,35 @@ impl Cx<'_> {
         self.diags.len() == before
     }
 
+    /// Reports a value outside a parameter's domain, at `path`.
+    fn outside_domain(
+        &mut self,
+        file: FileId,
+        path: &Path,
+        component: &str,
+        param: &Param,
+        value: &ParamValue,
+    ) {
+        let diag = Diagnostic::error(
+            Code::OutsideDomain,
+            format!(
+                "{value} is outside the domain of `{component}.{}`",
+                param.name
+            ),
+        )
+        .at(
+            file,
+            self.span(file, path, Part::Value),
+            "not in the domain",
+        )
+        .help(format!(
+            "`{}` takes {}",
+            param.name,
+            describe_domain(&param.domain)
+        ));
+        self.push(diag);
+    }
+
     /// Checks `when` conditions: each names a parameter of `c` and a value in its domain.
     fn check_conditions(
         &mut self,
@@ -347,17 +376,7 @@ impl Cx<'_> {
                     self.push(diag);
                 }
                 Some(p) if !in_domain(&p.domain, value) => {
-                    let diag = Diagnostic::error(
-                        Code::OutsideDomain,
-                        format!("{value} is outside the domain of `{}.{name}`", c.id),
-                    )
-                    .at(
-                        file,
-                        self.span(file, &path.key(name), Part::Value),
-                        "not in the domain",
-                    )
-                    .help(format!("`{name}` takes {}", describe_domain(&p.domain)));
-                    self.push(diag);
+                    self.outside_domain(file, &path.key(name), &c.id, p, value);
                 }
                 Some(_) => {}
             }
@@ -763,17 +782,7 @@ impl Cx<'_> {
                 continue;
             }
             if !in_domain(&param.domain, value) {
-                let diag = Diagnostic::error(
-                    Code::OutsideDomain,
-                    format!("{value} is outside the domain of `{}.{key}`", component.id),
-                )
-                .at(
-                    file,
-                    self.span(file, &path.key(key), Part::Value),
-                    "not in the domain",
-                )
-                .help(format!("`{key}` takes {}", describe_domain(&param.domain)));
-                self.push(diag);
+                self.outside_domain(file, &path.key(key), &component.id, param, value);
             }
         }
         let decision = pinned.and_then(|p| p.decision.as_deref());
