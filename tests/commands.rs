@@ -209,3 +209,54 @@ fn manifests_with_errors_stop_the_commands() {
         "{err}"
     );
 }
+
+#[test]
+fn cue_data_may_be_json() {
+    let (code, toml_out, err) = run(&[
+        "run",
+        "decide_on_objects",
+        "--data",
+        "examples/data/kitchen_objects.toml",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, json_out, err) = run(&[
+        "run",
+        "decide_on_objects",
+        "--data",
+        "examples/data/kitchen_objects.json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(json_out, toml_out);
+
+    let bad = std::env::temp_dir().join(format!("satisfice-bad-{}.json", std::process::id()));
+    std::fs::write(&bad, "{\"kind\": \"data\",").unwrap();
+    let (code, _, err) = run(&[
+        "run",
+        "decide_on_objects",
+        "--data",
+        &bad.display().to_string(),
+    ]);
+    let _ = std::fs::remove_file(&bad);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("satisfice::syntax::json") && err.contains("invalid JSON"),
+        "{err}"
+    );
+
+    // A JSON manifest that parses but breaks the schema gets the same diagnostics as TOML.
+    let wrong = std::env::temp_dir().join(format!("satisfice-wrong-{}.json", std::process::id()));
+    std::fs::write(
+        &wrong,
+        r#"{"kind": "data", "decision": "decide_on_objects", "cues": [{"id": 3}]}"#,
+    )
+    .unwrap();
+    let (code, _, err) = run(&[
+        "run",
+        "decide_on_objects",
+        "--data",
+        &wrong.display().to_string(),
+    ]);
+    let _ = std::fs::remove_file(&wrong);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::schema::wrong-type"), "{err}");
+}

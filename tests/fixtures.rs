@@ -250,6 +250,7 @@ fn every_code_has_a_test() {
         Code::NoImplementation,
         Code::NoSuchDecision,
         Code::OutputExists,
+        Code::JsonSyntax,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -45,6 +45,8 @@ codes! {
     NoManifests => "io::no-manifests",
     /// The text is not valid TOML.
     Syntax => "syntax::toml",
+    /// A `.json` manifest that is not valid JSON.
+    JsonSyntax => "syntax::json",
     /// The `kind` key is missing or names no manifest kind.
     Kind => "schema::kind",
     /// A key the format does not have.

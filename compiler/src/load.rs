@@ -124,6 +124,10 @@ impl Loaded {
 
     /// Loads one file's text under a display name.
     pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) {
+        if name.ends_with(".json") {
+            self.load_json(name, text, validators);
+            return;
+        }
         let (doc, errors) = toml::de::DeTable::parse_recoverable(&text);
         let syntax_ok = errors.is_empty();
         let node = table_node(doc.span(), doc.get_ref());
@@ -155,6 +159,77 @@ impl Loaded {
             self.manifests.push(m);
         }
     }
+}
+
+impl Loaded {
+    /// Loads a manifest written as JSON (the same format; cue data is often generated). JSON
+    /// keeps no spans here, so problems after parsing point at the start of the file.
+    fn load_json(&mut self, name: &str, text: String, validators: &Validators) {
+        let parsed: Result<Value, _> = serde_json::from_str(&text);
+        match parsed {
+            Ok(value) => {
+                let node = json_node(&value);
+                let id = self
+                    .sources
+                    .add(SourceFile::new(name, text.as_str()).with_doc(node));
+                let Some(file) = self.sources.get(id) else {
+                    return;
+                };
+                let Some(doc) = file.doc() else {
+                    return;
+                };
+                let mut diags = Vec::new();
+                let manifest = check_document(id, file, doc, validators, &mut diags);
+                self.diagnostics.extend(diags);
+                if let Some(m) = manifest {
+                    self.manifests.push(m);
+                }
+            }
+            Err(e) => {
+                let offset = offset_of(&text, e.line(), e.column());
+                let id = self.sources.add(SourceFile::new(name, text.as_str()));
+                self.diagnostics.push(
+                    Diagnostic::error(Code::JsonSyntax, format!("invalid JSON: {e}"))
+                        .at(id, offset..offset, "here")
+                        .help("see https://json.org for the syntax"),
+                );
+            }
+        }
+    }
+}
+
+/// The byte offset of a 1-based line and column.
+fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (line_start + column.saturating_sub(1)).min(text.len())
+}
+
+/// A JSON value as a document tree, without spans.
+fn json_node(value: &Value) -> Node {
+    let value = match value {
+        Value::Null => NodeValue::String(String::new()),
+        Value::Bool(b) => NodeValue::Bool(*b),
+        Value::Number(n) => match n.as_i64() {
+            Some(i) => NodeValue::Integer(i),
+            None => NodeValue::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        Value::String(s) => NodeValue::String(s.clone()),
+        Value::Array(items) => NodeValue::Array(items.iter().map(json_node).collect()),
+        Value::Object(map) => NodeValue::Table(
+            map.iter()
+                .map(|(k, v)| Entry {
+                    key: k.clone(),
+                    key_span: 0..0,
+                    value: json_node(v),
+                })
+                .collect(),
+        ),
+    };
+    Node { span: 0..0, value }
 }
 
 fn collect_files(path: &FsPath, out: &mut Vec<PathBuf>) -> Result<(), Box<Diagnostic>> {
