@@ -279,11 +279,19 @@ impl Board {
         let n = self.c.len();
         match leaf {
             Leaf::UpdateAlternatives(policy) => {
-                std::mem::swap(&mut self.c, &mut self.c_prev);
+                // As the machine does: copy the previous set only when `keep all` reads it
+                // (swapping would leave a buffer without capacity every other run).
+                let prev: &[u32] = if policy == KeepPolicy::All {
+                    self.c_prev.clear();
+                    self.c_prev.extend_from_slice(&self.c);
+                    &self.c_prev
+                } else {
+                    &[]
+                };
                 components::keep(
                     policy,
                     usize::MAX,
-                    &self.c_prev,
+                    prev,
                     &self.taken,
                     &mut self.next_unfetched,
                     self.alternatives,
@@ -292,8 +300,14 @@ impl Board {
                 if self.c.is_empty() { Failure } else { Success }
             }
             Leaf::Fetch { reuse, iter_add } => {
-                std::mem::swap(&mut self.w, &mut self.w_prev);
-                components::fetch(reuse, iter_add, &self.w_prev, &mut self.used, &mut self.w);
+                let prev: &[u32] = if reuse {
+                    self.w_prev.clear();
+                    self.w_prev.extend_from_slice(&self.w);
+                    &self.w_prev
+                } else {
+                    &[]
+                };
+                components::fetch(reuse, iter_add, prev, &mut self.used, &mut self.w);
                 if self.w.is_empty() { Failure } else { Success }
             }
             Leaf::Assess => {

@@ -123,7 +123,6 @@ impl Cue for Distance {
 
 /// A cue computed from one room's facts.
 struct RoomCue<'w> {
-    rooms: &'w [Room],
     world: &'w World,
     value: fn(&World, &Room) -> f64,
 }
@@ -137,6 +136,7 @@ impl Cue for RoomCue<'_> {
     ) -> Result<(), CueError> {
         for &a in choice {
             let room = self
+                .world
                 .rooms
                 .get(a as usize)
                 .ok_or_else(|| CueError::new(format!("no room {a}")))?;
@@ -340,19 +340,15 @@ impl Robot {
         seed: u64,
         observer: &mut O,
     ) -> satisfice_engine::OwnedDecision {
-        let rooms = world.rooms.as_slice();
         let mut visited = RoomCue {
-            rooms,
             world,
             value: room_visited,
         };
         let mut habit = RoomCue {
-            rooms,
             world,
             value: habits,
         };
         let mut doorway = RoomCue {
-            rooms,
             world,
             value: doorway_status,
         };
