@@ -4,7 +4,9 @@
 //! scratch, so the [`crate::Machine`] that calls them allocates nothing once its buffers have
 //! grown. Matrices are column-major: column `j` of an `n`-row matrix is `m[j * n..(j + 1) * n]`.
 //! Alternatives are `u32` indices into the gap's alternatives; positions are `u32` indices
-//! into the choice set `C`. Semantics follow `components.md` section 3.
+//! into the choice set `C`. Semantics follow `components.md` section 3. Reals compare with
+//! [`cmp_real`] (`-0.0` equals `0.0`), and every aggregate of a finite matrix is finite: sums
+//! beyond the finite range saturate at ±`f64::MAX`.
 //!
 //! Costs, in `n = |C|` and `k` columns: `keep`, `fetch`, assess, every aggregate, majority-rule
 //! `dominating`, `take_best` and `eliminate_worst` with `all_tied` are linear; `lexicographic`,
@@ -167,28 +169,44 @@ pub fn aggregate(
             normalize,
         } => {
             out.resize(n, 0.0);
-            for (j, column) in m.chunks_exact(n).enumerate() {
-                let w = if weighted {
+            let weight = |j: usize| {
+                if weighted {
                     weights.get(j).copied().unwrap_or(1.0)
                 } else {
                     1.0
-                };
-                if normalize {
-                    let (lo, hi) = column
-                        .iter()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                            (lo.min(*v), hi.max(*v))
-                        });
-                    let span = hi - lo;
+                }
+            };
+            if normalize {
+                // A normalised term is at most |w| in size, so a sum can leave the finite range
+                // only when the weights' magnitudes add up beyond it. Then the weights are
+                // scaled down by a power of two (exactly) and the sums scaled back, saturating.
+                let total: f64 = (0..cols).map(|j| weight(j).abs()).sum();
+                let scale = if total.is_finite() { 1.0 } else { WEIGHT_SCALE };
+                for (j, column) in m.chunks_exact(n).enumerate() {
+                    let w = weight(j) * scale;
                     // A constant column maps to 0, not NaN.
-                    if span > 0.0 {
+                    if let Some(unit) = UnitInterval::of(column) {
                         for (slot, v) in out.iter_mut().zip(column) {
-                            *slot += w * ((v - lo) / span);
+                            *slot += w * unit.map(*v);
                         }
                     }
-                } else {
+                }
+                if scale != 1.0 {
+                    for slot in out.iter_mut() {
+                        *slot = saturate(*slot / scale);
+                    }
+                }
+            } else {
+                for (j, column) in m.chunks_exact(n).enumerate() {
+                    let w = weight(j);
                     for (slot, v) in out.iter_mut().zip(column) {
                         *slot += w * v;
+                    }
+                }
+                // A row whose running sum left the finite range is summed again, robustly.
+                for (i, slot) in out.iter_mut().enumerate() {
+                    if !slot.is_finite() {
+                        *slot = saturating_sum((0..cols).map(|j| (weight(j), at(m, n, i, j))));
                     }
                 }
             }
@@ -197,19 +215,100 @@ pub fn aggregate(
     }
 }
 
+/// `2^-40`: scales weights whose magnitudes add up beyond the finite range (at most 2^32 of
+/// them, each below 2^1024) back into it.
+const WEIGHT_SCALE: f64 = f64::from_bits((1023 - 40) << 52);
+
+/// `2^-540`: at this scale a product of two finite values is below `2^968`, so a sum of up to
+/// `2^32` of them cannot overflow.
+const TERM_SCALE: f64 = f64::from_bits((1023 - 540) << 52);
+
+/// `2^-100`: a scaled product at least this large is at least `2^980` unscaled.
+const LARGE_TERM: f64 = f64::from_bits((1023 - 100) << 52);
+
+/// A finite value for a real that may lie beyond the finite range: ±`f64::MAX` for ±infinity.
+fn saturate(x: f64) -> f64 {
+    if x.is_finite() {
+        x
+    } else if x > 0.0 {
+        f64::MAX
+    } else if x < 0.0 {
+        -f64::MAX
+    } else {
+        0.0
+    }
+}
+
+/// `Σ w·v` over finite pairs without overflowing on the way: large products are summed at a
+/// scale where they cannot overflow, small ones as they are, and the total saturates at
+/// ±`f64::MAX` when the true sum lies beyond the finite range.
+fn saturating_sum(terms: impl Iterator<Item = (f64, f64)>) -> f64 {
+    let (mut large, mut small) = (0.0f64, 0.0f64);
+    for (w, v) in terms {
+        let scaled = (w * TERM_SCALE) * (v * TERM_SCALE);
+        // A smaller product is below 2^980 unscaled, so it cannot overflow by itself.
+        if scaled.abs() >= LARGE_TERM {
+            large += scaled;
+        } else {
+            small += w * v;
+        }
+    }
+    let back = large / TERM_SCALE / TERM_SCALE;
+    saturate(back + small)
+}
+
+/// Min-max normalisation of one column to `[0, 1]`, finite for every finite input.
+#[derive(Clone, Copy)]
+struct UnitInterval {
+    lo: f64,
+    hi: f64,
+    /// Whether `hi - lo` overflows, so the map works on halves (exact for such magnitudes).
+    halves: bool,
+}
+
+impl UnitInterval {
+    /// The map of a column, `None` when the column is constant.
+    fn of(column: &[f64]) -> Option<UnitInterval> {
+        let (lo, hi) = column
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(*v), hi.max(*v))
+            });
+        (hi > lo).then(|| UnitInterval {
+            lo,
+            hi,
+            halves: !(hi - lo).is_finite(),
+        })
+    }
+
+    /// `(v - lo) / (hi - lo)`; rounding is monotone, so the result stays in `[0, 1]`.
+    fn map(self, v: f64) -> f64 {
+        if self.halves {
+            (v * 0.5 - self.lo * 0.5) / (self.hi * 0.5 - self.lo * 0.5)
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        }
+    }
+}
+
+/// Compares reals as reals: `-0.0` equals `0.0`. Every order and rank in the engine compares
+/// with this, so values that compare equal tie everywhere. (Adding `0.0` turns `-0.0` into
+/// `0.0` and leaves every other value alone; `total_cmp` then orders the rest.)
+pub fn cmp_real(a: f64, b: f64) -> std::cmp::Ordering {
+    (a + 0.0).total_cmp(&(b + 0.0))
+}
+
 /// Dense ranks from scores (higher is better): `r_i` = the number of distinct scores strictly
 /// better than `scores[i]`. `sorted` is scratch.
 pub fn dense_ranks(scores: &[f64], sorted: &mut Vec<f64>, out: &mut Vec<u32>) {
     sorted.clear();
     sorted.extend_from_slice(scores);
-    sorted.sort_unstable_by(|a, b| b.total_cmp(a));
-    sorted.dedup();
+    sorted.sort_unstable_by(|a, b| cmp_real(*b, *a));
+    sorted.dedup_by(|a, b| cmp_real(*a, *b) == std::cmp::Ordering::Equal);
     out.clear();
-    out.extend(
-        scores
-            .iter()
-            .map(|s| sorted.partition_point(|v| v > s) as u32),
-    );
+    out.extend(scores.iter().map(|s| {
+        sorted.partition_point(|v| cmp_real(*v, *s) == std::cmp::Ordering::Greater) as u32
+    }));
 }
 
 /// The value of row `i`, column `a` of a column-major matrix with `n` rows.
@@ -338,7 +437,7 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
             let cmp = |a: &u32, b: &u32| {
                 for col in 0..k {
                     let (x, y) = (at(e, n, *a as usize, col), at(e, n, *b as usize, col));
-                    match y.total_cmp(&x) {
+                    match cmp_real(y, x) {
                         std::cmp::Ordering::Equal => continue,
                         other => return other,
                     }

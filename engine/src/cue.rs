@@ -117,7 +117,17 @@ impl Cue for UniformCue {
         out: &mut Vec<f64>,
     ) -> Result<(), CueError> {
         let span = self.max - self.min;
-        out.extend(choice.iter().map(|_| self.min + span * rng.next_f64()));
+        if span.is_finite() {
+            out.extend(choice.iter().map(|_| self.min + span * rng.next_f64()));
+        } else {
+            // A range wider than the largest finite value: draw on halves, which fit.
+            let (lo, half_span) = (self.min * 0.5, self.max * 0.5 - self.min * 0.5);
+            out.extend(
+                choice
+                    .iter()
+                    .map(|_| 2.0 * (lo + half_span * rng.next_f64())),
+            );
+        }
         Ok(())
     }
 }

@@ -240,6 +240,46 @@ fn aggregates_of_one_alternative() {
     assert_eq!(aggregate(norm, rows, &[1.0, 1.0]).0, [0.0]);
 }
 
+#[test]
+fn normalised_sums_of_values_whose_range_overflows_stay_in_the_unit_interval() {
+    // The column's range (2 * f64::MAX) is not a finite number; the normalised values are.
+    let rows: &[&[f64]] = &[&[-f64::MAX], &[0.0], &[f64::MAX]];
+    let norm = Aggregate::Sum {
+        weighted: false,
+        normalize: true,
+    };
+    assert_eq!(aggregate(norm, rows, &[1.0]).0, [0.0, 0.5, 1.0]);
+}
+
+#[test]
+fn sums_beyond_the_finite_range_saturate_instead_of_overflowing() {
+    let plain = Aggregate::Sum {
+        weighted: false,
+        normalize: false,
+    };
+    // Row 0 overflows on the way but its true sum is f64::MAX; row 1 really is beyond the
+    // range and saturates; row 2 overflows downwards.
+    let rows: &[&[f64]] = &[
+        &[f64::MAX, f64::MAX, -f64::MAX],
+        &[f64::MAX, f64::MAX, 0.0],
+        &[-f64::MAX, -f64::MAX, 1.0],
+    ];
+    assert_eq!(
+        aggregate(plain, rows, &[1.0; 3]).0,
+        [f64::MAX, f64::MAX, -f64::MAX]
+    );
+    // Weights that push a product past the range saturate as well.
+    let weighted = Aggregate::Sum {
+        weighted: true,
+        normalize: false,
+    };
+    let rows: &[&[f64]] = &[&[1e300], &[-1e300], &[1.0]];
+    assert_eq!(
+        aggregate(weighted, rows, &[1e10]).0,
+        [f64::MAX, -f64::MAX, 1e10]
+    );
+}
+
 // ---- order -----------------------------------------------------------------------------------
 
 #[test]
@@ -348,6 +388,47 @@ fn pareto_fronts_peel_non_dominated_layers() {
     // A chain gives one front per point; a constant column gives one front.
     assert_eq!(order(loose, &[&[1.0], &[3.0], &[2.0]]), [2, 0, 1]);
     assert_eq!(order(loose, &[&[-1.0], &[-1.0]]), [0, 0]);
+}
+
+#[test]
+fn signed_zeros_tie_in_every_order() {
+    // Minus a zero distance is -0.0: it equals 0.0, so it must tie with it everywhere.
+    let orders = [
+        Order::Condorcet(CondorcetPolicy::Copeland),
+        Order::Condorcet(CondorcetPolicy::SequentialMajority),
+        Order::Condorcet(CondorcetPolicy::ConfirmingDimensions),
+        Order::Lexicographic,
+        Order::Dominating {
+            strict: false,
+            policy: DominatingPolicy::MajorityRule,
+        },
+        Order::Dominating {
+            strict: true,
+            policy: DominatingPolicy::MajorityRule,
+        },
+        Order::Dominating {
+            strict: false,
+            policy: DominatingPolicy::ParetoFronts,
+        },
+        Order::Dominating {
+            strict: true,
+            policy: DominatingPolicy::ParetoFronts,
+        },
+    ];
+    for o in orders {
+        let sequential = matches!(
+            o,
+            Order::Condorcet(
+                CondorcetPolicy::SequentialMajority | CondorcetPolicy::ConfirmingDimensions
+            )
+        );
+        // Sequential rules keep the first of equals as the winner: ranks 0, 1.
+        let tied = if sequential { [0, 1] } else { [0, 0] };
+        assert_eq!(order(o, &[&[-0.0], &[0.0]]), tied, "{o:?} one measure");
+        assert_eq!(order(o, &[&[-0.0, 1.0], &[0.0, 1.0]]), tied, "{o:?}");
+        assert_eq!(order(o, &[&[1.0, -0.0], &[1.0, 0.0]]), tied, "{o:?}");
+        assert_eq!(order(o, &[&[0.0, 1.0], &[-0.0, 1.0]]), tied, "{o:?}");
+    }
 }
 
 #[test]

@@ -193,3 +193,35 @@ fn programs_survive_a_json_round_trip() {
         assert_eq!(back, program);
     }
 }
+
+/// The engine checks for an empty choice set before UPDATE_CUES (ARCHITECTURE.md): once `keep
+/// none` has fetched every room, the next iteration is rejected without running take-the-best,
+/// so `nested_runs` counts one meta-decision, where Algorithm 1 taken literally would run two.
+#[test]
+fn an_empty_choice_set_is_rejected_before_the_meta_decision_runs() {
+    use satisfice_engine::RejectReason;
+    use satisfice_engine::program::{Accept, KeepPolicy, Limit, SizeRel, Step, UpdateAlternatives};
+    let mut program = room_program();
+    let room = &mut program.subprograms[0];
+    room.states[0].step = Step::UpdateAlternatives(UpdateAlternatives::Keep {
+        policy: KeepPolicy::None,
+        capacity: Limit::Unlimited,
+    });
+    // Never accepts a non-empty choice, so a second iteration starts.
+    room.states[6].step = Step::Accept(Accept::Size {
+        rel: SizeRel::Eq,
+        n: 0,
+    });
+    program.validate().unwrap();
+    let mut visited = TableCue::new(vec![1.0; 4]);
+    let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
+    let mut doorway = TableCue::new(vec![0.5; 4]);
+    let mut distance = TableCue::new(vec![-1.0, -2.0, -3.0, -4.0]);
+    let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
+    let mut machine = Machine::new();
+    let d = machine.run(&program, &mut cues, 0);
+    assert!(!d.accepted);
+    assert_eq!(d.reason, Some(&RejectReason::NoAlternatives));
+    assert_eq!(d.iterations, 2);
+    assert_eq!(d.nested_runs, 1);
+}

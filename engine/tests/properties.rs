@@ -20,6 +20,7 @@ fn value() -> impl Strategy<Value = f64> {
     prop_oneof![
         Just(-1.0),
         Just(0.0),
+        Just(-0.0),
         Just(0.5),
         Just(1.0),
         Just(2.0),
@@ -32,6 +33,23 @@ fn matrix() -> impl Strategy<Value = (usize, usize, Vec<f64>)> {
     (1usize..10, 1usize..4).prop_flat_map(|(n, k)| {
         proptest::collection::vec(value(), n * k).prop_map(move |m| (n, k, m))
     })
+}
+
+/// Any finite value, with the edges of the range (the largest and smallest magnitudes, signed
+/// zeros) drawn often.
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        Just(f64::MAX),
+        Just(-f64::MAX),
+        Just(f64::MIN_POSITIVE),
+        Just(-f64::MIN_POSITIVE),
+        Just(5e-324),
+        Just(-5e-324),
+        Just(0.0),
+        Just(-0.0),
+        Just(1.0),
+        prop::num::f64::NORMAL | prop::num::f64::SUBNORMAL | prop::num::f64::ZERO,
+    ]
 }
 
 fn at(e: &[f64], n: usize, i: usize, a: usize) -> f64 {
@@ -87,10 +105,11 @@ fn dense(ranks: &[u32]) -> bool {
     (0..=max).all(|r| ranks.contains(&r))
 }
 
-/// Ranks agree with scores: better score, better rank; equal score, equal rank.
+/// Ranks agree with scores: better score, better rank; equal score (as reals: `-0.0` equals
+/// `0.0`), equal rank.
 fn agrees(ranks: &[u32], scores: &[f64]) -> bool {
     (0..ranks.len()).all(|i| {
-        (0..ranks.len()).all(|j| match scores[i].total_cmp(&scores[j]) {
+        (0..ranks.len()).all(|j| match scores[i].partial_cmp(&scores[j]).unwrap() {
             std::cmp::Ordering::Greater => ranks[i] < ranks[j],
             std::cmp::Ordering::Equal => ranks[i] == ranks[j],
             std::cmp::Ordering::Less => ranks[i] > ranks[j],
@@ -111,7 +130,69 @@ fn dominates(e: &[f64], n: usize, k: usize, i: usize, j: usize, strict: bool) ->
     }
 }
 
+fn all_aggregates() -> Vec<Aggregate> {
+    let mut aggregates = vec![
+        Aggregate::Identity,
+        Aggregate::Boolean(BoolOp::And),
+        Aggregate::Boolean(BoolOp::Or),
+        Aggregate::Signed(SignedPolicy::Tallying),
+        Aggregate::Signed(SignedPolicy::Dawes),
+    ];
+    for weighted in [false, true] {
+        for normalize in [false, true] {
+            aggregates.push(Aggregate::Sum {
+                weighted,
+                normalize,
+            });
+        }
+    }
+    aggregates
+}
+
 proptest! {
+    #[test]
+    fn every_aggregate_of_finite_values_is_finite(
+        (n, k, m) in (1usize..8, 1usize..5).prop_flat_map(|(n, k)| {
+            proptest::collection::vec(finite(), n * k).prop_map(move |m| (n, k, m))
+        }),
+        weights in proptest::collection::vec(finite(), 4),
+    ) {
+        for agg in all_aggregates() {
+            let mut e = Vec::new();
+            let cols = components::aggregate(agg, &m, n, &weights, &mut e);
+            prop_assert_eq!(e.len(), n * cols, "{:?}", agg);
+            prop_assert!(e.iter().all(|v| v.is_finite()), "{:?}: {:?} from {:?}", agg, e, m);
+            if let Aggregate::Sum { weighted: false, normalize: true } = agg {
+                // Each column maps into [0, 1], so the sum lies in [0, k].
+                prop_assert!(e.iter().all(|v| (0.0..=k as f64).contains(v)), "{:?}", e);
+            }
+            if k == 1 {
+                if let Aggregate::Sum { weighted: false, normalize: true } = agg {
+                    // One column: its minimum maps to 0 and, unless constant, its maximum to 1.
+                    let (lo, hi) = m.iter().fold((f64::MAX, -f64::MAX), |(a, b), v| (a.min(*v), b.max(*v)));
+                    for (v, x) in e.iter().zip(&m) {
+                        if *x == lo { prop_assert_eq!(*v, 0.0); }
+                        if *x == hi && hi > lo { prop_assert_eq!(*v, 1.0); }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_cues_draw_finite_values_within_their_range(
+        a in finite(),
+        b in finite(),
+        seed in any::<u64>(),
+    ) {
+        let (min, max) = if a < b { (a, b) } else { (b, a) };
+        prop_assume!(min < max);
+        let mut cue = UniformCue::new(min, max);
+        let mut out = Vec::new();
+        cue.evaluate(&[0, 1, 2, 3], &mut Rng::new(seed), &mut out).unwrap();
+        prop_assert!(out.iter().all(|v| v.is_finite() && (min..=max).contains(v)), "{:?} in [{}, {}]", out, min, max);
+    }
+
     #[test]
     fn every_take_has_the_indicator_property(
         scores in proptest::collection::vec(value(), 1..12),
