@@ -91,6 +91,7 @@ fn linear(c: &mut Criterion) {
         });
 
         let mut e = Vec::with_capacity(n * k);
+        let mut s = Scratch::default();
         for (name, agg) in [
             ("aggregate_identity", Aggregate::Identity),
             ("aggregate_boolean_and", Aggregate::Boolean(BoolOp::And)),
@@ -114,12 +115,11 @@ fn linear(c: &mut Criterion) {
             ),
         ] {
             g.bench_function(id(name, n, k), |b| {
-                b.iter(|| black_box(components::aggregate(agg, &m, n, &weights, &mut e)))
+                b.iter(|| black_box(components::aggregate(agg, &m, n, &weights, &mut e, &mut s)))
             });
         }
 
         let mut ranks = Vec::with_capacity(n);
-        let mut s = Scratch::default();
         for (name, order) in [
             (
                 "order_dominating_majority",

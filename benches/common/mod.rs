@@ -327,7 +327,14 @@ impl Board {
                 Success
             }
             Leaf::Aggregate(a) => {
-                self.e_cols = components::aggregate(a, &self.m, n, &self.weights, &mut self.e);
+                self.e_cols = components::aggregate(
+                    a,
+                    &self.m,
+                    n,
+                    &self.weights,
+                    &mut self.e,
+                    &mut self.scratch,
+                );
                 Success
             }
             Leaf::Order(o) => {

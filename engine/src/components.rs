@@ -24,6 +24,8 @@ use crate::rng::Rng;
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     idx: Vec<u32>,
+    rows: Vec<u32>,
+    wide: Vec<Wide>,
     scores: Vec<f64>,
     counts: Vec<u32>,
     flags: Vec<bool>,
@@ -118,6 +120,7 @@ pub fn aggregate(
     n: usize,
     weights: &[f64],
     out: &mut Vec<f64>,
+    s: &mut Scratch,
 ) -> usize {
     out.clear();
     if n == 0 {
@@ -176,37 +179,52 @@ pub fn aggregate(
                     1.0
                 }
             };
-            if normalize {
-                // A normalised term is at most |w| in size, so a sum can leave the finite range
-                // only when the weights' magnitudes add up beyond it. Then the weights are
-                // scaled down by a power of two (exactly) and the sums scaled back, saturating.
-                let total: f64 = (0..cols).map(|j| weight(j).abs()).sum();
-                let scale = if total.is_finite() { 1.0 } else { WEIGHT_SCALE };
-                for (j, column) in m.chunks_exact(n).enumerate() {
-                    let w = weight(j) * scale;
+            for (j, column) in m.chunks_exact(n).enumerate() {
+                let w = weight(j);
+                if normalize {
                     // A constant column maps to 0, not NaN.
                     if let Some(unit) = UnitInterval::of(column) {
                         for (slot, v) in out.iter_mut().zip(column) {
                             *slot += w * unit.map(*v);
                         }
                     }
-                }
-                if scale != 1.0 {
-                    for slot in out.iter_mut() {
-                        *slot = saturate(*slot / scale);
-                    }
-                }
-            } else {
-                for (j, column) in m.chunks_exact(n).enumerate() {
-                    let w = weight(j);
+                } else {
                     for (slot, v) in out.iter_mut().zip(column) {
                         *slot += w * v;
                     }
                 }
-                // A row whose running sum left the finite range is summed again, robustly.
-                for (i, slot) in out.iter_mut().enumerate() {
-                    if !slot.is_finite() {
-                        *slot = saturating_sum((0..cols).map(|j| (weight(j), at(m, n, i, j))));
+            }
+            // A row whose running sum left the finite range is summed again, in the same order
+            // and precision but with an unbounded exponent, and then saturates.
+            s.rows.clear();
+            s.rows.extend(
+                out.iter()
+                    .enumerate()
+                    .filter(|(_, v)| !v.is_finite())
+                    .map(|(i, _)| i as u32),
+            );
+            if !s.rows.is_empty() {
+                s.wide.clear();
+                s.wide.resize(s.rows.len(), Wide::ZERO);
+                for (j, column) in m.chunks_exact(n).enumerate() {
+                    let w = Wide::of(weight(j));
+                    let unit = if normalize {
+                        match UnitInterval::of(column) {
+                            Some(unit) => Some(unit),
+                            None => continue,
+                        }
+                    } else {
+                        None
+                    };
+                    for (&i, acc) in s.rows.iter().zip(s.wide.iter_mut()) {
+                        let v = column.get(i as usize).copied().unwrap_or(0.0);
+                        let v = unit.map_or(v, |u| u.map(v));
+                        *acc = acc.plus(w.times(Wide::of(v)));
+                    }
+                }
+                for (&i, acc) in s.rows.iter().zip(&s.wide) {
+                    if let Some(slot) = out.get_mut(i as usize) {
+                        *slot = acc.to_f64_saturating();
                     }
                 }
             }
@@ -215,46 +233,105 @@ pub fn aggregate(
     }
 }
 
-/// `2^-40`: scales weights whose magnitudes add up beyond the finite range (at most 2^32 of
-/// them, each below 2^1024) back into it.
-const WEIGHT_SCALE: f64 = f64::from_bits((1023 - 40) << 52);
-
-/// `2^-540`: at this scale a product of two finite values is below `2^968`, so a sum of up to
-/// `2^32` of them cannot overflow.
-const TERM_SCALE: f64 = f64::from_bits((1023 - 540) << 52);
-
-/// `2^-100`: a scaled product at least this large is at least `2^980` unscaled.
-const LARGE_TERM: f64 = f64::from_bits((1023 - 100) << 52);
-
-/// A finite value for a real that may lie beyond the finite range: ±`f64::MAX` for ±infinity.
-fn saturate(x: f64) -> f64 {
-    if x.is_finite() {
-        x
-    } else if x > 0.0 {
-        f64::MAX
-    } else if x < 0.0 {
-        -f64::MAX
-    } else {
-        0.0
-    }
+/// `2^e` for `e` in `[-1022, 1023]`.
+fn pow2(e: i64) -> f64 {
+    f64::from_bits(((1023 + e.clamp(-1022, 1023)) as u64) << 52)
 }
 
-/// `Σ w·v` over finite pairs without overflowing on the way: large products are summed at a
-/// scale where they cannot overflow, small ones as they are, and the total saturates at
-/// ±`f64::MAX` when the true sum lies beyond the finite range.
-fn saturating_sum(terms: impl Iterator<Item = (f64, f64)>) -> f64 {
-    let (mut large, mut small) = (0.0f64, 0.0f64);
-    for (w, v) in terms {
-        let scaled = (w * TERM_SCALE) * (v * TERM_SCALE);
-        // A smaller product is below 2^980 unscaled, so it cannot overflow by itself.
-        if scaled.abs() >= LARGE_TERM {
-            large += scaled;
+/// `x · 2^e`, exact unless the result is subnormal (one rounding) or beyond the finite range.
+fn scale(mut x: f64, mut e: i64) -> f64 {
+    while e > 1000 {
+        x *= pow2(1000);
+        e -= 1000;
+    }
+    while e < -1000 {
+        x *= pow2(-1000);
+        e += 1000;
+    }
+    x * pow2(e)
+}
+
+/// A float with f64's 53-bit significand and an unbounded exponent: `m · 2^e` with `|m|` in
+/// `[1, 2)`, or zero. Every operation rounds once, to nearest, like f64 arithmetic, so a sum in
+/// `Wide` is the f64 sum in the same order as if f64's exponent had no bounds.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Wide {
+    m: f64,
+    e: i64,
+}
+
+impl Wide {
+    /// Zero.
+    const ZERO: Wide = Wide { m: 0.0, e: 0 };
+
+    /// A finite f64, exactly (non-finite values count as zero).
+    fn of(x: f64) -> Wide {
+        if x == 0.0 || !x.is_finite() {
+            return Wide::ZERO;
+        }
+        // Subnormals are scaled up first, so the exponent field is the value's exponent.
+        let (x, bias) = if x.abs() < f64::MIN_POSITIVE {
+            (x * pow2(64), -64)
         } else {
-            small += w * v;
+            (x, 0)
+        };
+        let bits = x.to_bits();
+        let exponent = ((bits >> 52) & 0x7ff) as i64 - 1023;
+        let m = f64::from_bits((bits & !(0x7ff << 52)) | (1023 << 52));
+        Wide {
+            m,
+            e: exponent + bias,
         }
     }
-    let back = large / TERM_SCALE / TERM_SCALE;
-    saturate(back + small)
+
+    fn normalized(m: f64, e: i64) -> Wide {
+        let w = Wide::of(m);
+        if w.m == 0.0 {
+            Wide::ZERO
+        } else {
+            Wide { m: w.m, e: w.e + e }
+        }
+    }
+
+    /// The product, rounded once.
+    fn times(self, other: Wide) -> Wide {
+        if self.m == 0.0 || other.m == 0.0 {
+            return Wide::ZERO;
+        }
+        Wide::normalized(self.m * other.m, self.e + other.e)
+    }
+
+    /// The sum, rounded once.
+    fn plus(self, other: Wide) -> Wide {
+        if self.m == 0.0 {
+            return other;
+        }
+        if other.m == 0.0 {
+            return self;
+        }
+        let (big, small) = if self.e >= other.e {
+            (self, other)
+        } else {
+            (other, self)
+        };
+        // Past 2^-1100 of the larger, the smaller cannot move its rounding.
+        let d = big.e - small.e;
+        if d > 1100 {
+            return big;
+        }
+        Wide::normalized(big.m + scale(small.m, -d), big.e)
+    }
+
+    /// The nearest f64, or ±`f64::MAX` beyond the finite range.
+    fn to_f64_saturating(self) -> f64 {
+        if self.m == 0.0 {
+            0.0
+        } else if self.e > 1023 {
+            f64::MAX.copysign(self.m)
+        } else {
+            scale(self.m, self.e)
+        }
+    }
 }
 
 /// Min-max normalisation of one column to `[0, 1]`, finite for every finite input.

@@ -439,8 +439,14 @@ fn iterate<O: Observer>(
                     });
                 }
                 Step::Aggregate(agg) => {
-                    frame.e_cols =
-                        components::aggregate(agg, &frame.m, n, &frame.weights, &mut frame.e);
+                    frame.e_cols = components::aggregate(
+                        agg,
+                        &frame.m,
+                        n,
+                        &frame.weights,
+                        &mut frame.e,
+                        &mut frame.scratch,
+                    );
                     observer.event(Event::Aggregated {
                         depth,
                         rows: n,

@@ -42,7 +42,14 @@ fn take(t: Take, ranks: &[u32], seed: u64) -> Vec<u32> {
 fn aggregate(a: Aggregate, rows: &[&[f64]], weights: &[f64]) -> (Vec<f64>, usize) {
     let m = cols(rows);
     let mut out = Vec::new();
-    let k = components::aggregate(a, &m, rows.len(), weights, &mut out);
+    let k = components::aggregate(
+        a,
+        &m,
+        rows.len(),
+        weights,
+        &mut out,
+        &mut Scratch::default(),
+    );
     (out, k)
 }
 

@@ -159,7 +159,7 @@ proptest! {
     ) {
         for agg in all_aggregates() {
             let mut e = Vec::new();
-            let cols = components::aggregate(agg, &m, n, &weights, &mut e);
+            let cols = components::aggregate(agg, &m, n, &weights, &mut e, &mut Scratch::default());
             prop_assert_eq!(e.len(), n * cols, "{:?}", agg);
             prop_assert!(e.iter().all(|v| v.is_finite()), "{:?}: {:?} from {:?}", agg, e, m);
             if let Aggregate::Sum { weighted: false, normalize: true } = agg {

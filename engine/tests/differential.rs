@@ -1,0 +1,1195 @@
+//! Differential test: the engine against a straightforward reference implementation of
+//! `components.md` (Algorithm 1 and section 3), written here from the contract and the
+//! engine's documented decisions (ARCHITECTURE.md), without calling any engine code.
+//!
+//! Each case is a seeded random problem (alternatives, table cues with signed zeros, huge and
+//! tiny finite values and ties, a cue that depends on the whole choice set, sometimes a cue that
+//! fails, validities, weights, quality thresholds) and a random assembly drawn from every
+//! parameter value of every component, sometimes with a random take-the-best meta-decision.
+//! Both implementations run it with the same seed; every iteration of the entry decision (C,
+//! W, E, ranks, A', the verdict) and the outcome must agree.
+//!
+//! `SATISFICE_DIFFERENTIAL_CASES=N` runs more cases than CI's default.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use satisfice_engine::program::*;
+use satisfice_engine::{
+    CueError, Event, Machine, Observer, Options, PROGRAM_FORMAT_VERSION, Program, RejectReason,
+};
+
+// ---- the seeded generator, from its documented contract (engine/src/rng.rs) ----------------
+
+/// SplitMix64 with Lemire's unbiased bounded draws and a Fisher-Yates shuffle.
+#[derive(Clone)]
+struct Gen(u64);
+
+impl Gen {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in `[0, n)`: Lemire's multiply-and-reject.
+    fn below(&mut self, n: u64) -> u64 {
+        if n == 0 {
+            return 0;
+        }
+        let mut m = u128::from(self.next()) * u128::from(n);
+        if (m as u64) < n {
+            let threshold = n.wrapping_neg() % n;
+            while (m as u64) < threshold {
+                m = u128::from(self.next()) * u128::from(n);
+            }
+        }
+        (m >> 64) as u64
+    }
+
+    fn shuffle(&mut self, items: &mut [usize]) {
+        for i in (1..items.len()).rev() {
+            let j = self.below(i as u64 + 1) as usize;
+            items.swap(i, j);
+        }
+    }
+
+    fn pick<T: Clone>(&mut self, items: &[T]) -> T {
+        items[self.below(items.len() as u64) as usize].clone()
+    }
+
+    fn chance(&mut self, percent: u64) -> bool {
+        self.below(100) < percent
+    }
+}
+
+// ---- the reference ---------------------------------------------------------------------------
+
+/// A cue of a random problem.
+#[derive(Clone, Debug)]
+enum RefCue {
+    /// A value per alternative (possibly non-finite, which is a cue failure).
+    Table(Vec<f64>),
+    /// Depends on the whole choice set: the member at position `i` of C gets `len - 2i`.
+    Position,
+}
+
+impl RefCue {
+    fn values(&self, c: &[usize]) -> Vec<f64> {
+        match self {
+            RefCue::Table(t) => c.iter().map(|&a| t[a]).collect(),
+            RefCue::Position => (0..c.len())
+                .map(|i| c.len() as f64 - 2.0 * i as f64)
+                .collect(),
+        }
+    }
+}
+
+/// What the reference reports about each iteration of the entry decision.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Iteration {
+    c: Vec<u32>,
+    w: Vec<u32>,
+    e: Vec<f64>,
+    ranks: Vec<u32>,
+    taken: Vec<u32>,
+    accepted: Option<bool>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Outcome {
+    choice: Vec<u32>,
+    accepted: bool,
+    reason: Option<String>,
+    iterations: u32,
+    nested_runs: u32,
+}
+
+/// Why a reference decision was rejected; cue failures carry the cue's name.
+#[derive(Clone, Debug, PartialEq)]
+enum Reject {
+    NoAlternatives,
+    NoCues,
+    IterationLimit,
+    CueFailed(String),
+    NestingTooDeep,
+}
+
+impl Reject {
+    fn describe(&self) -> String {
+        match self {
+            Reject::NoAlternatives => "no_alternatives".into(),
+            Reject::NoCues => "no_cues".into(),
+            Reject::IterationLimit => "iteration_limit".into(),
+            Reject::CueFailed(c) => format!("cue_failed {c}"),
+            Reject::NestingTooDeep => "nesting_too_deep".into(),
+        }
+    }
+}
+
+struct Reference<'p> {
+    program: &'p Program,
+    cues: &'p [RefCue],
+    rng: Gen,
+    nested_runs: u32,
+    log: Vec<Iteration>,
+}
+
+/// The alternatives of one decision being run: for a meta-decision, its alternatives are the
+/// caller's cues `map[i]` with validities `validity[i]`.
+struct Frame {
+    alternatives: usize,
+    validity: Vec<Option<f64>>,
+}
+
+/// Reals compared as reals (so `-0.0 == 0.0`).
+fn cmp(a: f64, b: f64) -> std::cmp::Ordering {
+    a.partial_cmp(&b).expect("finite")
+}
+
+/// Dense ranks from a strict "better than" and an "equal to": the number of distinct classes
+/// of alternatives strictly better.
+fn dense_from(
+    n: usize,
+    better: impl Fn(usize, usize) -> bool,
+    equal: impl Fn(usize, usize) -> bool,
+) -> Vec<u32> {
+    (0..n)
+        .map(|i| {
+            let mut classes: Vec<usize> = Vec::new();
+            for j in 0..n {
+                if better(j, i) && !classes.iter().any(|&k| equal(k, j)) {
+                    classes.push(j);
+                }
+            }
+            classes.len() as u32
+        })
+        .collect()
+}
+
+fn dense_by_score(scores: &[f64]) -> Vec<u32> {
+    dense_from(
+        scores.len(),
+        |j, i| scores[j] > scores[i],
+        |a, b| scores[a] == scores[b],
+    )
+}
+
+/// Exact binary arithmetic for the sum's overflow path: a value is `±mag · 2^-2148` with
+/// `mag` a big unsigned integer (2^-2148 is the smallest product of two subnormals).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Exact {
+    negative: bool,
+    mag: [u64; Exact::LIMBS],
+}
+
+impl Exact {
+    const LIMBS: usize = 72;
+    const BIAS: i64 = 2148;
+
+    fn zero() -> Exact {
+        Exact {
+            negative: false,
+            mag: [0; Exact::LIMBS],
+        }
+    }
+
+    /// `sign · m · 2^e` of a finite f64.
+    fn parts(x: f64) -> (bool, u64, i64) {
+        let bits = x.to_bits();
+        let exp = ((bits >> 52) & 0x7ff) as i64;
+        let frac = bits & ((1 << 52) - 1);
+        if exp == 0 {
+            (bits >> 63 == 1, frac, -1074)
+        } else {
+            (bits >> 63 == 1, frac | (1 << 52), exp - 1075)
+        }
+    }
+
+    fn from_scaled(negative: bool, m: u128, e: i64) -> Exact {
+        let mut x = Exact::zero();
+        if m == 0 {
+            return x;
+        }
+        x.negative = negative;
+        let shift = (e + Exact::BIAS) as usize;
+        let (word, bit) = (shift / 64, shift % 64);
+        for (k, part) in [m as u64, (m >> 64) as u64].into_iter().enumerate() {
+            x.mag[word + k] |= part << bit;
+            if bit > 0 {
+                x.mag[word + k + 1] |= part >> (64 - bit);
+            }
+        }
+        x
+    }
+
+    /// The exact product of two f64s.
+    fn product(a: f64, b: f64) -> Exact {
+        let (na, ma, ea) = Exact::parts(a);
+        let (nb, mb, eb) = Exact::parts(b);
+        Exact::from_scaled(na != nb, u128::from(ma) * u128::from(mb), ea + eb)
+    }
+
+    fn top_bit(&self) -> Option<usize> {
+        (0..Exact::LIMBS)
+            .rev()
+            .find(|&k| self.mag[k] != 0)
+            .map(|k| k * 64 + 63 - self.mag[k].leading_zeros() as usize)
+    }
+
+    fn bit(&self, i: usize) -> u64 {
+        (self.mag[i / 64] >> (i % 64)) & 1
+    }
+
+    fn cmp_mag(&self, other: &Exact) -> std::cmp::Ordering {
+        for k in (0..Exact::LIMBS).rev() {
+            match self.mag[k].cmp(&other.mag[k]) {
+                std::cmp::Ordering::Equal => continue,
+                o => return o,
+            }
+        }
+        std::cmp::Ordering::Equal
+    }
+
+    fn add_mag(a: &[u64; Exact::LIMBS], b: &[u64; Exact::LIMBS]) -> [u64; Exact::LIMBS] {
+        let mut out = [0u64; Exact::LIMBS];
+        let mut carry = 0u64;
+        for k in 0..Exact::LIMBS {
+            let (s1, c1) = a[k].overflowing_add(b[k]);
+            let (s2, c2) = s1.overflowing_add(carry);
+            out[k] = s2;
+            carry = u64::from(c1) + u64::from(c2);
+        }
+        out
+    }
+
+    fn sub_mag(a: &[u64; Exact::LIMBS], b: &[u64; Exact::LIMBS]) -> [u64; Exact::LIMBS] {
+        let mut out = [0u64; Exact::LIMBS];
+        let mut borrow = 0u64;
+        for k in 0..Exact::LIMBS {
+            let (d1, b1) = a[k].overflowing_sub(b[k]);
+            let (d2, b2) = d1.overflowing_sub(borrow);
+            out[k] = d2;
+            borrow = u64::from(b1) + u64::from(b2);
+        }
+        out
+    }
+
+    /// The exact sum.
+    fn plus(&self, other: &Exact) -> Exact {
+        if self.negative == other.negative {
+            return Exact {
+                negative: self.negative,
+                mag: Exact::add_mag(&self.mag, &other.mag),
+            };
+        }
+        match self.cmp_mag(other) {
+            std::cmp::Ordering::Less => Exact {
+                negative: other.negative,
+                mag: Exact::sub_mag(&other.mag, &self.mag),
+            },
+            _ => Exact {
+                negative: self.negative,
+                mag: Exact::sub_mag(&self.mag, &other.mag),
+            },
+        }
+    }
+
+    /// Rounded to 53 significant bits, to nearest, ties to even (f64's precision, with no bound
+    /// on the exponent).
+    fn round53(mut self) -> Exact {
+        let Some(top) = self.top_bit() else {
+            return Exact::zero();
+        };
+        if top < 53 {
+            return self;
+        }
+        let cut = top - 52;
+        let guard = self.bit(cut - 1) == 1;
+        let sticky = (0..cut - 1).any(|i| self.bit(i) == 1);
+        let up = guard && (sticky || self.bit(cut) == 1);
+        for i in 0..cut {
+            self.mag[i / 64] &= !(1u64 << (i % 64));
+        }
+        if up {
+            let mut unit = [0u64; Exact::LIMBS];
+            unit[cut / 64] = 1 << (cut % 64);
+            self.mag = Exact::add_mag(&self.mag, &unit);
+        }
+        self
+    }
+
+    /// The nearest f64, or ±`f64::MAX` beyond the finite range.
+    fn to_f64_saturating(self) -> f64 {
+        let Some(top) = self.top_bit() else {
+            return 0.0;
+        };
+        if top as i64 - Exact::BIAS > 1023 {
+            return if self.negative { -f64::MAX } else { f64::MAX };
+        }
+        // The top 64 bits, the rest folded into a sticky bit, then scaled by powers of two.
+        let low = top.saturating_sub(63);
+        let mut head = 0u64;
+        for i in (low..=top).rev() {
+            head = (head << 1) | self.bit(i);
+        }
+        if (0..low).any(|i| self.bit(i) == 1) {
+            head |= 1;
+        }
+        let mut value = head as f64;
+        let mut e = low as i64 - Exact::BIAS;
+        while e > 0 {
+            let step = e.min(512);
+            value *= 2f64.powi(step as i32);
+            e -= step;
+        }
+        while e < 0 {
+            let step = (-e).min(512);
+            value /= 2f64.powi(step as i32);
+            e += step;
+        }
+        let value = if value.is_finite() { value } else { f64::MAX };
+        if self.negative { -value } else { value }
+    }
+}
+
+/// `Σ w·v` in column order with f64's precision and no bound on the exponent (each product
+/// and each partial sum rounded once), saturated at ±`f64::MAX`.
+fn unbounded_dot(terms: &[(f64, f64)]) -> f64 {
+    let mut acc = Exact::zero();
+    for &(w, v) in terms {
+        let term = Exact::product(w, v).round53();
+        acc = acc.plus(&term).round53();
+    }
+    acc.to_f64_saturating()
+}
+
+impl Reference<'_> {
+    /// Runs sub-program `id` at `depth`.
+    fn decide(
+        &mut self,
+        id: usize,
+        depth: u32,
+        frame: &Frame,
+    ) -> (Result<(), Reject>, Vec<usize>, u32) {
+        let sub = &self.program.subprograms[id];
+        let steps: Vec<Step> = sub.states.iter().map(|s| s.step).collect();
+        let gap = &sub.gap;
+        let mut c: Vec<usize> = Vec::new();
+        let mut taken: Vec<usize> = Vec::new();
+        let mut fetched = vec![false; frame.alternatives];
+        let mut w: Vec<usize> = Vec::new();
+        let mut used = vec![false; gap.cues.len()];
+        let mut iterations = 0u32;
+        loop {
+            if iterations >= sub.max_iterations {
+                return (Err(Reject::IterationLimit), taken, iterations);
+            }
+            iterations += 1;
+            let mut record = Iteration::default();
+            // UPDATE_ALTERNATIVES: keep.
+            let Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) = steps[0]
+            else {
+                panic!("not keep")
+            };
+            let cap = match capacity {
+                Limit::Unlimited => usize::MAX,
+                Limit::AtMost(k) => k as usize,
+            };
+            let kept: Vec<usize> = match policy {
+                KeepPolicy::All => c.clone(),
+                KeepPolicy::Taken => taken.clone(),
+                KeepPolicy::None => Vec::new(),
+            };
+            c = kept.into_iter().take(cap).collect();
+            for (a, f) in fetched.iter_mut().enumerate() {
+                if c.len() >= cap {
+                    break;
+                }
+                if !*f {
+                    *f = true;
+                    c.push(a);
+                }
+            }
+            record.c = c.iter().map(|&a| a as u32).collect();
+            if c.is_empty() {
+                self.keep_log(depth, record);
+                return (Err(Reject::NoAlternatives), Vec::new(), iterations);
+            }
+            // UPDATE_CUES.
+            match steps[1] {
+                Step::UpdateCues(UpdateCues::Fetch { reuse, iter_add }) => {
+                    let add = match iter_add {
+                        Limit::Unlimited => usize::MAX,
+                        Limit::AtMost(k) => k as usize,
+                    };
+                    if !reuse {
+                        w.clear();
+                    }
+                    let mut added = 0;
+                    for (j, u) in used.iter_mut().enumerate() {
+                        if added >= add {
+                            break;
+                        }
+                        if !*u {
+                            *u = true;
+                            w.push(j);
+                            added += 1;
+                        }
+                    }
+                }
+                Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
+                    w.clear();
+                    if depth >= self.program.max_depth {
+                        self.keep_log(depth, record);
+                        return (Err(Reject::NestingTooDeep), Vec::new(), iterations);
+                    }
+                    let map: Vec<usize> = (0..gap.cues.len()).filter(|&j| !used[j]).collect();
+                    let nested = Frame {
+                        alternatives: map.len(),
+                        validity: map.iter().map(|&j| gap.cues[j].validity).collect(),
+                    };
+                    self.nested_runs += 1;
+                    let (result, choice, _) = self.decide(decision.index(), depth + 1, &nested);
+                    match result {
+                        Ok(()) => {
+                            for a in choice {
+                                w.push(map[a]);
+                                used[map[a]] = true;
+                            }
+                        }
+                        Err(Reject::CueFailed(cue)) => {
+                            self.keep_log(depth, record);
+                            return (Err(Reject::CueFailed(cue)), Vec::new(), iterations);
+                        }
+                        Err(_) => {}
+                    }
+                }
+                _ => panic!("not an update_cues step"),
+            }
+            record.w = w.iter().map(|&j| j as u32).collect();
+            if w.is_empty() {
+                self.keep_log(depth, record);
+                return (Err(Reject::NoCues), Vec::new(), iterations);
+            }
+            // ASSESS: all cues, checked.
+            let n = c.len();
+            let mut m: Vec<Vec<f64>> = Vec::new(); // columns
+            for &j in &w {
+                let spec = &gap.cues[j];
+                let column: Vec<f64> = match spec.meta {
+                    Some(MetaCueKind::Validity) => {
+                        let mut col = Vec::new();
+                        for &a in &c {
+                            match frame.validity[a] {
+                                Some(v) => col.push(v),
+                                None => {
+                                    self.keep_log(depth, record);
+                                    return (
+                                        Err(Reject::CueFailed(spec.name.clone())),
+                                        Vec::new(),
+                                        iterations,
+                                    );
+                                }
+                            }
+                        }
+                        col
+                    }
+                    None => self.cues[j].values(&c),
+                };
+                if column.iter().any(|v| !v.is_finite()) {
+                    self.keep_log(depth, record);
+                    return (
+                        Err(Reject::CueFailed(spec.name.clone())),
+                        Vec::new(),
+                        iterations,
+                    );
+                }
+                m.push(column);
+            }
+            let weights: Vec<f64> = w.iter().map(|&j| gap.cues[j].weight).collect();
+            // AGGREGATE.
+            let Step::Aggregate(agg) = steps[3] else {
+                panic!()
+            };
+            let e: Vec<Vec<f64>> = aggregate(agg, &m, n, &weights);
+            record.e = e.iter().flatten().copied().collect();
+            // ORDER.
+            let Step::Order(order) = steps[4] else {
+                panic!()
+            };
+            let ranks = order_ranks(order, &e, n);
+            record.ranks = ranks.clone();
+            // TAKE.
+            let Step::Take(take) = steps[5] else { panic!() };
+            let positions = self.take(take, &ranks);
+            taken = positions.iter().map(|&p| c[p]).collect();
+            record.taken = taken.iter().map(|&a| a as u32).collect();
+            // ACCEPT.
+            let Step::Accept(accept) = steps[6] else {
+                panic!()
+            };
+            let accepted = match accept {
+                Accept::Always => true,
+                Accept::Size { rel, n: bound } => {
+                    let (s, b) = (taken.len(), bound as usize);
+                    match rel {
+                        SizeRel::Eq => s == b,
+                        SizeRel::Neq => s != b,
+                        SizeRel::Lt => s < b,
+                        SizeRel::Leq => s <= b,
+                        SizeRel::Gt => s > b,
+                        SizeRel::Geq => s >= b,
+                    }
+                }
+                Accept::Satisficing => {
+                    !positions.is_empty()
+                        && gap.quality.iter().all(|q| {
+                            let Some(col) = w.iter().position(|&j| j == q.cue as usize) else {
+                                return false;
+                            };
+                            positions.iter().all(|&p| {
+                                let v = m[col][p];
+                                match q.rel {
+                                    QualityRel::Above => v > q.value,
+                                    QualityRel::AtLeast => v >= q.value,
+                                }
+                            })
+                        })
+                }
+            };
+            record.accepted = Some(accepted);
+            self.keep_log(depth, record);
+            if accepted {
+                return (Ok(()), taken, iterations);
+            }
+        }
+    }
+
+    fn keep_log(&mut self, depth: u32, record: Iteration) {
+        if depth == 0 {
+            self.log.push(record);
+        }
+    }
+
+    fn take(&mut self, take: Take, ranks: &[u32]) -> Vec<usize> {
+        let n = ranks.len();
+        match take {
+            Take::TakeBest {
+                n: TakeCount::AllTied,
+                ..
+            } => (0..n).filter(|&p| ranks[p] == 0).collect(),
+            Take::TakeBest {
+                n: TakeCount::One,
+                random_ties,
+            } => {
+                let tied: Vec<usize> = (0..n).filter(|&p| ranks[p] == 0).collect();
+                let k = if random_ties {
+                    self.rng.below(tied.len() as u64) as usize
+                } else {
+                    0
+                };
+                tied.get(k).copied().into_iter().collect()
+            }
+            Take::EliminateWorst {
+                n: EliminateCount::AllTied,
+                force_take,
+                ..
+            } => {
+                let worst = ranks.iter().copied().max().unwrap_or(0);
+                if worst == 0 {
+                    if force_take {
+                        (0..n).collect()
+                    } else {
+                        Vec::new()
+                    }
+                } else {
+                    (0..n).filter(|&p| ranks[p] != worst).collect()
+                }
+            }
+            Take::EliminateWorst {
+                n: EliminateCount::Worst(count),
+                random_ties,
+                force_take,
+            } => {
+                let count = count as usize;
+                if count >= n {
+                    return if force_take {
+                        (0..n).collect()
+                    } else {
+                        Vec::new()
+                    };
+                }
+                // Worst first; among equal ranks the later position first, or the earlier in a
+                // seeded shuffle.
+                let mut order: Vec<usize> = (0..n).collect();
+                if random_ties {
+                    let mut shuffled: Vec<usize> = (0..n).collect();
+                    self.rng.shuffle(&mut shuffled);
+                    let mut key = vec![0usize; n];
+                    for (k, &p) in shuffled.iter().enumerate() {
+                        key[p] = k;
+                    }
+                    order.sort_by(|&a, &b| ranks[b].cmp(&ranks[a]).then(key[a].cmp(&key[b])));
+                } else {
+                    order.sort_by(|&a, &b| ranks[b].cmp(&ranks[a]).then(b.cmp(&a)));
+                }
+                let removed: Vec<usize> = order[..count].to_vec();
+                (0..n).filter(|p| !removed.contains(p)).collect()
+            }
+        }
+    }
+}
+
+fn aggregate(agg: Aggregate, m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<Vec<f64>> {
+    let row = |i: usize| -> Vec<f64> { m.iter().map(|col| col[i]).collect() };
+    let one = |f: &dyn Fn(&[f64]) -> f64| vec![(0..n).map(|i| f(&row(i))).collect::<Vec<f64>>()];
+    match agg {
+        Aggregate::Identity => m.to_vec(),
+        Aggregate::Boolean(BoolOp::And) => one(&|r| {
+            if r.iter().all(|v| *v != 0.0) {
+                1.0
+            } else {
+                0.0
+            }
+        }),
+        Aggregate::Boolean(BoolOp::Or) => one(&|r| {
+            if r.iter().any(|v| *v != 0.0) {
+                1.0
+            } else {
+                0.0
+            }
+        }),
+        Aggregate::Signed(SignedPolicy::Tallying) => {
+            one(&|r| r.iter().filter(|v| **v > 0.0).count() as f64)
+        }
+        Aggregate::Signed(SignedPolicy::Dawes) => one(&|r| {
+            let pos = r.iter().filter(|v| **v > 0.0).count() as f64;
+            pos - (r.len() as f64 - pos)
+        }),
+        Aggregate::Sum {
+            weighted,
+            normalize,
+        } => {
+            let w: Vec<f64> = (0..m.len())
+                .map(|j| if weighted { weights[j] } else { 1.0 })
+                .collect();
+            // Each column min-max to [0, 1] (a constant column to 0), computed on halves when
+            // its range overflows.
+            let columns: Vec<Vec<f64>> = m
+                .iter()
+                .map(|col| {
+                    if !normalize {
+                        return col.clone();
+                    }
+                    let lo = col.iter().copied().fold(f64::INFINITY, f64::min);
+                    let hi = col.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    if hi <= lo {
+                        return vec![0.0; col.len()];
+                    }
+                    col.iter()
+                        .map(|&v| {
+                            if (hi - lo).is_finite() {
+                                (v - lo) / (hi - lo)
+                            } else {
+                                (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0)
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            let sums = (0..n)
+                .map(|i| {
+                    let terms: Vec<(f64, f64)> =
+                        (0..m.len()).map(|j| (w[j], columns[j][i])).collect();
+                    // In column order; when that leaves the finite range, the same sum with an
+                    // unbounded exponent, saturated.
+                    let naive = terms.iter().fold(0.0, |acc, (w, v)| acc + w * v);
+                    if naive.is_finite() {
+                        naive
+                    } else {
+                        unbounded_dot(&terms)
+                    }
+                })
+                .collect();
+            vec![sums]
+        }
+    }
+}
+
+fn order_ranks(order: Order, e: &[Vec<f64>], n: usize) -> Vec<u32> {
+    let k = e.len();
+    let at = |i: usize, a: usize| e[a][i];
+    let sign = |x: f64| (x > 0.0) as i64 - (x < 0.0) as i64;
+    let net = |i: usize, j: usize| (0..k).map(|a| sign(at(i, a) - at(j, a))).sum::<i64>();
+    let conf = |i: usize, j: usize| (0..k).filter(|&a| at(i, a) > at(j, a)).count();
+    match order {
+        Order::Condorcet(CondorcetPolicy::Copeland) => {
+            let scores: Vec<f64> = (0..n)
+                .map(|i| {
+                    (0..n)
+                        .filter(|&j| j != i)
+                        .map(|j| sign(net(i, j) as f64) as f64)
+                        .sum()
+                })
+                .collect();
+            dense_by_score(&scores)
+        }
+        Order::Condorcet(policy) => {
+            let mut winner = 0;
+            for i in 1..n {
+                let replaces = if policy == CondorcetPolicy::ConfirmingDimensions {
+                    conf(i, winner) > conf(winner, i)
+                } else {
+                    net(i, winner) > 0
+                };
+                if replaces {
+                    winner = i;
+                }
+            }
+            (0..n).map(|i| u32::from(i != winner)).collect()
+        }
+        Order::Lexicographic => {
+            let compare = |i: usize, j: usize| {
+                (0..k)
+                    .map(|a| cmp(at(i, a), at(j, a)))
+                    .find(|o| o.is_ne())
+                    .unwrap_or(std::cmp::Ordering::Equal)
+            };
+            dense_from(
+                n,
+                |j, i| compare(j, i).is_gt(),
+                |a, b| compare(a, b).is_eq(),
+            )
+        }
+        Order::Dominating {
+            strict,
+            policy: DominatingPolicy::MajorityRule,
+        } => {
+            let scores: Vec<f64> = (0..n)
+                .map(|i| {
+                    (0..k)
+                        .filter(|&a| {
+                            let max = (0..n).map(|j| at(j, a)).fold(f64::NEG_INFINITY, f64::max);
+                            let attaining = (0..n).filter(|&j| at(j, a) == max).count();
+                            at(i, a) == max && (!strict || attaining == 1)
+                        })
+                        .count() as f64
+                })
+                .collect();
+            dense_by_score(&scores)
+        }
+        Order::Dominating {
+            strict,
+            policy: DominatingPolicy::ParetoFronts,
+        } => {
+            let dominates = |i: usize, j: usize| {
+                if strict {
+                    (0..k).all(|a| at(i, a) > at(j, a))
+                } else {
+                    (0..k).all(|a| at(i, a) >= at(j, a)) && (0..k).any(|a| at(i, a) > at(j, a))
+                }
+            };
+            // Peel non-dominated fronts.
+            let mut front = vec![u32::MAX; n];
+            let mut level = 0;
+            while front.contains(&u32::MAX) {
+                let layer: Vec<usize> = (0..n)
+                    .filter(|&i| front[i] == u32::MAX)
+                    .filter(|&i| !(0..n).any(|j| front[j] == u32::MAX && dominates(j, i)))
+                    .collect();
+                for i in layer {
+                    front[i] = level;
+                }
+                level += 1;
+            }
+            front
+        }
+    }
+}
+
+// ---- random problems and assemblies ------------------------------------------------------------
+
+/// Values with many ties, signed zeros, and the edges of the finite range.
+const VALUES: [f64; 16] = [
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    0.5,
+    2.0,
+    1.0,
+    0.0,
+    f64::MAX,
+    -f64::MAX,
+    1e308,
+    -1e308,
+    1e-308,
+    5e-324,
+    -5e-324,
+    f64::MIN_POSITIVE,
+];
+const WEIGHTS: [f64; 8] = [1.0, 2.0, 0.5, -1.0, 0.0, 1e10, 1e300, -f64::MAX];
+const VALIDITIES: [Option<f64>; 7] = [
+    None,
+    Some(0.3),
+    Some(0.5),
+    Some(0.6),
+    Some(0.6),
+    Some(0.8),
+    Some(1.0),
+];
+
+fn value(g: &mut Gen) -> f64 {
+    if g.chance(30) {
+        g.below(5) as f64 - 2.0
+    } else {
+        g.pick(&VALUES)
+    }
+}
+
+fn limit(g: &mut Gen, max: u32) -> Limit {
+    if g.chance(50) {
+        Limit::Unlimited
+    } else {
+        Limit::AtMost(1 + g.below(u64::from(max)) as u32)
+    }
+}
+
+/// A random assembly; `meta` for a meta-decision (which uses `fetch`).
+fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
+    let policy = g.pick(&[KeepPolicy::All, KeepPolicy::Taken, KeepPolicy::None]);
+    let update_cues = match take_the_best {
+        Some(decision) => UpdateCues::TakeTheBest { decision },
+        None => UpdateCues::Fetch {
+            reuse: g.chance(50),
+            iter_add: limit(g, 3),
+        },
+    };
+    let mut aggregates = vec![
+        Aggregate::Identity,
+        Aggregate::Boolean(BoolOp::And),
+        Aggregate::Boolean(BoolOp::Or),
+        Aggregate::Signed(SignedPolicy::Tallying),
+        Aggregate::Signed(SignedPolicy::Dawes),
+    ];
+    for weighted in [false, true] {
+        for normalize in [false, true] {
+            aggregates.push(Aggregate::Sum {
+                weighted,
+                normalize,
+            });
+        }
+    }
+    let mut orders = vec![
+        Order::Condorcet(CondorcetPolicy::Copeland),
+        Order::Condorcet(CondorcetPolicy::SequentialMajority),
+        Order::Condorcet(CondorcetPolicy::ConfirmingDimensions),
+        Order::Lexicographic,
+    ];
+    for strict in [false, true] {
+        for policy in [
+            DominatingPolicy::MajorityRule,
+            DominatingPolicy::ParetoFronts,
+        ] {
+            orders.push(Order::Dominating { strict, policy });
+        }
+    }
+    let take = if g.chance(40) {
+        Take::TakeBest {
+            n: g.pick(&[TakeCount::One, TakeCount::AllTied]),
+            random_ties: g.chance(50),
+        }
+    } else {
+        Take::EliminateWorst {
+            n: if g.chance(50) {
+                EliminateCount::AllTied
+            } else {
+                EliminateCount::Worst(1 + g.below(4) as u32)
+            },
+            random_ties: g.chance(50),
+            force_take: g.chance(60),
+        }
+    };
+    let accept = match g.below(3) {
+        0 => Accept::Always,
+        1 => Accept::Satisficing,
+        _ => Accept::Size {
+            rel: g.pick(&[
+                SizeRel::Eq,
+                SizeRel::Neq,
+                SizeRel::Lt,
+                SizeRel::Leq,
+                SizeRel::Gt,
+                SizeRel::Geq,
+            ]),
+            n: g.below(5) as u32,
+        },
+    };
+    [
+        Step::UpdateAlternatives(UpdateAlternatives::Keep {
+            policy,
+            capacity: limit(g, 4),
+        }),
+        Step::UpdateCues(update_cues),
+        Step::Assess(Assess::AllCues),
+        Step::Aggregate(g.pick(&aggregates)),
+        Step::Order(g.pick(&orders)),
+        Step::Take(take),
+        Step::Accept(accept),
+    ]
+}
+
+fn quality(g: &mut Gen, cues: usize) -> Vec<QualityBound> {
+    (0..g.below(3))
+        .map(|_| QualityBound {
+            cue: g.below(cues as u64) as u32,
+            rel: g.pick(&[QualityRel::Above, QualityRel::AtLeast]),
+            value: if g.chance(50) {
+                g.below(5) as f64 - 2.0
+            } else {
+                g.pick(&VALUES)
+            },
+        })
+        .collect()
+}
+
+/// A random problem: the program and its cues.
+fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
+    let alternatives = if g.chance(3) {
+        0
+    } else {
+        1 + g.below(6) as usize
+    };
+    let cue_count = 1 + g.below(4) as usize;
+    let mut cues = Vec::new();
+    let mut specs = Vec::new();
+    for j in 0..cue_count {
+        let cue = if g.chance(15) {
+            RefCue::Position
+        } else {
+            let mut table: Vec<f64> = (0..alternatives).map(|_| value(g)).collect();
+            if g.chance(4) && alternatives > 0 {
+                let a = g.below(alternatives as u64) as usize;
+                table[a] = g.pick(&[f64::NAN, f64::INFINITY]);
+            }
+            RefCue::Table(table)
+        };
+        cues.push(cue);
+        specs.push(CueSpec {
+            name: format!("/c{j}"),
+            validity: g.pick(&VALIDITIES),
+            weight: g.pick(&WEIGHTS),
+            meta: None,
+        });
+    }
+    let nested = g.chance(30);
+    let entry = SubProgram {
+        name: "entry".into(),
+        gap: GapSpec {
+            alternatives: AlternativesSpec::Named(
+                (0..alternatives).map(|i| format!("a{i}")).collect(),
+            ),
+            quality: quality(g, cue_count),
+            cues: specs,
+        },
+        states: SubProgram::loop_of(steps(g, nested.then_some(SubProgramId(1)))),
+        start: StateId(0),
+        max_iterations: 1 + g.below(8) as u32,
+    };
+    let mut subprograms = vec![entry];
+    if nested {
+        subprograms.push(SubProgram {
+            name: "meta".into(),
+            gap: GapSpec {
+                alternatives: AlternativesSpec::ParentCues,
+                cues: vec![CueSpec {
+                    name: "/validity".into(),
+                    validity: None,
+                    weight: g.pick(&WEIGHTS),
+                    meta: Some(MetaCueKind::Validity),
+                }],
+                quality: quality(g, 1),
+            },
+            states: SubProgram::loop_of(steps(g, None)),
+            start: StateId(0),
+            max_iterations: 1 + g.below(4) as u32,
+        });
+    }
+    let needed = u32::from(nested);
+    let program = Program {
+        format_version: PROGRAM_FORMAT_VERSION,
+        entry: SubProgramId(0),
+        max_depth: if g.chance(10) { 0 } else { needed },
+        subprograms,
+    };
+    program.validate().unwrap();
+    (program, cues)
+}
+
+// ---- running the engine ------------------------------------------------------------------------
+
+/// Records the entry decision's iterations as the engine reports them.
+#[derive(Default)]
+struct Recorder {
+    log: Vec<Iteration>,
+}
+
+impl Observer for Recorder {
+    fn event(&mut self, event: Event<'_>) {
+        match event {
+            Event::Iteration { depth: 0, .. } => self.log.push(Iteration::default()),
+            Event::Alternatives {
+                depth: 0,
+                choice_set,
+            } => self.last().c = choice_set.to_vec(),
+            Event::Cues {
+                depth: 0,
+                working_set,
+            } => self.last().w = working_set.to_vec(),
+            Event::Aggregated {
+                depth: 0, matrix, ..
+            } => self.last().e = matrix.to_vec(),
+            Event::Ordered { depth: 0, ranks } => self.last().ranks = ranks.to_vec(),
+            Event::Taken { depth: 0, choice } => self.last().taken = choice.to_vec(),
+            Event::Accept { depth: 0, accepted } => self.last().accepted = Some(accepted),
+            _ => {}
+        }
+    }
+}
+
+impl Recorder {
+    fn last(&mut self) -> &mut Iteration {
+        if self.log.is_empty() {
+            self.log.push(Iteration::default());
+        }
+        self.log.last_mut().unwrap()
+    }
+}
+
+fn engine_reason(r: &RejectReason) -> String {
+    match r {
+        RejectReason::NoAlternatives => "no_alternatives".into(),
+        RejectReason::NoCues => "no_cues".into(),
+        RejectReason::IterationLimit => "iteration_limit".into(),
+        RejectReason::CueFailed { cue, .. } => format!("cue_failed {cue}"),
+        RejectReason::NestingTooDeep => "nesting_too_deep".into(),
+        RejectReason::Malformed { message } => format!("malformed {message}"),
+    }
+}
+
+/// A problem's cue as the engine's host cue.
+struct Host(RefCue);
+
+impl satisfice_engine::Cue for Host {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        let members: Vec<usize> = choice.iter().map(|&a| a as usize).collect();
+        out.extend(self.0.values(&members));
+        Ok(())
+    }
+}
+
+fn run_engine(program: &Program, cues: &[RefCue], seed: u64) -> (Outcome, Vec<Iteration>) {
+    let mut hosts: Vec<Host> = cues.iter().cloned().map(Host).collect();
+    let mut dyn_cues: Vec<&mut dyn satisfice_engine::Cue> = hosts
+        .iter_mut()
+        .map(|h| h as &mut dyn satisfice_engine::Cue)
+        .collect();
+    let mut recorder = Recorder::default();
+    let mut machine = Machine::new();
+    let d = machine.run_with(program, Options::seed(seed), &mut dyn_cues, &mut recorder);
+    (
+        Outcome {
+            choice: d.choice.to_vec(),
+            accepted: d.accepted,
+            reason: d.reason.map(engine_reason),
+            iterations: d.iterations,
+            nested_runs: d.nested_runs,
+        },
+        recorder.log,
+    )
+}
+
+fn run_reference(program: &Program, cues: &[RefCue], seed: u64) -> (Outcome, Vec<Iteration>) {
+    let alternatives = match &program.subprograms[0].gap.alternatives {
+        AlternativesSpec::Named(names) => names.len(),
+        _ => panic!("entry decisions name their alternatives here"),
+    };
+    let mut r = Reference {
+        program,
+        cues,
+        rng: Gen(seed),
+        nested_runs: 0,
+        log: Vec::new(),
+    };
+    let frame = Frame {
+        alternatives,
+        validity: Vec::new(),
+    };
+    let (result, choice, iterations) = r.decide(0, 0, &frame);
+    (
+        Outcome {
+            choice: choice.iter().map(|&a| a as u32).collect(),
+            accepted: result.is_ok(),
+            reason: result.err().map(|e| e.describe()),
+            iterations,
+            nested_runs: r.nested_runs,
+        },
+        r.log,
+    )
+}
+
+#[test]
+fn the_engine_agrees_with_the_reference_on_random_problems_and_assemblies() {
+    let cases: u64 = std::env::var("SATISFICE_DIFFERENTIAL_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20_000);
+    let mut g = Gen(0x5A71_5F1C_E000_0010);
+    let mut seen_reasons = std::collections::BTreeSet::new();
+    let mut accepted = 0u64;
+    for case in 0..cases {
+        let (program, cues) = problem(&mut g);
+        let seed = g.next();
+        let (engine, engine_log) = run_engine(&program, &cues, seed);
+        let (reference, reference_log) = run_reference(&program, &cues, seed);
+        assert_eq!(
+            (&engine, &engine_log),
+            (&reference, &reference_log),
+            "case {case} (seed {seed}): engine (left) and reference (right) differ\nprogram: {}\ncues: {cues:?}",
+            program.to_json()
+        );
+        accepted += u64::from(engine.accepted);
+        seen_reasons.insert(
+            engine
+                .reason
+                .clone()
+                .map(|r| r.split(' ').next().unwrap_or("").to_owned()),
+        );
+    }
+    // The cases reach every outcome: accepted, and each rejection the problems can cause.
+    let expected: std::collections::BTreeSet<Option<String>> = [
+        None,
+        Some("no_alternatives"),
+        Some("no_cues"),
+        Some("iteration_limit"),
+        Some("cue_failed"),
+        Some("nesting_too_deep"),
+    ]
+    .into_iter()
+    .map(|r| r.map(str::to_owned))
+    .collect();
+    assert_eq!(seen_reasons, expected);
+    assert!(accepted > cases / 10, "only {accepted} of {cases} accepted");
+}
