@@ -154,3 +154,138 @@ fn a_path_that_is_neither_file_nor_folder_is_a_diagnostic() {
     assert!(err.contains("satisfice::io::read"), "{err}");
     assert!(err.contains("neither a file nor a folder"), "{err}");
 }
+
+/// Issue #10, item 6: a file reached twice is loaded once.
+#[test]
+fn a_file_reached_twice_is_checked_once() {
+    let (code, once_out, once) = run(&["check", "heuristics", "--format", "json"]);
+    assert_eq!(code, 0, "{once}");
+    for twice in [
+        &["check", "heuristics", "heuristics", "--format", "json"][..],
+        &[
+            "check",
+            "heuristics",
+            "heuristics/decisions",
+            "--format",
+            "json",
+        ],
+        &[
+            "check",
+            "heuristics",
+            "./heuristics/library/paper.toml",
+            "--format",
+            "json",
+        ],
+    ] {
+        let (code, out, err) = run(twice);
+        assert_eq!((code, &out, &err), (0, &once_out, &once), "{twice:?}");
+    }
+    // Human output too, file count included.
+    let (_, _, once) = run(&["check", "heuristics"]);
+    let (_, _, twice) = run(&["check", "heuristics", "heuristics/decisions"]);
+    assert_eq!(once, twice);
+    assert!(once.contains("checked 6 files"), "{once}");
+    // A file with errors, named two ways, reports each error once.
+    let (_, once, _) = run(&[
+        "check",
+        "--format",
+        "json",
+        "tests/data/err/unknown_key.toml",
+    ]);
+    let (_, twice, _) = run(&[
+        "check",
+        "--format",
+        "json",
+        "tests/data/err/unknown_key.toml",
+        "./tests/data/err/unknown_key.toml",
+    ]);
+    assert_eq!(once, twice);
+}
+
+#[test]
+fn data_inside_the_manifest_folder_is_loaded_once() {
+    let (code, out, err) = run(&[
+        "run",
+        "decide_on_room",
+        "--data",
+        "./heuristics/scenarios/book_search_room.toml",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    assert!(out.contains("accepted"), "{out}");
+    // A decision named again through another spelling is no duplicate of itself.
+    let (code, out, err) = run(&[
+        "run",
+        "decide_on_room",
+        "--manifests",
+        "heuristics",
+        "--manifests",
+        "./heuristics/decisions/decide_on_room.toml",
+        "--data",
+        "heuristics/scenarios/book_search_room.toml",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.is_empty(), "{err}");
+    assert!(out.contains("accepted"), "{out}");
+}
+
+/// Issue #10, item 5: a decision with errors still exists by name.
+#[test]
+fn data_for_a_decision_with_errors_is_checked_against_it() {
+    let dir = std::env::temp_dir().join(format!("satisfice-declared-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // `pick` is declared but fails to resolve (an unknown component).
+    std::fs::write(
+        dir.join("decision.toml"),
+        r#"kind = "decision"
+id = "pick"
+[gap]
+alternatives = ["a", "b"]
+cues = [{ id = "/score" }]
+[heuristic]
+update_alternatives = "keep"
+update_cues = "fetch"
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographc"
+take = "take_best"
+accept = "always"
+"#,
+    )
+    .unwrap();
+    // Its data has a real mistake of its own: a cue the gap does not have.
+    std::fs::write(
+        dir.join("data.toml"),
+        r#"kind = "data"
+decision = "pick"
+[[cues]]
+id = "/score"
+values = { a = 1, b = 2 }
+[[cues]]
+id = "/scroe"
+values = { a = 1, b = 2 }
+"#,
+    )
+    .unwrap();
+    // And another decision's file fails its schema, yet data for it is not "unknown".
+    std::fs::write(
+        dir.join("broken.toml"),
+        "kind = \"decision\"\nid = \"broken\"\nfrobnicate = 1\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("broken_data.toml"),
+        "kind = \"data\"\ndecision = \"broken\"\n[[cues]]\nid = \"/x\"\nvalues = { a = 1 }\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&["check", &dir.display().to_string()]);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(code, 1);
+    assert!(err.contains("unknown component `lexicographc`"), "{err}");
+    assert!(
+        err.contains("cue `/scroe` is not a cue of decision `pick`"),
+        "{err}"
+    );
+    assert!(!err.contains("unknown decision"), "{err}");
+    assert!(!err.contains("no decision is declared"), "{err}");
+}

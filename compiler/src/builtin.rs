@@ -2,11 +2,20 @@
 //!
 //! The paper library is the default library: a check or compile that is given no library of
 //! its own resolves components against it, so `satisfice check my_decision.toml` works alone.
+//! Likewise the paper's take-the-best decision fills in when a heuristic runs it (the
+//! `take_the_best` component does by default) and no manifest declares it.
 
 /// The shipped component library, as `(display name, text)` pairs.
 pub const LIBRARY: &[(&str, &str)] = &[(
     "heuristics/library/paper.toml",
     include_str!("../../heuristics/library/paper.toml"),
+)];
+
+/// The built-in decisions that fill in when a heuristic runs one and no manifest declares it:
+/// the paper's take-the-best, which the `take_the_best` component runs by default.
+pub const FALLBACK_DECISIONS: &[(&str, &str)] = &[(
+    "heuristics/decisions/take_the_best.toml",
+    include_str!("../../heuristics/decisions/take_the_best.toml"),
 )];
 
 /// The shipped decisions, as `(display name, text)` pairs: the meta-decisions that

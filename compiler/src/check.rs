@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use crate::builtin;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
 use crate::load::{Loaded, Manifest, Validators};
-use crate::resolve::{Workspace, resolve};
+use crate::resolve::{Input, Workspace, resolve};
 use crate::source::Sources;
 
 /// The outcome of checking a set of paths.
@@ -72,26 +72,34 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         .manifests
         .iter()
         .any(|m| matches!(m, Manifest::Library(..)));
-    let mut fallback = Vec::new();
+    // The built-in manifests are kept apart: the library only fills in when no library was
+    // given, and the built-in decisions only when one is run but not declared.
+    let before = loaded.manifests.len();
     if !has_library {
-        let before = loaded.manifests.len();
         for (name, text) in builtin::LIBRARY {
             loaded.load_text(name, (*text).to_owned(), validators);
         }
-        // The built-in library is kept apart so it only fills in when no library was given.
-        for m in loaded.manifests.drain(before..) {
-            if let Manifest::Library(f, l) = m {
-                fallback.push((f, l));
-            }
+    }
+    for (name, text) in builtin::FALLBACK_DECISIONS {
+        loaded.load_text(name, (*text).to_owned(), validators);
+    }
+    let mut fallback_library = Vec::new();
+    let mut fallback_decisions = Vec::new();
+    for m in loaded.manifests.drain(before..) {
+        match m {
+            Manifest::Library(f, l) => fallback_library.push((f, l)),
+            Manifest::Decision(f, d) => fallback_decisions.push((f, *d)),
+            Manifest::Data(..) => {}
         }
     }
     let mut diagnostics = loaded.diagnostics;
-    let workspace = resolve(
-        &loaded.manifests,
-        &fallback,
-        &loaded.sources,
-        &mut diagnostics,
-    );
+    let input = Input {
+        manifests: &loaded.manifests,
+        fallback_library: &fallback_library,
+        fallback_decisions: &fallback_decisions,
+        unloaded_decisions: &loaded.unloaded_decisions,
+    };
+    let workspace = resolve(input, &loaded.sources, &mut diagnostics);
     crate::lint::lint_workspace(&workspace, &loaded.sources, &mut diagnostics);
     diagnostic::sort(&mut diagnostics);
     Checked {

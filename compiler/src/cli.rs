@@ -60,9 +60,37 @@ pub struct DemoArgs {
 /// Where manifests come from, for the commands that compile.
 #[derive(Debug, clap::Args)]
 pub struct ManifestArgs {
-    /// Manifest files or folders to load.
-    #[arg(long = "manifests", value_name = "PATH", default_value = "heuristics")]
+    /// Manifest files or folders to load (repeatable) [default: heuristics]
+    #[arg(long = "manifests", value_name = "PATH")]
     pub manifests: Vec<PathBuf>,
+}
+
+/// The folder the compiling commands read when no `--manifests` is given.
+pub const DEFAULT_MANIFESTS: &str = "heuristics";
+
+impl ManifestArgs {
+    /// The paths to load: the given ones, or the default folder. `Err` is the diagnostic for a
+    /// default folder that does not exist here.
+    fn paths(&self) -> Result<Vec<PathBuf>, Box<Diagnostic>> {
+        if !self.manifests.is_empty() {
+            return Ok(self.manifests.clone());
+        }
+        let default = PathBuf::from(DEFAULT_MANIFESTS);
+        if default.exists() {
+            return Ok(vec![default]);
+        }
+        Err(Box::new(
+            Diagnostic::error(
+                Code::NotFound,
+                format!(
+                    "no `--manifests` given, and the default folder `{DEFAULT_MANIFESTS}/` does not exist here"
+                ),
+            )
+            .help(
+                "pass `--manifests PATH` (a manifest file or a folder of them; repeatable), or run from the folder that holds `heuristics/`",
+            ),
+        ))
+    }
 }
 
 /// Arguments of `satisfice enumerate`.
@@ -226,7 +254,10 @@ fn load(
     err: &mut dyn Write,
     colour: bool,
 ) -> Result<crate::check::Checked, u8> {
-    let mut paths = manifests.manifests.clone();
+    let mut paths = match manifests.paths() {
+        Ok(p) => p,
+        Err(diag) => return Err(report_error(err, colour, diag)),
+    };
     if let Some(d) = data {
         paths.push(d.to_path_buf());
     }
@@ -415,16 +446,13 @@ fn run_on_data(
 ) -> Result<DataRun, Box<Diagnostic>> {
     let d = find_decision(checked, decision)?;
     let name = data_path.display().to_string();
+    // The data file was loaded with the manifests, perhaps under another spelling of its path.
+    let file = checked.sources.find_path(data_path);
     let data = checked
         .workspace
         .data
         .iter()
-        .find(|x| {
-            checked
-                .sources
-                .get(x.file)
-                .is_some_and(|f| f.name() == name)
-        })
+        .find(|x| Some(x.file) == file)
         .ok_or_else(|| {
             Box::new(
                 Diagnostic::error(Code::BadCueData, format!("`{name}` holds no cue data"))

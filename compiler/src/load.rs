@@ -59,12 +59,17 @@ pub struct Loaded {
     pub manifests: Vec<Manifest>,
     /// The problems.
     pub diagnostics: Vec<Diagnostic>,
+    /// Decisions, by id, whose files failed their schema: they exist, but have no types.
+    pub unloaded_decisions: Vec<(FileId, String)>,
 }
 
 impl Loaded {
     /// Loads every `.toml` file at or below each path (folders are walked in name order).
+    /// A file reached twice (named twice, or through overlapping folders, or by two spellings
+    /// of its path) is loaded once, under the name it was first reached by.
     pub fn from_paths(paths: &[PathBuf], validators: &Validators) -> Loaded {
         let mut loaded = Loaded::default();
+        let mut seen: std::collections::HashSet<PathBuf> = std::collections::HashSet::new();
         for path in paths {
             let mut files = Vec::new();
             match collect_files(path, &mut files) {
@@ -77,7 +82,11 @@ impl Loaded {
                 ),
                 Ok(()) => {
                     for file in files {
-                        loaded.load_file(&file, validators);
+                        let canonical =
+                            std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
+                        if seen.insert(canonical.clone()) {
+                            loaded.load_file(&file, Some(canonical), validators);
+                        }
                     }
                 }
                 Err(diag) => loaded.diagnostics.push(*diag),
@@ -86,11 +95,21 @@ impl Loaded {
         loaded
     }
 
-    /// Reads and loads one file.
-    pub fn load_file(&mut self, path: &FsPath, validators: &Validators) {
+    /// Reads and loads one file; `canonical` is recorded as the file's path.
+    pub fn load_file(
+        &mut self,
+        path: &FsPath,
+        canonical: Option<PathBuf>,
+        validators: &Validators,
+    ) {
         let name = path.display().to_string();
         match std::fs::read(path) {
-            Ok(bytes) => self.load_bytes(&name, bytes, validators),
+            Ok(bytes) => {
+                let id = self.load_bytes(&name, bytes, validators);
+                if let Some(c) = canonical {
+                    self.sources.set_path(id, c);
+                }
+            }
             Err(e) => self.diagnostics.push(
                 Diagnostic::error(Code::ReadFailed, format!("cannot read `{name}`: {e}"))
                     .help("check the file's permissions"),
@@ -99,7 +118,7 @@ impl Loaded {
     }
 
     /// Loads one file's contents under a display name.
-    pub fn load_bytes(&mut self, name: &str, bytes: Vec<u8>, validators: &Validators) {
+    pub fn load_bytes(&mut self, name: &str, bytes: Vec<u8>, validators: &Validators) -> FileId {
         let text = match String::from_utf8(bytes) {
             Ok(text) => text,
             Err(e) => {
@@ -116,17 +135,16 @@ impl Loaded {
                         )
                         .help("save the file as UTF-8"),
                 );
-                return;
+                return id;
             }
         };
-        self.load_text(name, text, validators);
+        self.load_text(name, text, validators)
     }
 
-    /// Loads one file's text under a display name.
-    pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) {
+    /// Loads one file's text under a display name, returning the file's id.
+    pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
         if name.ends_with(".json") {
-            self.load_json(name, text, validators);
-            return;
+            return self.load_json(name, text, validators);
         }
         let (doc, errors) = toml::de::DeTable::parse_recoverable(&text);
         let syntax_ok = errors.is_empty();
@@ -143,9 +161,16 @@ impl Loaded {
                     .help("see https://toml.io for the syntax"),
             );
         }
-        if !syntax_ok {
-            return;
+        if syntax_ok {
+            self.check_loaded(id, validators);
         }
+        id
+    }
+
+    /// Steps three and four for a parsed file: its kind, its schema, its types. A decision
+    /// that fails them is still recorded by id, so other files can refer to it without being
+    /// told it does not exist.
+    fn check_loaded(&mut self, id: FileId, validators: &Validators) {
         let Some(file) = self.sources.get(id) else {
             return;
         };
@@ -155,8 +180,15 @@ impl Loaded {
         let mut diags = Vec::new();
         let manifest = check_document(id, file, doc, validators, &mut diags);
         self.diagnostics.extend(diags);
-        if let Some(m) = manifest {
-            self.manifests.push(m);
+        match manifest {
+            Some(m) => self.manifests.push(m),
+            None => {
+                let is_decision = doc.get("kind").and_then(Node::as_str) == Some("decision");
+                if let (true, Some(decision)) = (is_decision, doc.get("id").and_then(Node::as_str))
+                {
+                    self.unloaded_decisions.push((id, decision.to_owned()));
+                }
+            }
         }
     }
 }
@@ -164,26 +196,15 @@ impl Loaded {
 impl Loaded {
     /// Loads a manifest written as JSON (the same format; cue data is often generated). JSON
     /// keeps no spans here, so problems after parsing point at the start of the file.
-    fn load_json(&mut self, name: &str, text: String, validators: &Validators) {
-        let parsed: Result<Value, _> = serde_json::from_str(&text);
-        match parsed {
+    fn load_json(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
+        match serde_json::from_str::<Value>(&text) {
             Ok(value) => {
                 let node = json_node(&value);
                 let id = self
                     .sources
                     .add(SourceFile::new(name, text.as_str()).with_doc(node));
-                let Some(file) = self.sources.get(id) else {
-                    return;
-                };
-                let Some(doc) = file.doc() else {
-                    return;
-                };
-                let mut diags = Vec::new();
-                let manifest = check_document(id, file, doc, validators, &mut diags);
-                self.diagnostics.extend(diags);
-                if let Some(m) = manifest {
-                    self.manifests.push(m);
-                }
+                self.check_loaded(id, validators);
+                id
             }
             Err(e) => {
                 let offset = offset_of(&text, e.line(), e.column());
@@ -193,6 +214,7 @@ impl Loaded {
                         .at(id, offset..offset, "here")
                         .help("see https://json.org for the syntax"),
                 );
+                id
             }
         }
     }

@@ -52,15 +52,23 @@ impl Workspace {
     }
 }
 
+/// What resolution starts from: the loaded manifests and the built-in fallbacks.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Input<'a> {
+    /// The manifests that loaded.
+    pub manifests: &'a [Manifest],
+    /// The library used when `manifests` holds none (the built-in paper library).
+    pub fallback_library: &'a [(FileId, LibraryManifest)],
+    /// Built-in decisions (the paper's take-the-best), used when some component or pin runs a
+    /// decision of that id and no manifest declares one.
+    pub fallback_decisions: &'a [(FileId, DecisionManifest)],
+    /// Decisions whose files failed their schema, by id: they are declared, but have no types.
+    pub unloaded_decisions: &'a [(FileId, String)],
+}
+
 /// Resolves loaded manifests into a workspace, appending diagnostics.
-///
-/// When `manifests` holds no library, `fallback_library` (the built-in paper library) is used.
-pub fn resolve(
-    manifests: &[Manifest],
-    fallback_library: &[(FileId, LibraryManifest)],
-    sources: &Sources,
-    diags: &mut Vec<Diagnostic>,
-) -> Workspace {
+pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>) -> Workspace {
+    let manifests = input.manifests;
     let mut ws = Workspace::default();
     let mut cx = Cx { sources, diags };
 
@@ -72,7 +80,11 @@ pub fn resolve(
         })
         .collect();
     if libraries.is_empty() {
-        libraries = fallback_library.iter().map(|(f, l)| (*f, l)).collect();
+        libraries = input
+            .fallback_library
+            .iter()
+            .map(|(f, l)| (*f, l))
+            .collect();
     }
     let mut declared: HashMap<String, (FileId, Path)> = HashMap::new();
     for (file, lib) in libraries {
@@ -94,9 +106,10 @@ pub fn resolve(
     }
     cx.check_incompatible(&ws);
 
+    let mut decisions: Vec<Located<DecisionManifest>> = Vec::new();
     for m in manifests {
         if let Manifest::Decision(file, d) = m {
-            if let Some(first) = ws.decision(&d.id) {
+            if let Some(first) = decisions.iter().find(|x| x.item.id == d.id) {
                 let path = Path::root();
                 cx.duplicate(
                     "decision",
@@ -108,25 +121,55 @@ pub fn resolve(
                 );
                 continue;
             }
-            ws.decisions.push(Located {
+            decisions.push(Located {
                 file: *file,
                 path: Path::root(),
                 item: (**d).clone(),
             });
         }
     }
-    let names: Vec<String> = ws.decisions.iter().map(|d| d.item.id.clone()).collect();
-    let mut good = Vec::new();
-    for d in &ws.decisions {
-        good.push(cx.check_decision(&ws, d, &names));
+    let unloaded: HashSet<&str> = input
+        .unloaded_decisions
+        .iter()
+        .map(|(_, id)| id.as_str())
+        .collect();
+    // A built-in decision fills in for one that is run but not declared, provided it resolves
+    // against the library in use (a library of one's own may lack its components).
+    for (file, d) in input.fallback_decisions {
+        let declared =
+            unloaded.contains(d.id.as_str()) || decisions.iter().any(|x| x.item.id == d.id);
+        if declared || !is_run(&ws, &decisions, &d.id) {
+            continue;
+        }
+        let located = Located {
+            file: *file,
+            path: Path::root(),
+            item: d.clone(),
+        };
+        let mut scratch = Vec::new();
+        let mut quiet = Cx {
+            sources,
+            diags: &mut scratch,
+        };
+        if quiet.check_decision(&ws, &located, &[]) {
+            decisions.push(located);
+        }
     }
-    let mut keep = good.into_iter();
-    ws.decisions.retain(|_| keep.next().unwrap_or(false));
+    let mut names: Vec<String> = decisions.iter().map(|d| d.item.id.clone()).collect();
+    names.extend(unloaded.iter().map(|id| (*id).to_owned()));
+    let mut failed = Vec::new();
+    for d in decisions {
+        if cx.check_decision(&ws, &d, &names) {
+            ws.decisions.push(d);
+        } else {
+            failed.push(d);
+        }
+    }
     cx.check_cycles(&ws);
 
     for m in manifests {
         if let Manifest::Data(file, data) = m {
-            if cx.check_data(&ws, *file, data) {
+            if cx.check_data(&ws, &failed, &unloaded, *file, data) {
                 ws.data.push(Located {
                     file: *file,
                     path: Path::root(),
@@ -136,6 +179,24 @@ pub fn resolve(
         }
     }
     ws
+}
+
+/// Whether some component runs decision `id` by default, or some heuristic names it.
+fn is_run(ws: &Workspace, decisions: &[Located<DecisionManifest>], id: &str) -> bool {
+    let by_default = ws
+        .components
+        .iter()
+        .any(|c| c.item.nested.as_ref().is_some_and(|n| n.default == id));
+    let named = decisions.iter().any(|d| {
+        d.item
+            .heuristic
+            .slots()
+            .iter()
+            .map(|(_, c)| *c)
+            .chain(&d.item.heuristic.prefer)
+            .any(|c| matches!(c, SlotChoice::Pinned(p) if p.decision.as_deref() == Some(id)))
+    });
+    by_default || named
 }
 
 /// Whether `value` lies in the domain.
@@ -920,26 +981,46 @@ impl Cx<'_> {
         self.push(diag.help("a meta-decision must end in a decision whose cues are fixed, such as one using `fetch`"));
     }
 
-    /// Checks cue data against its decision; true when it is usable.
-    fn check_data(&mut self, ws: &Workspace, file: FileId, data: &DataManifest) -> bool {
+    /// Checks cue data against its decision; true when it is usable. Data for a decision that
+    /// failed its own checks is still checked against that decision's gap; data for a decision
+    /// whose file failed its schema is left alone (that file's errors say what is wrong).
+    fn check_data(
+        &mut self,
+        ws: &Workspace,
+        failed: &[Located<DecisionManifest>],
+        unloaded: &HashSet<&str>,
+        file: FileId,
+        data: &DataManifest,
+    ) -> bool {
         let before = self.diags.len();
-        let Some(decision) = ws.decision(&data.decision) else {
-            let diag = Diagnostic::error(
-                Code::UnknownDecision,
-                format!("unknown decision `{}`", data.decision),
-            )
-            .at(
-                file,
-                self.span(file, &Path::root().key("decision"), Part::Value),
-                "no such decision",
-            )
-            .help(unknown_name_help(
-                "decision",
-                &data.decision,
-                ws.decisions.iter().map(|d| d.item.id.as_str()),
-            ));
-            self.push(diag);
-            return false;
+        let (decision, usable) = match ws.decision(&data.decision) {
+            Some(d) => (d, true),
+            None => match failed.iter().find(|d| d.item.id == data.decision) {
+                Some(d) => (d, false),
+                None if unloaded.contains(data.decision.as_str()) => return false,
+                None => {
+                    let diag = Diagnostic::error(
+                        Code::UnknownDecision,
+                        format!("unknown decision `{}`", data.decision),
+                    )
+                    .at(
+                        file,
+                        self.span(file, &Path::root().key("decision"), Part::Value),
+                        "no such decision",
+                    )
+                    .help(unknown_name_help(
+                        "decision",
+                        &data.decision,
+                        ws.decisions
+                            .iter()
+                            .chain(failed)
+                            .map(|d| d.item.id.as_str())
+                            .chain(unloaded.iter().copied()),
+                    ));
+                    self.push(diag);
+                    return false;
+                }
+            },
         };
         let gap = &decision.item.gap;
         let alternatives: Vec<&str> = match (&data.alternatives, &gap.alternatives) {
@@ -1102,7 +1183,7 @@ impl Cx<'_> {
                 self.push(diag);
             }
         }
-        self.diags.len() == before
+        usable && self.diags.len() == before
     }
 }
 

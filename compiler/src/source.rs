@@ -64,12 +64,14 @@ pub enum Part {
     Value,
 }
 
-/// A source file: its display name, its text and its parsed document, if it parsed at all.
+/// A source file: its display name, its text, its parsed document if it parsed at all, and
+/// for a file read from disk its canonical path.
 #[derive(Debug)]
 pub struct SourceFile {
     name: String,
     text: Arc<str>,
     doc: Option<Node>,
+    path: Option<std::path::PathBuf>,
 }
 
 /// A parsed TOML value with its span: the owned, spanned document the loader builds once.
@@ -120,6 +122,14 @@ impl Node {
         }
     }
 
+    /// The string, if this is one.
+    pub fn as_str(&self) -> Option<&str> {
+        match &self.value {
+            NodeValue::String(s) => Some(s),
+            _ => None,
+        }
+    }
+
     /// The value of `key`, if this is a table that has it.
     pub fn get(&self, key: &str) -> Option<&Node> {
         self.as_table()?
@@ -136,7 +146,13 @@ impl SourceFile {
             name: name.into(),
             text: text.into(),
             doc: None,
+            path: None,
         }
+    }
+
+    /// The canonical path of a file read from disk (`None` for built-in or in-memory text).
+    pub fn path(&self) -> Option<&std::path::Path> {
+        self.path.as_deref()
     }
 
     /// Attaches the parsed document.
@@ -226,6 +242,21 @@ impl Sources {
     /// The file with this id.
     pub fn get(&self, id: FileId) -> Option<&SourceFile> {
         self.files.get(id.0)
+    }
+
+    /// Records the canonical path a file was read from.
+    pub fn set_path(&mut self, id: FileId, path: std::path::PathBuf) {
+        if let Some(f) = self.files.get_mut(id.0) {
+            f.path = Some(path);
+        }
+    }
+
+    /// The file read from `path` (compared canonically), if it was loaded.
+    pub fn find_path(&self, path: &std::path::Path) -> Option<FileId> {
+        let canonical = std::fs::canonicalize(path).ok()?;
+        self.iter()
+            .find(|(_, f)| f.path() == Some(canonical.as_path()))
+            .map(|(id, _)| id)
     }
 
     /// Every file with its id.

@@ -29,3 +29,81 @@ fn exit_codes() {
     );
     assert_eq!(satisfice(&["check"]).status.code(), Some(2));
 }
+
+/// Issue #10, item 13: outside the repository the default `heuristics/` is missing, and the
+/// error says so; a decision that runs take-the-best works without its file.
+#[test]
+fn outside_the_repository() {
+    let dir = std::env::temp_dir().join(format!("satisfice-outside-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .args(args)
+            .current_dir(&dir)
+            .output()
+            .expect("run satisfice")
+    };
+    let out = run(&["compile", "decide_on_room", "-o", "x.json"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("satisfice::io::not-found"), "{stderr}");
+    assert!(
+        stderr.contains("the default folder `heuristics/`"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("--manifests"), "{stderr}");
+
+    std::fs::write(
+        dir.join("pick.toml"),
+        r#"kind = "decision"
+id = "pick"
+[gap]
+alternatives = ["a", "b", "c"]
+cues = [
+  { id = "/x", validity = 0.9 },
+  { id = "/y", validity = 0.7 },
+]
+[gap.requirements]
+size = { rel = "eq", n = 1 }
+[heuristic]
+update_alternatives = { component = "keep", policy = "taken" }
+update_cues = "take_the_best"
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographic"
+take = "eliminate_worst"
+accept = "size"
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("data.toml"),
+        r#"kind = "data"
+decision = "pick"
+[[cues]]
+id = "/x"
+values = { a = 1, b = 1, c = 0 }
+[[cues]]
+id = "/y"
+values = { a = 0, b = 1, c = 1 }
+"#,
+    )
+    .unwrap();
+    let check = run(&["check", "pick.toml", "data.toml"]);
+    assert_eq!(
+        check.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&check.stderr)
+    );
+    let out = run(&["run", "pick", "--manifests", ".", "--data", "data.toml"]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("choice: b"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
