@@ -25,7 +25,7 @@ use satisfice::compiler::search::{Flow, Requirement, full_domains, search, sizes
 use satisfice::compiler::select::{Candidate, Selection, Why};
 use satisfice::engine::{Cue, Machine, Options, Rng, TableCue};
 
-fn gap(size: Option<(SizeRelation, u32)>, quality: Option<f64>) -> Gap {
+fn gap(size: Option<(SizeRelation, u32)>, quality: Option<(QualityRelation, f64)>) -> Gap {
     let cue = |id: &str, validity: f64| CueDecl {
         id: id.into(),
         about: None,
@@ -41,9 +41,9 @@ fn gap(size: Option<(SizeRelation, u32)>, quality: Option<f64>) -> Gap {
         requirements: Requirements {
             size: size.map(|(rel, n)| SizeRequirement { rel, n }),
             quality: quality
-                .map(|value| QualityRequirement {
+                .map(|(rel, value)| QualityRequirement {
                     cue: "/a".into(),
-                    rel: QualityRelation::AtLeast,
+                    rel,
                     value,
                 })
                 .into_iter()
@@ -80,7 +80,15 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
         (Some((SizeRelation::Eq, 1)), None),
         (Some((SizeRelation::Leq, 2)), None),
         (Some((SizeRelation::Geq, 2)), None),
-        (Some((SizeRelation::Eq, 1)), Some(0.0)),
+        (
+            Some((SizeRelation::Eq, 1)),
+            Some((QualityRelation::AtLeast, 0.0)),
+        ),
+        (
+            Some((SizeRelation::Eq, 1)),
+            Some((QualityRelation::AtMost, 0.5)),
+        ),
+        (None, Some((QualityRelation::Below, 1.0))),
     ];
     let mut machine = Machine::new();
     let (mut checked_admissible, mut checked_never, mut accepted) = (0u64, 0u64, 0u64);
@@ -163,10 +171,10 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
                         assembly.iter().map(|c| lib.describe(c)).collect::<Vec<_>>(),
                         d.choice.len()
                     );
-                    if let Some(t) = quality {
+                    if let Some((rel, t)) = quality {
                         for &alt in d.choice {
                             assert!(
-                                tables[0][alt as usize] >= t,
+                                rel.holds(tables[0][alt as usize], t),
                                 "assembly {index} broke the quality threshold"
                             );
                         }

@@ -232,13 +232,74 @@ pub fn sort(diags: &mut Vec<Diagnostic>) {
     diags.dedup();
 }
 
-/// A "did you mean" suggestion: the closest candidate, if it is close enough.
+/// Word pairs of opposite meaning: a name is never suggested for its opposite, however alike
+/// they are spelled (`at_most` is not a typo of `at_least`).
+const OPPOSITES: &[(&str, &str)] = &[
+    ("least", "most"),
+    ("min", "max"),
+    ("minimum", "maximum"),
+    ("above", "below"),
+    ("over", "under"),
+    ("lower", "upper"),
+    ("lt", "gt"),
+    ("leq", "geq"),
+    ("eq", "neq"),
+    ("true", "false"),
+    ("and", "or"),
+    ("all", "none"),
+    ("first", "last"),
+    ("best", "worst"),
+    ("before", "after"),
+    ("increase", "decrease"),
+    ("ascending", "descending"),
+    ("asc", "desc"),
+    ("include", "exclude"),
+    ("enable", "disable"),
+    ("on", "off"),
+    ("yes", "no"),
+];
+
+/// Whether two names mean opposite things: they differ in one word that is the other's
+/// opposite, or one is the other with a negating prefix (`weighted`, `unweighted`).
+pub fn opposite(a: &str, b: &str) -> bool {
+    let (a, b) = (a.to_lowercase(), b.to_lowercase());
+    let words_a: Vec<&str> = a.split(['_', '-', ' ']).collect();
+    let words_b: Vec<&str> = b.split(['_', '-', ' ']).collect();
+    if words_a.len() != words_b.len() {
+        return false;
+    }
+    let differing: Vec<(&str, &str)> = words_a
+        .iter()
+        .zip(&words_b)
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| (*x, *y))
+        .collect();
+    let [(x, y)] = differing.as_slice() else {
+        return false;
+    };
+    let negated = |w: &str, v: &str| {
+        ["un", "non", "in", "not_"]
+            .iter()
+            .any(|p| w.strip_prefix(p) == Some(v))
+    };
+    OPPOSITES
+        .iter()
+        .any(|(p, q)| (x == p && y == q) || (x == q && y == p))
+        || negated(x, y)
+        || negated(y, x)
+}
+
+/// A "did you mean" suggestion: the closest candidate, if it is close enough and does not mean
+/// the opposite.
 pub fn did_you_mean<'a>(
     wanted: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<&'a str> {
     let mut best: Option<(f64, &str)> = None;
     for c in candidates {
+        if opposite(wanted, c) {
+            continue;
+        }
         let score = strsim::jaro_winkler(&wanted.to_lowercase(), &c.to_lowercase());
         if score >= 0.8 && best.is_none_or(|(s, _)| score > s) {
             best = Some((score, c));
@@ -421,4 +482,29 @@ pub fn render_json(diags: &[Diagnostic], sources: &Sources) -> String {
         out.push('\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{did_you_mean, opposite};
+
+    #[test]
+    fn opposites_are_never_suggested() {
+        assert_eq!(did_you_mean("at_most", ["above", "at_least"]), None);
+        assert_eq!(did_you_mean("below", ["above", "at_least"]), None);
+        assert_eq!(did_you_mean("weighted", ["unweighted"]), None);
+        assert_eq!(did_you_mean("max", ["min"]), None);
+        assert_eq!(did_you_mean("leq", ["geq"]), None);
+        assert!(opposite("all_tied", "none_tied"));
+        assert!(!opposite("at_least", "at_lest"));
+        // Typos still get their suggestion.
+        assert_eq!(
+            did_you_mean("at_lest", ["above", "at_least"]),
+            Some("at_least")
+        );
+        assert_eq!(
+            did_you_mean("at_mots", ["at_least", "at_most"]),
+            Some("at_most")
+        );
+    }
 }

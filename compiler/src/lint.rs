@@ -7,7 +7,7 @@
 //! preferences that matched nothing.
 
 use crate::diagnostic::{Code, Diagnostic};
-use crate::manifest::{DecisionManifest, ParamValue, QualityRelation, Slot};
+use crate::manifest::{DecisionManifest, ParamValue, Slot};
 use crate::model::{Library, slot_index};
 use crate::resolve::{Located, Workspace};
 use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, select};
@@ -352,16 +352,16 @@ fn unused_cues(
                         .cues
                         .iter()
                         .any(|c| c.id == q.cue && c.meta.is_some());
-                    let passes = match q.rel {
-                        QualityRelation::Above => validity > q.value,
-                        QualityRelation::AtLeast => validity >= q.value,
-                    };
+                    let passes = q.rel.holds(validity, q.value);
                     if is_validity && !passes {
                         warn(
                             i,
                             format!(
-                                "validity {validity} is below the threshold {} of `{}`",
-                                q.value, nested.item.id
+                                "validity {} fails the threshold `{} {}` of `{}`",
+                                crate::report::number(validity),
+                                q.rel.symbol(),
+                                crate::report::number(q.value),
+                                nested.item.id
                             ),
                         );
                     }

@@ -227,6 +227,8 @@ pub fn gap_spec(gap: &Gap) -> Result<GapSpec, LowerError> {
             rel: match q.rel {
                 QualityRelation::Above => QualityRel::Above,
                 QualityRelation::AtLeast => QualityRel::AtLeast,
+                QualityRelation::Below => QualityRel::Below,
+                QualityRelation::AtMost => QualityRel::AtMost,
             },
             value: q.value,
         });

@@ -488,7 +488,7 @@ pub enum SizeRelation {
 pub struct QualityRequirement {
     /// The cue the threshold applies to; one of the gap's cues.
     pub cue: String,
-    /// `above` (strictly greater) or `at_least`.
+    /// `above` (strictly greater), `at_least`, `below` (strictly less) or `at_most`.
     pub rel: QualityRelation,
     /// The threshold.
     pub value: f64,
@@ -502,6 +502,32 @@ pub enum QualityRelation {
     Above,
     /// Greater than or equal to the threshold.
     AtLeast,
+    /// Strictly less than the threshold.
+    Below,
+    /// Less than or equal to the threshold.
+    AtMost,
+}
+
+impl QualityRelation {
+    /// Whether `v` stands in this relation to `threshold`.
+    pub fn holds(self, v: f64, threshold: f64) -> bool {
+        match self {
+            QualityRelation::Above => v > threshold,
+            QualityRelation::AtLeast => v >= threshold,
+            QualityRelation::Below => v < threshold,
+            QualityRelation::AtMost => v <= threshold,
+        }
+    }
+
+    /// The relation as a symbol: `>`, `≥`, `<` or `≤`.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            QualityRelation::Above => ">",
+            QualityRelation::AtLeast => "≥",
+            QualityRelation::Below => "<",
+            QualityRelation::AtMost => "≤",
+        }
+    }
 }
 
 /// A heuristic: one choice per slot, plus preferences and limits.

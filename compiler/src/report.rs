@@ -8,7 +8,7 @@ use serde::Serialize;
 use satisfice_engine::{OwnedDecision, Trace, TraceEvent};
 
 use crate::compile::Compiled;
-use crate::manifest::{DecisionManifest, Gap, QualityRelation, Slot};
+use crate::manifest::{DecisionManifest, Gap, Slot};
 use crate::model::{Library, SizeSet, required_sizes};
 use crate::search::{Flow, Requirement, census, full_domains, search};
 use crate::select::{Plan, Selection, Why};
@@ -83,11 +83,7 @@ pub fn requirement_text(gap: &Gap) -> String {
         }
     }
     for q in &gap.requirements.quality {
-        let rel = match q.rel {
-            QualityRelation::Above => ">",
-            QualityRelation::AtLeast => "≥",
-        };
-        parts.push(format!("{} {rel} {}", q.cue, q.value));
+        parts.push(format!("{} {} {}", q.cue, q.rel.symbol(), number(q.value)));
     }
     if parts.is_empty() {
         "none".to_owned()
@@ -381,13 +377,52 @@ pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Option<(u64, u6
     Some((full, plan.census(lib).admissible))
 }
 
-/// A number, short: integers without decimals, others with up to three.
+/// A number as people write it: integers without decimals, others with up to three; very
+/// large and very small magnitudes in scientific notation with four significant digits
+/// (`1e308`, `-1.798e308`, `5e-324`); zero as `0`.
 pub fn number(v: f64) -> String {
-    if v.fract() == 0.0 && v.abs() < 1e15 {
+    if v == 0.0 {
+        return "0".to_owned();
+    }
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let a = v.abs();
+    if !(1e-3..1e15).contains(&a) {
+        let s = format!("{v:.3e}");
+        return match s.split_once('e') {
+            Some((mantissa, exponent)) => {
+                let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+                format!("{mantissa}e{exponent}")
+            }
+            None => s,
+        };
+    }
+    if v.fract() == 0.0 {
         format!("{v:.0}")
     } else {
         let s = format!("{v:.3}");
         s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_print_as_people_write_them() {
+        assert_eq!(number(1e308), "1e308");
+        assert_eq!(number(-f64::MAX), "-1.798e308");
+        assert_eq!(number(5e-324), "4.941e-324");
+        assert_eq!(number(1.5e-7), "1.5e-7");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(3.0), "3");
+        assert_eq!(number(-2.5), "-2.5");
+        assert_eq!(number(0.123456), "0.123");
+        assert_eq!(number(123456789.0), "123456789");
+        assert_eq!(number(1e15), "1e15");
     }
 }
 

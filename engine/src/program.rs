@@ -123,7 +123,7 @@ pub enum MetaCueKind {
 pub struct QualityBound {
     /// The cue, by index in the gap's cues.
     pub cue: u32,
-    /// `above` or `at_least`.
+    /// `above`, `at_least`, `below` or `at_most`.
     pub rel: QualityRel,
     /// The threshold.
     pub value: f64,
@@ -138,6 +138,10 @@ pub enum QualityRel {
     Above,
     /// Greater or equal.
     AtLeast,
+    /// Strictly less.
+    Below,
+    /// Less or equal.
+    AtMost,
 }
 
 impl QualityBound {
@@ -146,6 +150,8 @@ impl QualityBound {
         match self.rel {
             QualityRel::Above => v > self.value,
             QualityRel::AtLeast => v >= self.value,
+            QualityRel::Below => v < self.value,
+            QualityRel::AtMost => v <= self.value,
         }
     }
 }

@@ -559,6 +559,8 @@ impl Reference<'_> {
                                 match q.rel {
                                     QualityRel::Above => v > q.value,
                                     QualityRel::AtLeast => v >= q.value,
+                                    QualityRel::Below => v < q.value,
+                                    QualityRel::AtMost => v <= q.value,
                                 }
                             })
                         })
@@ -950,7 +952,12 @@ fn quality(g: &mut Gen, cues: usize) -> Vec<QualityBound> {
     (0..g.below(3))
         .map(|_| QualityBound {
             cue: g.below(cues as u64) as u32,
-            rel: g.pick(&[QualityRel::Above, QualityRel::AtLeast]),
+            rel: g.pick(&[
+                QualityRel::Above,
+                QualityRel::AtLeast,
+                QualityRel::Below,
+                QualityRel::AtMost,
+            ]),
             value: if g.chance(50) {
                 g.below(5) as f64 - 2.0
             } else {
