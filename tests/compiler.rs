@@ -393,3 +393,86 @@ accept = "?"
         "{err}"
     );
 }
+
+/// Selects `heuristic` (TOML) for a gap with this size requirement over four alternatives;
+/// the chosen component and parameters per slot, as `describe_full` names them.
+fn select_for(size: &str, heuristic: &str) -> Vec<String> {
+    let catalog = Catalog::shipped().unwrap();
+    let gap: Gap = toml::from_str(&format!(
+        "alternatives = [\"a\", \"b\", \"c\", \"d\"]\ncues = [{{ id = \"/score\" }}]\n{size}\n"
+    ))
+    .unwrap();
+    let heuristic: satisfice::compiler::manifest::Heuristic = toml::from_str(heuristic).unwrap();
+    let selection = catalog.select(&gap, &heuristic).unwrap();
+    selection
+        .slots
+        .iter()
+        .map(|c| catalog.library().describe_full(&c.choice))
+        .collect()
+}
+
+/// Issue #10, item 7: selection prefers the assembly that accepts the most sizes.
+#[test]
+fn selection_prefers_the_least_strict_admissible_assembly() {
+    let pinned = r#"
+update_alternatives = "keep"
+update_cues = "fetch"
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographic"
+take = { component = "take_best", n = "all_tied" }
+accept = "?"
+"#;
+    // `size eq 3` is admissible for `leq 3` too, but accepts only 3; `leq` accepts 1 to 3.
+    let chosen = select_for("requirements.size = { rel = \"leq\", n = 3 }", pinned);
+    assert_eq!(chosen[6], "Siz(relation=leq, n=3)");
+    let chosen = select_for("requirements.size = { rel = \"geq\", n = 2 }", pinned);
+    assert_eq!(chosen[6], "Siz(relation=geq, n=2)");
+    // With the relation left open and one alternative taken, several relations accept the
+    // same sizes; the requirement's own relation comes first.
+    let take_one = pinned
+        .replace(
+            "{ component = \"take_best\", n = \"all_tied\" }",
+            "{ component = \"take_best\", n = \"one\" }",
+        )
+        .replace("accept = \"?\"", "accept = \"size\"");
+    let chosen = select_for("requirements.size = { rel = \"leq\", n = 3 }", &take_one);
+    assert_eq!(chosen[6], "Siz(relation=leq, n=3)");
+    // With no requirement and the TAKE slot open, taking every alternative tied for best
+    // accepts more sizes than taking one.
+    let open_take = pinned
+        .replace(
+            "take = { component = \"take_best\", n = \"all_tied\" }",
+            "take = \"?\"",
+        )
+        .replace("accept = \"?\"", "accept = \"always\"");
+    let chosen = select_for("", &open_take);
+    assert_eq!(chosen[5], "TB_inf(random_ties=false)");
+}
+
+/// Issue #10, item 9: a pin may not override a parameter bound to the gap.
+#[test]
+fn a_pinned_bound_parameter_is_an_error_value() {
+    let catalog = Catalog::shipped().unwrap();
+    let gap: Gap = toml::from_str(
+        "alternatives = [\"a\", \"b\"]\ncues = [{ id = \"/s\" }]\nrequirements.size = { rel = \"eq\", n = 1 }\n",
+    )
+    .unwrap();
+    let heuristic: satisfice::compiler::manifest::Heuristic = toml::from_str(
+        r#"
+update_alternatives = "keep"
+update_cues = "fetch"
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographic"
+take = "take_best"
+accept = { component = "size", n = 2 }
+"#,
+    )
+    .unwrap();
+    let err = catalog.assemble("pick", &gap, &heuristic).unwrap_err();
+    assert!(
+        err.to_string().contains("`size.n` is taken from the gap"),
+        "{err}"
+    );
+}

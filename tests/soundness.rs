@@ -95,7 +95,9 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
     for (size, quality) in gaps {
         let gap = gap(size, quality);
         let requirement = Requirement::of(&gap).unwrap();
-        let options = lib.options(size.map(|(_, n)| n)).unwrap();
+        let options = lib
+            .options(size.map(|(rel, n)| SizeRequirement { rel, n }))
+            .unwrap();
         let domains = full_domains(&options);
         let mut index = 0u64;
         search(lib, &domains, |assembly: &[&Choice; 7]| {

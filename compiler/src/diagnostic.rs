@@ -77,6 +77,8 @@ codes! {
     InfiniteDomain => "resolve::infinite-domain",
     /// A parameter binding that does not fit the parameter.
     BadBinding => "resolve::bad-binding",
+    /// A heuristic sets a parameter that is bound to the gap (the size requirement's `n`).
+    BoundParameter => "resolve::bound-parameter",
     /// A guarantee that names something the component does not have.
     BadGuarantee => "resolve::bad-guarantee",
     /// A cue that the gap does not declare.

@@ -100,6 +100,15 @@ fn select_error(
                 "",
             )
             .help("check the heuristic's components"),
+        SelectError::BoundParameter { .. } => {
+            Diagnostic::error(Code::BoundParameter, e.to_string())
+                .at(
+                    file,
+                    span(sources, file, &Path::root().key("heuristic"), Part::Key),
+                    "",
+                )
+                .help("state the size in the gap's requirements instead")
+        }
         SelectError::Infeasible(why) => infeasible(file, dec, why, sources),
     }
 }

@@ -471,7 +471,7 @@ pub struct SizeRequirement {
 }
 
 /// The relations a size requirement may use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum SizeRelation {
     /// Exactly `n`.

@@ -10,7 +10,8 @@
 use std::collections::BTreeMap;
 
 use crate::manifest::{
-    Binding, Component, Gap, PaperName, ParamValue, Ref, Relation, SizeRelation, Slot,
+    Binding, Component, Gap, PaperName, Param, ParamValue, Ref, Relation, SizeRelation,
+    SizeRequirement, Slot,
 };
 use crate::resolve::{Workspace, enumerated};
 
@@ -49,6 +50,11 @@ impl SizeSet {
     /// The intersection.
     pub fn and(self, other: SizeSet) -> SizeSet {
         SizeSet(self.0 & other.0)
+    }
+
+    /// How many members the set has, counting every size from 127 up as one.
+    pub fn count(self) -> u32 {
+        self.0.count_ones()
     }
 
     /// Whether no size is in the set.
@@ -100,18 +106,34 @@ impl SizeSet {
     }
 }
 
+/// The size relation a requirement's relation stands for.
+pub fn relation_of(rel: SizeRelation) -> Relation {
+    match rel {
+        SizeRelation::Eq => Relation::Eq,
+        SizeRelation::Leq => Relation::Leq,
+        SizeRelation::Geq => Relation::Geq,
+    }
+}
+
+/// Whether `param` is the relation of a size guarantee of `component` whose bound is taken
+/// from the gap's size requirement.
+fn relates_to_requirement(component: &Component, param: &Param) -> bool {
+    component.guarantees.iter().any(|g| {
+        g.size.as_ref().is_some_and(|size| {
+            matches!(&size.rel, Ref::Param { param: p } if *p == param.name)
+                && matches!(&size.n, Ref::Param { param: q } if component
+                    .params
+                    .iter()
+                    .any(|x| x.name == *q && x.bind == Some(Binding::SizeRequirement)))
+        })
+    })
+}
+
 /// The size set a gap's size requirement allows (every size when it has none).
 pub fn required_sizes(gap: &Gap) -> Option<SizeSet> {
     match &gap.requirements.size {
         None => Some(SizeSet::ALL),
-        Some(req) => {
-            let rel = match req.rel {
-                SizeRelation::Eq => Relation::Eq,
-                SizeRelation::Leq => Relation::Leq,
-                SizeRelation::Geq => Relation::Geq,
-            };
-            SizeSet::relation(rel, req.n)
-        }
+        Some(req) => SizeSet::relation(relation_of(req.rel), req.n),
     }
 }
 
@@ -125,8 +147,10 @@ pub struct ComponentModel {
 }
 
 /// Selection candidates per slot, by the size bound they were built for.
-type CandidateCache =
-    std::collections::HashMap<Option<u32>, std::sync::Arc<[Vec<crate::select::Candidate>; 7]>>;
+type CandidateCache = std::collections::HashMap<
+    Option<(SizeRelation, u32)>,
+    std::sync::Arc<[Vec<crate::select::Candidate>; 7]>,
+>;
 
 /// The library as search variables.
 #[derive(Clone, Debug, Default)]
@@ -237,23 +261,27 @@ impl Library {
         lib
     }
 
-    /// The cached candidates for a size bound.
+    /// The cached candidates for a size requirement.
     pub fn cached_candidates(
         &self,
-        size_n: Option<u32>,
+        size: Option<SizeRequirement>,
     ) -> Option<std::sync::Arc<[Vec<crate::select::Candidate>; 7]>> {
-        self.cache.lock().ok()?.get(&size_n).cloned()
+        self.cache
+            .lock()
+            .ok()?
+            .get(&size.map(|s| (s.rel, s.n)))
+            .cloned()
     }
 
-    /// Caches candidates for a size bound, returning the shared copy.
+    /// Caches candidates for a size requirement, returning the shared copy.
     pub fn cache_candidates(
         &self,
-        size_n: Option<u32>,
+        size: Option<SizeRequirement>,
         candidates: [Vec<crate::select::Candidate>; 7],
     ) -> std::sync::Arc<[Vec<crate::select::Candidate>; 7]> {
         let shared = std::sync::Arc::new(candidates);
         if let Ok(mut cache) = self.cache.lock() {
-            cache.insert(size_n, shared.clone());
+            cache.insert(size.map(|s| (s.rel, s.n)), shared.clone());
         }
         shared
     }
@@ -268,38 +296,56 @@ impl Library {
         self.components.iter().map(|c| c.def.params.len()).sum()
     }
 
-    /// The value a parameter bound to the gap takes; `size_n` is the `n` of the gap's size
-    /// requirement, if it has one.
-    fn bound_value(param: &crate::manifest::Param, size_n: Option<u32>) -> Option<ParamValue> {
+    /// The value a parameter bound to the gap takes; `size` is the gap's size requirement,
+    /// if it has one.
+    fn bound_value(param: &Param, size: Option<SizeRequirement>) -> Option<ParamValue> {
         match param.bind {
-            Some(Binding::SizeRequirement) => match size_n {
-                Some(n) => Some(ParamValue::Int(i64::from(n))),
+            Some(Binding::SizeRequirement) => match size {
+                Some(req) => Some(ParamValue::Int(i64::from(req.n))),
                 None => param.default.clone(),
             },
             None => None,
         }
     }
 
-    /// The values a parameter may take in search: bound to the gap, or its enumerated set
-    /// with the default first.
-    pub fn param_values(param: &crate::manifest::Param, size_n: Option<u32>) -> Vec<ParamValue> {
-        if let Some(v) = Library::bound_value(param, size_n) {
+    /// The values a parameter of `component` may take in search: bound to the gap, or its
+    /// enumerated set in the compiler's order of preference. That order is the default first,
+    /// except for the relation of a size guarantee whose bound comes from the requirement:
+    /// there the requirement's own relation comes first (so `size` under `leq 3` tries
+    /// `leq` before anything else).
+    pub fn param_values(
+        component: &Component,
+        param: &Param,
+        size: Option<SizeRequirement>,
+    ) -> Vec<ParamValue> {
+        if let Some(v) = Library::bound_value(param, size) {
             return vec![v];
         }
         let mut values = enumerated(param).unwrap_or_default();
+        let mut first = |wanted: &ParamValue| {
+            if let Some(pos) = values.iter().position(|v| v == wanted) {
+                let v = values.remove(pos);
+                values.insert(0, v);
+            }
+        };
         if let Some(d) = &param.default {
-            if let Some(pos) = values.iter().position(|v| v == d) {
-                let d = values.remove(pos);
-                values.insert(0, d);
+            first(d);
+        }
+        if let Some(req) = size {
+            if relates_to_requirement(component, param) {
+                first(&ParamValue::Symbol(
+                    relation_of(req.rel).as_str().to_owned(),
+                ));
             }
         }
         values
     }
 
-    /// Every option of every slot for a gap whose size requirement has this `n` (if any):
-    /// each component with each combination of its parameters' values (defaults first, so
-    /// the first option is the default variant).
-    pub fn options(&self, size_n: Option<u32>) -> Result<Options, ModelError> {
+    /// Every option of every slot for a gap with this size requirement (if any): each
+    /// component with each combination of its parameters' values, in the compiler's order of
+    /// preference (see [`Library::param_values`]), so the first option of a component is the
+    /// one selection tries first.
+    pub fn options(&self, size: Option<SizeRequirement>) -> Result<Options, ModelError> {
         let mut options = Options::default();
         for (slot, ids) in self.by_slot.iter().enumerate() {
             for &ci in ids {
@@ -310,7 +356,7 @@ impl Library {
                     .def
                     .params
                     .iter()
-                    .map(|p| Library::param_values(p, size_n))
+                    .map(|p| Library::param_values(&c.def, p, size))
                     .collect();
                 for values in product(&lists) {
                     let choice = self.choice(ci, values)?;
@@ -378,8 +424,19 @@ impl Library {
         })
     }
 
-    /// The paper's name for a choice, or the component id with its parameters.
+    /// The paper's name for a choice, or the component id, with the parameters the name does
+    /// not say and that differ from their default (bound ones always), such as `Siz(n=3)`.
     pub fn describe(&self, choice: &Choice) -> String {
+        self.name_with_params(choice, false)
+    }
+
+    /// Like [`Library::describe`], but with every parameter the name does not say, defaults
+    /// included, such as `Siz(relation=eq, n=3)`: what `explain` shows.
+    pub fn describe_full(&self, choice: &Choice) -> String {
+        self.name_with_params(choice, true)
+    }
+
+    fn name_with_params(&self, choice: &Choice, all: bool) -> String {
         let Some(c) = self.components.get(choice.component) else {
             return "?".to_owned();
         };
@@ -416,7 +473,10 @@ impl Library {
             .zip(&choice.values)
             .filter(|(p, v)| {
                 !covered.contains(&p.name.as_str())
-                    && (named.is_none() || p.default.as_ref() != Some(*v) || p.bind.is_some())
+                    && (all
+                        || named.is_none()
+                        || p.default.as_ref() != Some(*v)
+                        || p.bind.is_some())
             })
             .map(|(p, v)| format!("{}={}", p.name, plain(v)))
             .collect();
@@ -442,6 +502,58 @@ impl Library {
             .iter()
             .zip(&choice.values)
             .filter(|(p, v)| p.bind.is_none() && p.default.as_ref() != Some(*v))
+            .map(|(p, v)| format!("{} = {v}", p.name))
+            .collect();
+        if params.is_empty() {
+            format!("\"{}\"", c.def.id)
+        } else {
+            format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
+        }
+    }
+}
+
+impl Library {
+    /// A choice as a manifest pins it, with every parameter that can be pinned (those bound
+    /// to the gap cannot), then the bound ones as a note: `{ component = "size", relation =
+    /// "eq" } with n = 1 from the gap`.
+    pub fn manifest_form_full(&self, choice: &Choice) -> String {
+        let Some(c) = self.components.get(choice.component) else {
+            return "\"?\"".to_owned();
+        };
+        let pairs = || c.def.params.iter().zip(&choice.values);
+        let params: Vec<String> = pairs()
+            .filter(|(p, _)| p.bind.is_none())
+            .map(|(p, v)| format!("{} = {v}", p.name))
+            .collect();
+        let bound: Vec<String> = pairs()
+            .filter(|(p, _)| p.bind.is_some())
+            .map(|(p, v)| format!("{} = {v}", p.name))
+            .collect();
+        let mut form = if params.is_empty() {
+            format!("\"{}\"", c.def.id)
+        } else {
+            format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
+        };
+        if !bound.is_empty() {
+            form.push_str(&format!(" with {} from the gap", bound.join(", ")));
+        }
+        form
+    }
+
+    /// A choice as a suggestion to replace a pin: like [`Library::manifest_form`], but also
+    /// with every parameter the pin sets (`set`), so the suggestion shows what changes.
+    pub fn suggestion_form(&self, choice: &Choice, set: &[String]) -> String {
+        let Some(c) = self.components.get(choice.component) else {
+            return "\"?\"".to_owned();
+        };
+        let params: Vec<String> = c
+            .def
+            .params
+            .iter()
+            .zip(&choice.values)
+            .filter(|(p, v)| {
+                p.bind.is_none() && (p.default.as_ref() != Some(*v) || set.contains(&p.name))
+            })
             .map(|(p, v)| format!("{} = {v}", p.name))
             .collect();
         if params.is_empty() {

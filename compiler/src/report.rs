@@ -209,7 +209,7 @@ pub fn render_enumerate(r: &EnumerateReport) -> String {
     }
     if let Some(list) = &r.assemblies {
         out.push_str(&format!(
-            "\nadmissible assemblies of {} with its pins: {} (showing {})\n",
+            "\nadmissible assemblies of {} with its pins: {} (showing {}; parameters at their default are not shown)\n",
             list.decision,
             list.total,
             list.listed.len()
@@ -303,7 +303,7 @@ fn why_text(why: Why, d: &DecisionManifest) -> String {
                 .map(choice_text)
                 .unwrap_or_default()
         ),
-        Why::Default => "first admissible in library order".to_owned(),
+        Why::Default => "widest admissible, first in library order".to_owned(),
     }
 }
 
@@ -328,7 +328,10 @@ fn choice_text(c: &crate::manifest::SlotChoice) -> String {
 /// Why each slot of each decision of a compiled program got its component, as text.
 pub fn render_selection(lib: &Library, decisions: &[(&DecisionManifest, &Selection)]) -> String {
     let mut out = String::new();
-    for (d, selection) in decisions {
+    for (k, (d, selection)) in decisions.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
         let name = d
             .name
             .as_deref()
@@ -342,19 +345,19 @@ pub fn render_selection(lib: &Library, decisions: &[(&DecisionManifest, &Selecti
         let names: Vec<String> = selection
             .slots
             .iter()
-            .map(|c| lib.describe(&c.choice))
+            .map(|c| lib.describe_full(&c.choice))
             .collect();
         out.push_str(&format!("  assembly: {}\n", names.join("  ")));
         for (i, slot) in Slot::ALL.iter().enumerate() {
             let c = &selection.slots[i];
-            let mut form = lib.manifest_form(&c.choice);
+            let mut form = lib.manifest_form_full(&c.choice);
             if let Some(n) = &c.nested {
                 form.push_str(&format!(" running `{n}`"));
             }
             out.push_str(&format!(
-                "  {:<20} {:<48} {}\n",
+                "  {:<20} {form}\n  {:<20}   {}\n",
                 slot.as_str(),
-                form,
+                "",
                 why_text(selection.why[i], d)
             ));
         }
@@ -370,7 +373,7 @@ pub fn render_selection(lib: &Library, decisions: &[(&DecisionManifest, &Selecti
 
 /// Admissible counts for `explain`'s header.
 pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Option<(u64, u64)> {
-    let options = lib.options(d.gap.requirements.size.map(|s| s.n)).ok()?;
+    let options = lib.options(d.gap.requirements.size).ok()?;
     let requirement = Requirement::of(&d.gap)?;
     let full = census(lib, &full_domains(&options), &requirement).admissible;
     let plan = Plan::new(lib, &d.gap, &d.heuristic).ok()?;
@@ -403,26 +406,6 @@ pub fn number(v: f64) -> String {
     } else {
         let s = format!("{v:.3}");
         s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::number;
-
-    #[test]
-    fn numbers_print_as_people_write_them() {
-        assert_eq!(number(1e308), "1e308");
-        assert_eq!(number(-f64::MAX), "-1.798e308");
-        assert_eq!(number(5e-324), "4.941e-324");
-        assert_eq!(number(1.5e-7), "1.5e-7");
-        assert_eq!(number(0.0), "0");
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(3.0), "3");
-        assert_eq!(number(-2.5), "-2.5");
-        assert_eq!(number(0.123456), "0.123");
-        assert_eq!(number(123456789.0), "123456789");
-        assert_eq!(number(1e15), "1e15");
     }
 }
 
@@ -577,4 +560,24 @@ fn table(
         out.push_str(&format!("    {}\n", cells.join("  ").trim_end()));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::number;
+
+    #[test]
+    fn numbers_print_as_people_write_them() {
+        assert_eq!(number(1e308), "1e308");
+        assert_eq!(number(-f64::MAX), "-1.798e308");
+        assert_eq!(number(5e-324), "4.941e-324");
+        assert_eq!(number(1.5e-7), "1.5e-7");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(3.0), "3");
+        assert_eq!(number(-2.5), "-2.5");
+        assert_eq!(number(0.123456), "0.123");
+        assert_eq!(number(123456789.0), "123456789");
+        assert_eq!(number(1e15), "1e15");
+    }
 }

@@ -842,6 +842,25 @@ impl Cx<'_> {
             if matches!(value, ParamValue::Symbol(s) if s == HOLE) {
                 continue;
             }
+            if let Some(Binding::SizeRequirement) = param.bind {
+                let diag = Diagnostic::error(
+                    Code::BoundParameter,
+                    format!(
+                        "`{}.{key}` is taken from the gap's size requirement and cannot be set here",
+                        component.id
+                    ),
+                )
+                .at(
+                    file,
+                    self.span(file, &path.key(key), Part::Key),
+                    "bound to the size requirement",
+                )
+                .help(format!(
+                    "drop `{key}` here and state the size in the gap instead: `[gap.requirements] size = {{ rel = \"eq\", n = {value} }}` (or `leq`, `geq`)"
+                ));
+                self.push(diag);
+                continue;
+            }
             if !in_domain(&param.domain, value) {
                 self.outside_domain(file, &path.key(key), &component.id, param, value);
             }

@@ -174,6 +174,77 @@ fn prune<'c>(
     }
 }
 
+/// The admissible assembly of `domains` that accepts the most sizes (its set S, which lies
+/// within the requirement, is largest); among equals, the first in order. Branches are cut
+/// when their sizes, within the requirement, can no longer beat the best found.
+pub fn best<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    requirement: &Requirement,
+) -> Option<[&'c Choice; 7]> {
+    let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
+    let mut current = <[&Choice; 7]>::try_from(first).ok()?;
+    let mut found = None;
+    widest(
+        lib,
+        domains,
+        0,
+        SizeSet::ALL,
+        &mut current,
+        requirement,
+        &mut found,
+    );
+    found.map(|(assembly, _)| assembly)
+}
+
+fn widest<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    slot: usize,
+    sizes: SizeSet,
+    current: &mut [&'c Choice; 7],
+    requirement: &Requirement,
+    found: &mut Option<([&'c Choice; 7], u32)>,
+) {
+    let Some(domain) = domains.get(slot) else {
+        if requirement.admits(current) {
+            let count = sizes.count();
+            if found.is_none_or(|(_, best)| count > best) {
+                *found = Some((*current, count));
+            }
+        }
+        return;
+    };
+    for &choice in domain {
+        let narrowed = sizes.and(choice.sizes);
+        // The final S lies within the requirement, so this bounds its size.
+        let bound = narrowed.and(requirement.sizes).count();
+        if bound == 0 || found.is_some_and(|(_, best)| bound <= best) {
+            continue;
+        }
+        let compatible = current.iter().take(slot).all(|earlier| {
+            lib.components
+                .get(choice.component)
+                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
+        });
+        if !compatible {
+            continue;
+        }
+        if let Some(slot_value) = current.get_mut(slot) {
+            *slot_value = choice;
+        }
+        widest(
+            lib,
+            domains,
+            slot + 1,
+            narrowed,
+            current,
+            requirement,
+            found,
+        );
+    }
+}
+
 /// Figures about a space of assemblies.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Census {

@@ -8,15 +8,17 @@
 //! 2. Preferences apply in the order written, strongest first. Each narrows its slot to the
 //!    candidates it matches, but only if some admissible assembly remains; otherwise it is
 //!    skipped (and linted as unmatched).
-//! 3. Of what is left, the first admissible assembly in slot order wins: so every slot gets
-//!    the earliest candidate that still lets the later slots meet the requirements.
+//! 3. Of what is left, the admissible assemblies whose set of acceptable sizes S is largest
+//!    win (S always lies within the requirement, so this picks the least strict: `size` under
+//!    `leq 3` accepts 1 to 3, not only 3); among those, the first in slot order, so every slot
+//!    gets the earliest candidate that still lets the later slots meet the requirements.
 //!
 //! When nothing is admissible, [`Infeasible`] says why: whether the library can meet the gap at
 //! all, what the pinned components guarantee, and which pins, left open, would make it work.
 
-use crate::manifest::{Gap, HOLE, Heuristic, ParamValue, Slot, SlotChoice};
+use crate::manifest::{Gap, HOLE, Heuristic, ParamValue, SizeRequirement, Slot, SlotChoice};
 use crate::model::{Choice, Library, ModelError, SizeSet, slot_index};
-use crate::search::{Requirement, first};
+use crate::search::{Requirement, best, first};
 
 /// A slot candidate: a choice, and for a meta-decision component the decision it runs.
 #[derive(Clone, Debug, PartialEq)]
@@ -123,6 +125,13 @@ pub enum SelectError {
     Model(ModelError),
     /// A name that does not resolve (only possible for heuristics built in code).
     Unknown(String),
+    /// A pin sets a parameter that is bound to the gap.
+    BoundParameter {
+        /// The component.
+        component: String,
+        /// The parameter.
+        param: String,
+    },
     /// Nothing is admissible.
     Infeasible(Infeasible),
 }
@@ -132,6 +141,10 @@ impl std::fmt::Display for SelectError {
         match self {
             SelectError::Model(e) => e.fmt(f),
             SelectError::Unknown(m) => f.write_str(m),
+            SelectError::BoundParameter { component, param } => write!(
+                f,
+                "`{component}.{param}` is taken from the gap's size requirement and cannot be set"
+            ),
             SelectError::Infeasible(i) => i.fmt(f),
         }
     }
@@ -146,6 +159,8 @@ pub struct Plan {
     pinned_slots: [Option<Vec<Candidate>>; 7],
     /// Whether each slot was pinned.
     pub pinned: [bool; 7],
+    /// The parameters each pin sets.
+    pub pinned_params: [Vec<String>; 7],
     /// The gap's requirement.
     pub requirement: Requirement,
     /// The whole library's choices per slot (shared, computed once per size bound).
@@ -155,12 +170,12 @@ pub struct Plan {
 /// The library's candidates for a size bound, computed once and shared.
 fn library_candidates(
     lib: &Library,
-    size_n: Option<u32>,
+    size: Option<SizeRequirement>,
 ) -> Result<std::sync::Arc<[Vec<Candidate>; 7]>, SelectError> {
-    if let Some(hit) = lib.cached_candidates(size_n) {
+    if let Some(hit) = lib.cached_candidates(size) {
         return Ok(hit);
     }
-    let options = lib.options(size_n).map_err(SelectError::Model)?;
+    let options = lib.options(size).map_err(SelectError::Model)?;
     let candidates: [Vec<Candidate>; 7] = std::array::from_fn(|s| {
         options
             .slots
@@ -175,7 +190,7 @@ fn library_candidates(
             })
             .unwrap_or_default()
     });
-    Ok(lib.cache_candidates(size_n, candidates))
+    Ok(lib.cache_candidates(size, candidates))
 }
 
 fn nested_default(lib: &Library, ci: usize) -> Option<String> {
@@ -208,16 +223,17 @@ fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
 impl Plan {
     /// Builds the plan of a heuristic for a gap.
     pub fn new(lib: &Library, gap: &Gap, heuristic: &Heuristic) -> Result<Plan, SelectError> {
-        let size_n = gap.requirements.size.map(|s| s.n);
+        let size = gap.requirements.size;
         let requirement = Requirement::of(gap).ok_or_else(|| {
             SelectError::Model(ModelError::BoundTooLarge {
                 component: None,
                 n: gap.requirements.size.map_or(0, |s| u64::from(s.n)),
             })
         })?;
-        let library = library_candidates(lib, size_n)?;
+        let library = library_candidates(lib, size)?;
         let mut slots: [Option<Vec<Candidate>>; 7] = Default::default();
         let mut pinned = [false; 7];
+        let mut pinned_params: [Vec<String>; 7] = Default::default();
         for (slot, choice) in heuristic.slots() {
             let Some((id, decision, params)) = pin_of(choice) else {
                 continue;
@@ -238,9 +254,18 @@ impl Plan {
             let mut lists = Vec::new();
             for p in &component.def.params {
                 match params.iter().find(|(k, _)| *k == p.name) {
+                    Some(_) if p.bind.is_some() => {
+                        return Err(SelectError::BoundParameter {
+                            component: id.to_owned(),
+                            param: p.name.clone(),
+                        });
+                    }
                     Some((_, v)) => lists.push(vec![(*v).clone()]),
-                    None => lists.push(Library::param_values(p, size_n)),
+                    None => lists.push(Library::param_values(&component.def, p, size)),
                 }
+            }
+            if let Some(names) = pinned_params.get_mut(s) {
+                *names = params.iter().map(|(k, _)| (*k).to_owned()).collect();
             }
             if let Some((k, _)) = params
                 .iter()
@@ -270,6 +295,7 @@ impl Plan {
         Ok(Plan {
             pinned_slots: slots,
             pinned,
+            pinned_params,
             requirement,
             library,
         })
@@ -369,7 +395,7 @@ pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selec
             unmatched.push(i);
         }
     }
-    let found = first(lib, &choices(&domains), req)
+    let found = best(lib, &choices(&domains), req)
         .ok_or_else(|| SelectError::Infeasible(diagnose(lib, plan)))?;
     let slots: [Candidate; 7] = std::array::from_fn(|s| {
         domains[s]
@@ -424,7 +450,7 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
                 culprits.push(Culprit {
                     slot: Slot::ALL[s],
                     sizes,
-                    suggestion: Some(lib.manifest_form(found[s])),
+                    suggestion: Some(lib.suggestion_form(found[s], &plan.pinned_params[s])),
                 });
             }
         }
