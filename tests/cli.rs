@@ -136,6 +136,7 @@ fn schema_writes_byte_identical_files() {
     std::fs::write(dir.join("library.schema.json"), "{}").expect("write");
     let (code, _, err) = run(&["schema", "--check", "--dir", &dir_s]);
     assert_eq!(code, 1);
+    assert!(err.contains("satisfice::cli::stale-schema"), "{err}");
     assert!(err.contains("library.schema.json") && err.contains("cargo run -- schema"));
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -288,4 +289,32 @@ values = { a = 1, b = 2 }
     );
     assert!(!err.contains("unknown decision"), "{err}");
     assert!(!err.contains("no decision is declared"), "{err}");
+}
+
+/// Issue #10, item 10: each failure has a code that says what happened.
+#[test]
+fn command_line_failures_have_codes_of_their_own() {
+    let (code, _, err) = run(&[
+        "compile",
+        "decide_on_room",
+        "-o",
+        "tests/data/no/such/folder/room.json",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::io::write"), "{err}");
+    assert!(!std::path::Path::new("tests/data/no").exists());
+
+    // A folder for schemas under a file cannot be created.
+    let (code, _, err) = run(&["schema", "--dir", "README.md/schemas"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::io::write"), "{err}");
+
+    let (code, _, err) = run(&["compile", "take_the_best", "-o", "/dev/null"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::cli::meta-decision"), "{err}");
+    assert!(err.contains("chooses cues for the decision"), "{err}");
+
+    let (code, _, err) = run(&["demo", "--book", "garage", "--trials", "1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("satisfice::cli::unknown-room"), "{err}");
 }

@@ -189,7 +189,7 @@ fn components_without_an_engine_implementation_do_not_compile() {
         "-o",
         "/dev/null",
         "--manifests",
-        "tests/data/ok/custom_library",
+        "tests/data/err/no_implementation",
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::lower::no-implementation"), "{err}");
@@ -259,4 +259,249 @@ fn cue_data_may_be_json() {
     let _ = std::fs::remove_file(&wrong);
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::schema::wrong-type"), "{err}");
+}
+
+/// A temporary folder with manifests; removed when dropped.
+struct Folder(std::path::PathBuf);
+
+impl Folder {
+    fn new(name: &str, files: &[(&str, &str)]) -> Folder {
+        let dir = std::env::temp_dir().join(format!("satisfice-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for (file, text) in files {
+            std::fs::write(dir.join(file), text).unwrap();
+        }
+        Folder(dir)
+    }
+
+    fn path(&self, file: &str) -> String {
+        self.0.join(file).display().to_string()
+    }
+}
+
+impl Drop for Folder {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A charging station must charge at least 3. The nearest one does not, and the loop ranks
+/// by distance first every time, so the run ends at its iteration limit, rejected.
+const STATIONS: &str = r#"kind = "decision"
+id = "charging_station"
+[gap]
+alternatives = ["st_a", "st_b", "st_c"]
+cues = [{ id = "/distance" }, { id = "/charge_rate" }]
+[gap.requirements]
+size = { rel = "eq", n = 1 }
+quality = [{ cue = "/charge_rate", rel = "at_least", value = 3 }]
+[heuristic]
+update_alternatives = "keep"
+update_cues = { component = "fetch", reuse = true, iter_add = 1 }
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographic"
+take = { component = "take_best", n = "one" }
+accept = "satisficing"
+max_iterations = 2
+"#;
+
+const STATION_DATA: &str = r#"kind = "data"
+decision = "charging_station"
+[[cues]]
+id = "/charge_rate"
+values = { st_a = 4, st_b = 3, st_c = 1 }
+[[cues]]
+id = "/distance"
+values = { st_a = -1, st_b = 0, st_c = 1e308 }
+"#;
+
+/// Issue #10, item 11: a rejected run exits 3 and never reports a choice under `choice`.
+#[test]
+fn a_rejected_run_exits_3_with_a_reason_and_its_last_choice() {
+    let dir = Folder::new(
+        "rejected",
+        &[("stations.toml", STATIONS), ("data.toml", STATION_DATA)],
+    );
+    let manifests = dir.path("stations.toml");
+    let data = dir.path("data.toml");
+    let (code, out, err) = run(&[
+        "run",
+        "charging_station",
+        "--manifests",
+        &manifests,
+        "--data",
+        &data,
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 3, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["accepted"], false);
+    assert!(v.get("choice").is_none(), "{v}");
+    assert_eq!(v["last_choice"], serde_json::json!(["st_c"]));
+    assert_eq!(v["reason"]["code"], "iteration_limit");
+    assert_eq!(v["reason"]["message"], "iteration limit reached");
+
+    let (code, out, _) = run(&[
+        "run",
+        "charging_station",
+        "--manifests",
+        &manifests,
+        "--data",
+        &data,
+    ]);
+    assert_eq!(code, 3);
+    assert!(out.contains("rejected after 2 iterations"), "{out}");
+    assert!(
+        out.contains("reason: iteration limit reached (iteration_limit)"),
+        "{out}"
+    );
+    assert!(out.contains("last choice, not accepted: st_c"), "{out}");
+    assert!(!out.contains("\nchoice:"), "{out}");
+
+    // explain runs the same decision: the same exit code.
+    let (code, out, _) = run(&[
+        "explain",
+        "charging_station",
+        "--manifests",
+        &manifests,
+        "--data",
+        &data,
+    ]);
+    assert_eq!(code, 3);
+    // Issue #10, item 15: numbers print as people write them.
+    assert!(out.contains("1e308"), "{out}");
+    assert!(!out.contains("100000000000"), "{out}");
+}
+
+/// Issue #10, item 12: with `--format json`, diagnostics are JSON too, with their spans'
+/// ends and their further labels.
+#[test]
+fn json_diagnostics_on_every_command() {
+    for args in [
+        &[
+            "run",
+            "decide_on_room",
+            "--manifests",
+            "tests/data/err/duplicate_decision",
+            "--data",
+            "examples/data/rooms.toml",
+            "--format",
+            "json",
+        ][..],
+        &[
+            "compile",
+            "pick",
+            "-o",
+            "/dev/null",
+            "--manifests",
+            "tests/data/err/duplicate_decision",
+            "--format",
+            "json",
+        ],
+        &[
+            "explain",
+            "pick",
+            "--manifests",
+            "tests/data/err/duplicate_decision",
+            "--format",
+            "json",
+        ],
+        &[
+            "enumerate",
+            "--manifests",
+            "tests/data/err/duplicate_decision",
+            "--format",
+            "json",
+        ],
+    ] {
+        let (code, out, err) = run(args);
+        assert_eq!(code, 1, "{args:?}");
+        assert!(out.is_empty(), "{args:?}: {out}");
+        let lines: Vec<serde_json::Value> = err
+            .lines()
+            .map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("{args:?}: {l}: {e}")))
+            .collect();
+        let dup = lines
+            .iter()
+            .find(|d| d["code"] == "satisfice::resolve::duplicate-id")
+            .unwrap_or_else(|| panic!("{args:?}: {err}"));
+        assert!(dup["end_line"].as_u64().is_some() && dup["end_column"].as_u64().is_some());
+        assert_eq!(dup["label"], "declared again here");
+        let first = &dup["labels"][0];
+        assert!(first["file"].as_str().unwrap().ends_with(".toml"));
+        assert!(first["line"].as_u64().is_some() && first["end_column"].as_u64().is_some());
+        assert!(
+            first["message"]
+                .as_str()
+                .unwrap()
+                .contains("first declared here")
+        );
+    }
+    // A failure with no place in a file is JSON as well.
+    let (code, _, err) = run(&[
+        "compile",
+        "decide_on_rooms",
+        "-o",
+        "/dev/null",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1);
+    let d: serde_json::Value = serde_json::from_str(err.trim()).unwrap();
+    assert_eq!(d["code"], "satisfice::cli::no-such-decision");
+    // Each command's --format help describes that command's output.
+    let (_, run_help, _) = run(&["run", "--help"]);
+    let (_, check_help, _) = run(&["check", "--help"]);
+    assert!(run_help.contains("last_choice"), "{run_help}");
+    assert!(
+        check_help.contains("one JSON object per") && !check_help.contains("last_choice"),
+        "{check_help}"
+    );
+}
+
+/// Issue #10, item 14: a command reports the lints of the decision it runs, not of others.
+#[test]
+fn commands_report_only_the_lints_of_their_decision() {
+    let linted = STATIONS.replace("charging_station", "linted").replace(
+        "cues = [{ id = \"/distance\" }, { id = \"/charge_rate\" }]",
+        "cues = [{ id = \"/distance\" }, { id = \"/charge_rate\" }, { id = \"/x\" }]",
+    );
+    let dir = Folder::new(
+        "lints",
+        &[
+            ("stations.toml", STATIONS),
+            ("linted.toml", &linted),
+            ("data.toml", STATION_DATA),
+        ],
+    );
+    let folder = dir.0.display().to_string();
+    let data = dir.path("data.toml");
+    let (code, _, err) = run(&["check", &folder]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("satisfice::lint::unused-cue"), "{err}");
+    let (code, _, err) = run(&[
+        "run",
+        "charging_station",
+        "--manifests",
+        &folder,
+        "--data",
+        &data,
+    ]);
+    assert_eq!(code, 3);
+    assert!(err.is_empty(), "{err}");
+    let (_, _, err) = run(&[
+        "compile",
+        "linted",
+        "-o",
+        "/dev/null",
+        "--manifests",
+        &folder,
+    ]);
+    assert_eq!(
+        err.matches("satisfice::lint::unused-cue").count(),
+        1,
+        "{err}"
+    );
 }

@@ -251,7 +251,15 @@ fn every_code_has_a_test() {
         Code::NoSuchDecision,
         Code::OutputExists,
         Code::JsonSyntax,
+        Code::WriteFailed,
+        Code::MetaDecision,
+        Code::UnknownRoom,
+        Code::StaleSchema,
     ] {
+        covered.push(code.as_str().to_owned());
+    }
+    // Bugs, not input: no manifest can produce them (a test would have to break satisfice).
+    for code in [Code::InvalidProgram, Code::Internal] {
         covered.push(code.as_str().to_owned());
     }
     for code in Code::ALL {

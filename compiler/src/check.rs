@@ -116,7 +116,7 @@ fn internal(message: String) -> Checked {
         workspace: Workspace::default(),
         user_files: 0,
         diagnostics: vec![
-            Diagnostic::error(Code::ReadFailed, message)
+            Diagnostic::error(Code::Internal, message)
                 .help("this is a bug in satisfice; please report it"),
         ],
     }

@@ -1,7 +1,10 @@
 //! The `satisfice` command line: a thin layer over the library crates.
 //!
-//! Exit codes: 0 when all is well, 1 when diagnostics (or a stale check) say otherwise,
-//! 2 for usage errors (clap's own).
+//! Exit codes: 0 when all is well, 1 when diagnostics (or a stale check) say otherwise, 2 for
+//! usage errors (clap's own), 3 when a run completed with a rejected decision (`run`,
+//! `explain --data`). With `--format json`, a command's result goes to stdout as JSON and its
+//! diagnostics go to stderr as JSON lines (for `check`, the diagnostics are the result, on
+//! stdout).
 
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
@@ -9,11 +12,16 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::check::check_paths;
-use crate::compile::{AssembleError, Catalog};
+use crate::check::{Checked, check_paths};
+use crate::compile::{AssembleError, Catalog, Compiled};
 use crate::diagnostic::{Code, Diagnostic, Severity, render_human, render_json, unknown_name_help};
 use crate::model::Library;
+use crate::select::SelectError;
+use crate::source::Sources;
 use crate::{report, schema};
+
+/// The exit code of a run that completed with a rejected decision.
+pub const EXIT_REJECTED: u8 = 3;
 
 /// Value-based decision heuristics: check, compile and run TOML heuristics.
 #[derive(Debug, Parser)]
@@ -27,7 +35,7 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Check manifests: TOML syntax, schema, names, domains and cycles.
+    /// Check manifests: TOML syntax, schema, names, domains, cycles, selection and lints.
     Check(CheckArgs),
     /// Write the JSON Schemas of the manifest formats.
     Schema(SchemaArgs),
@@ -35,7 +43,7 @@ pub enum Command {
     Enumerate(EnumerateArgs),
     /// Compile a decision to a program artifact (JSON) the engine loads.
     Compile(CompileArgs),
-    /// Run a decision on cue values given as data.
+    /// Run a decision on cue values given as data (exit 3 when the decision is rejected).
     Run(RunArgs),
     /// Show why each slot got its component and, with data, each iteration of a run.
     Explain(ExplainArgs),
@@ -98,7 +106,8 @@ impl ManifestArgs {
 pub struct EnumerateArgs {
     /// A decision whose admissible assemblies to list.
     pub decision: Option<String>,
-    /// How to print.
+    /// `human`: tables; `json`: the figures and the listed assemblies as one JSON object
+    /// (diagnostics as JSON lines on stderr).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
     /// The most assemblies to list.
@@ -120,6 +129,10 @@ pub struct CompileArgs {
     /// Overwrite the output even if it is not a program artifact.
     #[arg(long)]
     pub force: bool,
+    /// `human`: a line on stderr saying what was written; `json`: that as a JSON object on
+    /// stdout (diagnostics as JSON lines on stderr).
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
     /// Where the manifests come from.
     #[command(flatten)]
     pub manifests: ManifestArgs,
@@ -136,7 +149,9 @@ pub struct RunArgs {
     /// The seed for random tie-breaking and stochastic cues.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// How to print.
+    /// `human`: the outcome in words; `json`: one JSON object with `accepted`, `choice` (or
+    /// `last_choice` and `reason` when rejected), `iterations` and `nested_runs`
+    /// (diagnostics as JSON lines on stderr).
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
     /// Where the manifests come from.
@@ -155,6 +170,10 @@ pub struct ExplainArgs {
     /// The seed for the run.
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// `human`: tables; `json`: the selections, and with data the outcome and every traced
+    /// step, as one JSON object (diagnostics as JSON lines on stderr).
+    #[arg(long, value_enum, default_value_t = Format::Human)]
+    pub format: Format,
     /// Where the manifests come from.
     #[command(flatten)]
     pub manifests: ManifestArgs,
@@ -166,7 +185,8 @@ pub struct CheckArgs {
     /// Manifest files, or folders searched for `.toml` files.
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
-    /// How to print diagnostics.
+    /// `human`: reports with the source underlined, on stderr; `json`: one JSON object per
+    /// diagnostic and line, on stdout.
     #[arg(long, value_enum, default_value_t = Format::Human)]
     pub format: Format,
     /// Treat warnings as errors (`--deny warnings`).
@@ -188,9 +208,9 @@ pub struct SchemaArgs {
 /// Output formats.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
-    /// Rendered reports with the source underlined.
+    /// Text for people.
     Human,
-    /// Machine-readable JSON (for `check`, one object per diagnostic and line).
+    /// Machine-readable JSON.
     Json,
 }
 
@@ -235,59 +255,121 @@ where
             return u8::try_from(code).unwrap_or(2);
         }
     };
+    let format = match &cli.command {
+        Command::Check(a) => a.format,
+        Command::Enumerate(a) => a.format,
+        Command::Compile(a) => a.format,
+        Command::Run(a) => a.format,
+        Command::Explain(a) => a.format,
+        Command::Schema(_) | Command::Demo(_) => Format::Human,
+    };
+    let mut io = Io {
+        out,
+        err,
+        colour,
+        format,
+    };
     match cli.command {
-        Command::Check(args) => run_check(&args, out, err, colour),
-        Command::Schema(args) => run_schema(&args, err),
-        Command::Enumerate(args) => run_enumerate(&args, out, err, colour),
-        Command::Compile(args) => run_compile(&args, err, colour),
-        Command::Run(args) => run_run(&args, out, err, colour),
-        Command::Explain(args) => run_explain(&args, out, err, colour),
-        Command::Demo(args) => run_demo(&args, out, err, colour),
+        Command::Check(args) => run_check(&args, &mut io),
+        Command::Schema(args) => run_schema(&args, &mut io),
+        Command::Enumerate(args) => run_enumerate(&args, &mut io),
+        Command::Compile(args) => run_compile(&args, &mut io),
+        Command::Run(args) => run_run(&args, &mut io),
+        Command::Explain(args) => run_explain(&args, &mut io),
+        Command::Demo(args) => run_demo(&args, &mut io),
     }
 }
 
-/// Loads manifests (and a data file), printing any diagnostics. `Err` holds the exit code
-/// when there were errors.
+/// The output streams of one command, and how diagnostics are shown.
+struct Io<'a> {
+    out: &'a mut dyn Write,
+    err: &'a mut dyn Write,
+    colour: bool,
+    format: Format,
+}
+
+impl Io<'_> {
+    /// Prints diagnostics on stderr: rendered for people, or as JSON lines.
+    fn diagnostics(&mut self, diags: &[Diagnostic], sources: &Sources) {
+        if diags.is_empty() {
+            return;
+        }
+        let text = match self.format {
+            Format::Human => render_human(diags, sources, self.colour),
+            Format::Json => render_json(diags, sources),
+        };
+        let _ = write!(self.err, "{text}");
+    }
+
+    /// Prints one diagnostic that has no place in a file and returns exit code 1.
+    fn fail(&mut self, diag: impl Into<Box<Diagnostic>>) -> u8 {
+        let diag: Box<Diagnostic> = diag.into();
+        self.diagnostics(&[*diag], &Sources::default());
+        1
+    }
+
+    /// Prints a result: text as it is, or a value as one line of JSON.
+    fn result(&mut self, human: impl FnOnce() -> String, json: impl serde::Serialize) {
+        let text = match self.format {
+            Format::Human => human(),
+            Format::Json => format!("{}\n", serde_json::to_string(&json).unwrap_or_default()),
+        };
+        let _ = write!(self.out, "{text}");
+    }
+}
+
+/// Loads manifests (and a data file). On errors, prints every diagnostic and returns exit
+/// code 1; otherwise prints nothing: each command prints the warnings about what it uses.
 fn load(
     manifests: &ManifestArgs,
     data: Option<&std::path::Path>,
-    err: &mut dyn Write,
-    colour: bool,
-) -> Result<crate::check::Checked, u8> {
+    io: &mut Io<'_>,
+) -> Result<Checked, u8> {
     let mut paths = match manifests.paths() {
         Ok(p) => p,
-        Err(diag) => return Err(report_error(err, colour, diag)),
+        Err(diag) => return Err(io.fail(diag)),
     };
     if let Some(d) = data {
         paths.push(d.to_path_buf());
     }
     let checked = check_paths(&paths);
-    if !checked.diagnostics.is_empty() {
-        let _ = write!(
-            err,
-            "{}",
-            render_human(&checked.diagnostics, &checked.sources, colour)
-        );
-    }
     if checked.failed(false) {
+        io.diagnostics(&checked.diagnostics, &checked.sources);
         return Err(1);
     }
     Ok(checked)
 }
 
-fn report_error(err: &mut dyn Write, colour: bool, diag: impl Into<Box<Diagnostic>>) -> u8 {
-    let diag: Box<Diagnostic> = diag.into();
-    let _ = write!(
-        err,
-        "{}",
-        render_human(&[*diag], &crate::source::Sources::default(), colour)
-    );
-    1
+/// Prints the warnings about these decisions (the one asked for and its nested ones), once.
+fn warnings_about(checked: &Checked, decisions: &[&str], io: &mut Io<'_>) {
+    let files: Vec<_> = decisions
+        .iter()
+        .filter_map(|id| checked.workspace.decision(id).map(|d| d.file))
+        .collect();
+    let relevant: Vec<Diagnostic> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| {
+            d.severity == Severity::Warning
+                && d.primary.as_ref().is_some_and(|l| files.contains(&l.file))
+        })
+        .cloned()
+        .collect();
+    io.diagnostics(&relevant, &checked.sources);
+}
+
+/// The ids of a compiled program's decisions, the entry first.
+fn decisions_of(compiled: &Compiled) -> Vec<&str> {
+    compiled
+        .selections
+        .iter()
+        .map(|(id, _)| id.as_str())
+        .collect()
 }
 
 /// What a data-driven run yields: the program, the alternatives' names, the outcome, the trace.
 type DataRun = (
-    crate::compile::Compiled,
+    Compiled,
     Vec<String>,
     satisfice_engine::OwnedDecision,
     satisfice_engine::Trace,
@@ -295,7 +377,7 @@ type DataRun = (
 
 /// The decision named on the command line, or a diagnostic.
 fn find_decision<'w>(
-    checked: &'w crate::check::Checked,
+    checked: &'w Checked,
     id: &str,
 ) -> Result<&'w crate::resolve::Located<crate::manifest::DecisionManifest>, Box<Diagnostic>> {
     checked.workspace.decision(id).ok_or_else(|| {
@@ -316,34 +398,58 @@ fn find_decision<'w>(
     })
 }
 
-fn assemble_diagnostic(e: &AssembleError) -> Diagnostic {
-    let code = match e {
-        AssembleError::Lower(_) => Code::NoImplementation,
-        AssembleError::UnknownDecision(_) => Code::NoSuchDecision,
-        _ => Code::NoAdmissible,
-    };
-    Diagnostic::error(code, e.to_string()).help(match e {
-        AssembleError::Lower(_) => {
-            "the engine runs the paper library's components; use them, or run the decision through a host that implements this one"
-        }
-        _ => "run `satisfice check` on the manifests for the full diagnosis",
-    })
+/// The code a selection error goes by.
+fn select_code(e: &SelectError) -> Code {
+    match e {
+        SelectError::Model(_) => Code::SizeBound,
+        SelectError::Unknown(_) => Code::UnknownComponent,
+        SelectError::BoundParameter { .. } => Code::BoundParameter,
+        SelectError::Infeasible(i) if i.never_accepts() => Code::NeverAccepts,
+        SelectError::Infeasible(_) => Code::NoAdmissible,
+    }
 }
 
-fn run_enumerate(
-    args: &EnumerateArgs,
-    out: &mut dyn Write,
-    err: &mut dyn Write,
-    colour: bool,
-) -> u8 {
-    let checked = match load(&args.manifests, None, err, colour) {
+/// An assembly error as a diagnostic. `check` reports each of these with spans; here, after a
+/// clean check, only the command line itself can cause them.
+fn assemble_diagnostic(e: &AssembleError) -> Diagnostic {
+    let (code, help) = match e {
+        AssembleError::Lower(_) => (
+            Code::NoImplementation,
+            "the engine runs the paper library's components, under their ids",
+        ),
+        AssembleError::UnknownDecision(_) => (
+            Code::UnknownDecision,
+            "load the manifest that declares it with `--manifests`",
+        ),
+        AssembleError::Select { error, .. } => (
+            select_code(error),
+            "run `satisfice check` on the manifests for the spans",
+        ),
+        AssembleError::Cycle(_) => (
+            Code::HoleCycle,
+            "run `satisfice check` on the manifests for the spans",
+        ),
+        AssembleError::MetaEntry(_) => (
+            Code::MetaDecision,
+            "compile or run the decision that runs it (take-the-best is run by `decide_on_room`, say)",
+        ),
+        AssembleError::Invalid(_) => (
+            Code::InvalidProgram,
+            "this is a bug in satisfice; please report it with the manifests",
+        ),
+    };
+    Diagnostic::error(code, e.to_string()).help(help)
+}
+
+fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
+    let checked = match load(&args.manifests, None, io) {
         Ok(c) => c,
         Err(code) => return code,
     };
     let listing = match &args.decision {
         Some(id) => match find_decision(&checked, id) {
             Ok(d) => Some(&d.item),
-            Err(diag) => return report_error(err, colour, diag),
+            Err(diag) => return io.fail(diag),
         },
         None => None,
     };
@@ -357,38 +463,42 @@ fn run_enumerate(
             .map(|d| &d.item)
             .collect(),
     };
+    let ids: Vec<&str> = decisions.iter().map(|d| d.id.as_str()).collect();
+    warnings_about(&checked, &ids, io);
     match report::enumerate(&lib, &decisions, listing, args.limit) {
         Ok(r) => {
-            let text = match args.format {
-                Format::Human => report::render_enumerate(&r),
-                Format::Json => {
-                    format!("{}\n", serde_json::to_string_pretty(&r).unwrap_or_default())
-                }
-            };
-            let _ = write!(out, "{text}");
+            io.result(|| report::render_enumerate(&r), &r);
             0
         }
-        Err(message) => report_error(
-            err,
-            colour,
-            Diagnostic::error(Code::SizeBound, message).help("run `satisfice check` for details"),
-        ),
+        Err(boxed) => {
+            let (decision, e) = *boxed;
+            let about = if decision.is_empty() {
+                "the library".to_owned()
+            } else {
+                format!("`{decision}`")
+            };
+            io.fail(
+                Diagnostic::error(select_code(&e), format!("{about}: {e}"))
+                    .help("run `satisfice check` on the manifests for the spans"),
+            )
+        }
     }
 }
 
-fn run_compile(args: &CompileArgs, err: &mut dyn Write, colour: bool) -> u8 {
-    let checked = match load(&args.manifests, None, err, colour) {
+fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
+    let checked = match load(&args.manifests, None, io) {
         Ok(c) => c,
         Err(code) => return code,
     };
     if let Err(diag) = find_decision(&checked, &args.decision) {
-        return report_error(err, colour, diag);
+        return io.fail(diag);
     }
     let catalog = Catalog::new(&checked.workspace);
     let compiled = match catalog.compile(&args.decision) {
         Ok(c) => c,
-        Err(e) => return report_error(err, colour, assemble_diagnostic(&e)),
+        Err(e) => return io.fail(assemble_diagnostic(&e)),
     };
+    warnings_about(&checked, &decisions_of(&compiled), io);
     // Never overwrite a file that is not a program artifact unless told to.
     if !args.force {
         if let Ok(existing) = std::fs::read_to_string(&args.output) {
@@ -396,9 +506,7 @@ fn run_compile(args: &CompileArgs, err: &mut dyn Write, colour: bool) -> u8 {
                 .ok()
                 .is_some_and(|v| v.get("format_version").is_some());
             if !artifact {
-                return report_error(
-                    err,
-                    colour,
+                return io.fail(
                     Diagnostic::error(
                         Code::OutputExists,
                         format!(
@@ -416,30 +524,39 @@ fn run_compile(args: &CompileArgs, err: &mut dyn Write, colour: bool) -> u8 {
     let written = std::fs::write(&tmp, &text).and_then(|()| std::fs::rename(&tmp, &args.output));
     if let Err(e) = written {
         let _ = std::fs::remove_file(&tmp);
-        return report_error(
-            err,
-            colour,
+        return io.fail(
             Diagnostic::error(
-                Code::ReadFailed,
+                Code::WriteFailed,
                 format!("cannot write `{}`: {e}", args.output.display()),
             )
             .help("check that the folder exists and is writable"),
         );
     }
-    let _ = writeln!(
-        err,
-        "wrote {} ({} decision{}, format version {})",
-        args.output.display(),
-        compiled.program.subprograms.len(),
-        plural(compiled.program.subprograms.len()),
-        compiled.program.format_version
-    );
+    let count = compiled.program.subprograms.len();
+    let summary = serde_json::json!({
+        "wrote": args.output.display().to_string(),
+        "decision": args.decision,
+        "subprograms": count,
+        "format_version": compiled.program.format_version,
+    });
+    match io.format {
+        Format::Human => {
+            let _ = writeln!(
+                io.err,
+                "wrote {} ({count} decision{}, format version {})",
+                args.output.display(),
+                plural(count),
+                compiled.program.format_version
+            );
+        }
+        Format::Json => io.result(String::new, summary),
+    }
     0
 }
 
 /// Compiles and runs a decision on a data file; returns what `run` and `explain` need.
 fn run_on_data(
-    checked: &crate::check::Checked,
+    checked: &Checked,
     decision: &str,
     data_path: &std::path::Path,
     seed: u64,
@@ -495,53 +612,53 @@ fn run_on_data(
     Ok((compiled, alternatives, outcome, trace))
 }
 
-fn run_run(args: &RunArgs, out: &mut dyn Write, err: &mut dyn Write, colour: bool) -> u8 {
-    let checked = match load(&args.manifests, Some(&args.data), err, colour) {
+/// The exit code of a completed run.
+fn run_exit(accepted: bool) -> u8 {
+    if accepted { 0 } else { EXIT_REJECTED }
+}
+
+fn run_run(args: &RunArgs, io: &mut Io<'_>) -> u8 {
+    let checked = match load(&args.manifests, Some(&args.data), io) {
         Ok(c) => c,
         Err(code) => return code,
     };
     match run_on_data(&checked, &args.decision, &args.data, args.seed) {
-        Ok((_, names, outcome, _)) => {
+        Ok((compiled, names, outcome, _)) => {
+            warnings_about(&checked, &decisions_of(&compiled), io);
             let r = report::RunReport::new(&args.decision, args.seed, &names, &outcome);
-            let text = match args.format {
-                Format::Human => report::render_run(&r),
-                Format::Json => format!("{}\n", serde_json::to_string(&r).unwrap_or_default()),
-            };
-            let _ = write!(out, "{text}");
-            0
+            io.result(|| report::render_run(&r), &r);
+            run_exit(outcome.accepted)
         }
-        Err(diag) => report_error(err, colour, diag),
+        Err(diag) => io.fail(diag),
     }
 }
 
-fn run_explain(args: &ExplainArgs, out: &mut dyn Write, err: &mut dyn Write, colour: bool) -> u8 {
-    let checked = match load(&args.manifests, args.data.as_deref(), err, colour) {
+fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
+    let checked = match load(&args.manifests, args.data.as_deref(), io) {
         Ok(c) => c,
         Err(code) => return code,
     };
     let d = match find_decision(&checked, &args.decision) {
         Ok(d) => d,
-        Err(diag) => return report_error(err, colour, diag),
+        Err(diag) => return io.fail(diag),
     };
     let catalog = Catalog::new(&checked.workspace);
     let lib = catalog.library();
     let (compiled, run) = match &args.data {
         Some(path) => match run_on_data(&checked, &args.decision, path, args.seed) {
             Ok((compiled, names, outcome, trace)) => (compiled, Some((names, outcome, trace))),
-            Err(diag) => return report_error(err, colour, diag),
+            Err(diag) => return io.fail(diag),
         },
         None => match catalog.compile(&args.decision) {
             Ok(c) => (c, None),
-            Err(e) => return report_error(err, colour, assemble_diagnostic(&e)),
+            Err(e) => return io.fail(assemble_diagnostic(&e)),
         },
     };
-    let mut text = String::new();
-    if let Some((full, pinned)) = report::admissible_counts(lib, &d.item) {
-        text.push_str(&format!(
-            "{} admissible assemblies of the library meet the gap of `{}`; {} keep its pins\n\n",
-            full, d.item.id, pinned
-        ));
-    }
+    warnings_about(&checked, &decisions_of(&compiled), io);
+    let (admissible, admissible_with_pins) = match report::admissible_counts(lib, &d.item) {
+        Ok(counts) => counts,
+        Err(e) => return io.fail(Diagnostic::error(select_code(&e), e.to_string())),
+    };
     let decisions: Vec<(
         &crate::manifest::DecisionManifest,
         &crate::select::Selection,
@@ -550,38 +667,49 @@ fn run_explain(args: &ExplainArgs, out: &mut dyn Write, err: &mut dyn Write, col
         .iter()
         .filter_map(|(id, s)| catalog.decision(id).map(|m| (m, s)))
         .collect();
-    text.push_str(&report::render_selection(lib, &decisions));
-    if let Some((names, outcome, trace)) = run {
-        text.push_str(&format!("\nrun with seed {}\n", args.seed));
-        text.push_str(&report::render_trace(&compiled, &names, &trace));
-        text.push_str(&report::render_run(&report::RunReport::new(
-            &args.decision,
-            args.seed,
-            &names,
-            &outcome,
-        )));
-    }
-    let _ = write!(out, "{text}");
-    0
+    let accepted = run.as_ref().is_none_or(|(_, outcome, _)| outcome.accepted);
+    let report = report::ExplainReport {
+        decision: args.decision.clone(),
+        admissible,
+        admissible_with_pins,
+        selections: report::selection_reports(lib, &decisions),
+        run: run
+            .as_ref()
+            .map(|(names, outcome, trace)| report::ExplainRun {
+                outcome: report::RunReport::new(&args.decision, args.seed, names, outcome),
+                trace: trace.clone(),
+            }),
+    };
+    let human = || {
+        let mut text = format!(
+            "{admissible} admissible assemblies of the library meet the gap of `{}`; {admissible_with_pins} keep its pins\n\n",
+            d.item.id
+        );
+        text.push_str(&report::render_selection(&report.selections));
+        if let (Some((names, _, trace)), Some(r)) = (&run, &report.run) {
+            text.push_str(&format!("\nrun with seed {}\n", args.seed));
+            text.push_str(&report::render_trace(&compiled, names, trace));
+            text.push_str(&report::render_run(&r.outcome));
+        }
+        text
+    };
+    io.result(human, &report);
+    run_exit(accepted)
 }
 
-fn run_check(args: &CheckArgs, out: &mut dyn Write, err: &mut dyn Write, colour: bool) -> u8 {
+fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     let checked = check_paths(&args.paths);
     let deny = args.deny == Some(Deny::Warnings);
     match args.format {
         Format::Json => {
             let _ = write!(
-                out,
+                io.out,
                 "{}",
                 render_json(&checked.diagnostics, &checked.sources)
             );
         }
         Format::Human => {
-            let _ = write!(
-                err,
-                "{}",
-                render_human(&checked.diagnostics, &checked.sources, colour)
-            );
+            io.diagnostics(&checked.diagnostics, &checked.sources);
             let errors = checked
                 .diagnostics
                 .iter()
@@ -590,7 +718,7 @@ fn run_check(args: &CheckArgs, out: &mut dyn Write, err: &mut dyn Write, colour:
             let warnings = checked.diagnostics.len() - errors;
             let files = checked.user_files;
             let _ = writeln!(
-                err,
+                io.err,
                 "checked {files} file{}: {errors} error{}, {warnings} warning{}",
                 plural(files),
                 plural(errors),
@@ -605,29 +733,35 @@ fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
 
-fn run_schema(args: &SchemaArgs, err: &mut dyn Write) -> u8 {
+fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
     let files = schema::all();
     if args.check {
         let mut stale = Vec::new();
         for f in &files {
             let path = args.dir.join(f.file_name);
             if std::fs::read_to_string(&path).ok().as_deref() != Some(f.text.as_str()) {
-                stale.push(path.display().to_string());
+                stale.push(format!("`{}`", path.display()));
             }
         }
         if stale.is_empty() {
             return 0;
         }
-        let _ = writeln!(
-            err,
-            "error: stale schemas: {}\n  help: run `cargo run -- schema` to regenerate them",
-            stale.join(", ")
+        return io.fail(
+            Diagnostic::error(
+                Code::StaleSchema,
+                format!("stale schemas: {}", stale.join(", ")),
+            )
+            .help("run `cargo run -- schema` to regenerate them"),
         );
-        return 1;
     }
     if let Err(e) = std::fs::create_dir_all(&args.dir) {
-        let _ = writeln!(err, "error: cannot create `{}`: {e}", args.dir.display());
-        return 1;
+        return io.fail(
+            Diagnostic::error(
+                Code::WriteFailed,
+                format!("cannot create `{}`: {e}", args.dir.display()),
+            )
+            .help("check that the parent folder exists and is writable"),
+        );
     }
     for f in &files {
         let path = args.dir.join(f.file_name);
@@ -639,43 +773,49 @@ fn run_schema(args: &SchemaArgs, err: &mut dyn Write) -> u8 {
         let written = std::fs::write(&tmp, &f.text).and_then(|()| std::fs::rename(&tmp, &path));
         if let Err(e) = written {
             let _ = std::fs::remove_file(&tmp);
-            let _ = writeln!(err, "error: cannot write `{}`: {e}", path.display());
-            return 1;
+            return io.fail(
+                Diagnostic::error(
+                    Code::WriteFailed,
+                    format!("cannot write `{}`: {e}", path.display()),
+                )
+                .help("check that the folder is writable"),
+            );
         }
-        let _ = writeln!(err, "wrote {}", path.display());
+        let _ = writeln!(io.err, "wrote {}", path.display());
     }
     0
 }
 
-fn run_demo(args: &DemoArgs, out: &mut dyn Write, err: &mut dyn Write, colour: bool) -> u8 {
+fn run_demo(args: &DemoArgs, io: &mut Io<'_>) -> u8 {
     use crate::robot::{ROOMS, Robot, World};
     let book = match args.book.as_str() {
         "none" => None,
         room if ROOMS.contains(&room) => Some(room),
         other => {
-            return report_error(
-                err,
-                colour,
-                Diagnostic::error(Code::NoSuchDecision, format!("no room `{other}`")).help(
+            return io.fail(
+                Diagnostic::error(Code::UnknownRoom, format!("no room `{other}`")).help(
                     unknown_name_help("room", other, ROOMS.iter().copied().chain(["none"])),
                 ),
             );
         }
     };
+    let internal = |e: String| {
+        Diagnostic::error(Code::Internal, e).help(
+            "the demo runs the shipped manifests; this is a bug in satisfice, please report it",
+        )
+    };
     let mut robot = match Robot::new() {
         Ok(r) => r,
-        Err(e) => {
-            let _ = writeln!(err, "error: {e}");
-            return 1;
-        }
+        Err(e) => return io.fail(internal(e)),
     };
     let _ = writeln!(
-        out,
+        io.out,
         "Started: Decide-On-Objects compiled, Decide-On-Room assembled at run time in {:.1} µs\n",
         robot.assembly_time.as_secs_f64() * 1e6
     );
     let step = (args.trials / 10).max(1);
     let show_progress = args.trials >= 1000;
+    let err = &mut *io.err;
     let experiment = robot.experiment(args.trials, args.seed, |done| {
         if show_progress && (done % step == 0 || done == args.trials) {
             let _ = writeln!(err, "  experiment: {done}/{} trials", args.trials);
@@ -683,21 +823,18 @@ fn run_demo(args: &DemoArgs, out: &mut dyn Write, err: &mut dyn Write, colour: b
     });
     match experiment {
         Ok(e) => {
-            let _ = write!(out, "{}", e.render());
+            let _ = write!(io.out, "{}", e.render());
         }
-        Err(e) => {
-            let _ = writeln!(err, "error: {e}");
-            return 1;
-        }
+        Err(e) => return io.fail(internal(e)),
     }
     let world = World::paper(book);
     let where_ = book.map_or("nowhere".to_owned(), |r| format!("object_5 in the {r}"));
     let _ = writeln!(
-        out,
+        io.out,
         "\nOne mission (the book is {where_}, seed {}):",
         args.seed
     );
     let mission = robot.mission(world, args.seed);
-    let _ = write!(out, "{}", mission.render());
+    let _ = write!(io.out, "{}", mission.render());
     0
 }

@@ -44,7 +44,13 @@ pub enum AssembleError {
     },
     /// The assembly cannot be lowered.
     Lower(LowerError),
-    /// The lowered program does not validate (a meta-decision cycle, say).
+    /// The selected assemblies run meta-decisions in a cycle (the decisions, the first
+    /// repeated at the end).
+    Cycle(Vec<String>),
+    /// A meta-decision (one whose alternatives are its caller's cues) cannot be the entry.
+    MetaEntry(String),
+    /// The lowered program does not validate. `satisfice check` rules out every cause a
+    /// manifest can have, so this is a bug.
     Invalid(ProgramError),
 }
 
@@ -54,7 +60,15 @@ impl std::fmt::Display for AssembleError {
             AssembleError::UnknownDecision(d) => write!(f, "unknown decision `{d}`"),
             AssembleError::Select { decision, error } => write!(f, "`{decision}`: {error}"),
             AssembleError::Lower(e) => e.fmt(f),
-            AssembleError::Invalid(e) => e.fmt(f),
+            AssembleError::Cycle(chain) => {
+                let chain: Vec<String> = chain.iter().map(|d| format!("`{d}`")).collect();
+                write!(f, "meta-decisions form a cycle: {}", chain.join(" → "))
+            }
+            AssembleError::MetaEntry(d) => write!(
+                f,
+                "`{d}` is a meta-decision: it chooses cues for the decision that runs it, and cannot run on its own"
+            ),
+            AssembleError::Invalid(e) => write!(f, "the compiled program does not validate: {e}"),
         }
     }
 }
@@ -165,6 +179,10 @@ impl Catalog {
         gap: &Gap,
         heuristic: &Heuristic,
     ) -> Result<Compiled, AssembleError> {
+        if matches!(&gap.alternatives, crate::manifest::Alternatives::From(s) if s.from == crate::manifest::AlternativesFrom::ParentCues)
+        {
+            return Err(AssembleError::MetaEntry(name.to_owned()));
+        }
         let entry = self
             .select(gap, heuristic)
             .map_err(|error| AssembleError::Select {
@@ -199,6 +217,9 @@ impl Catalog {
                 order.push((id, selection));
             }
         }
+        if let Some(cycle) = cycle_in(&order) {
+            return Err(AssembleError::Cycle(cycle));
+        }
         let mut gaps: Vec<(&Gap, Option<u32>)> = vec![(gap, heuristic.max_iterations)];
         for (id, _) in order.iter().skip(1) {
             let d = self
@@ -227,4 +248,47 @@ impl Catalog {
             selections: order,
         })
     }
+}
+
+/// A cycle of meta-decision calls among selected decisions, as the decisions along it with
+/// the first repeated at the end.
+pub fn cycle_in(selections: &[(String, Selection)]) -> Option<Vec<String>> {
+    selections
+        .iter()
+        .find_map(|(start, _)| cycle_through(selections, start))
+}
+
+/// A way from `start` back to itself through the selections' meta-decision calls.
+pub fn cycle_through(selections: &[(String, Selection)], start: &str) -> Option<Vec<String>> {
+    let calls = |id: &str| -> Vec<&str> {
+        selections
+            .iter()
+            .find(|(n, _)| n == id)
+            .map(|(_, s)| s.slots.iter().filter_map(|c| c.nested.as_deref()).collect())
+            .unwrap_or_default()
+    };
+    // Depth-first; `path[d]` is the decision at depth `d`, the stack holds (depth, next call).
+    let mut path: Vec<&str> = vec![start];
+    let mut stack: Vec<(usize, usize)> = vec![(0, 0)];
+    let mut visited: Vec<&str> = vec![start];
+    while let Some((depth, next)) = stack.pop() {
+        let &node = path.get(depth)?;
+        let Some(&target) = calls(node).get(next) else {
+            path.truncate(depth);
+            continue;
+        };
+        stack.push((depth, next + 1));
+        if target == start {
+            let mut cycle: Vec<String> = path[..=depth].iter().map(|s| (*s).to_owned()).collect();
+            cycle.push(start.to_owned());
+            return Some(cycle);
+        }
+        if !visited.contains(&target) {
+            visited.push(target);
+            path.truncate(depth + 1);
+            path.push(target);
+            stack.push((depth + 1, 0));
+        }
+    }
+    None
 }

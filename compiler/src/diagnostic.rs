@@ -39,6 +39,8 @@ codes! {
     NotFound => "io::not-found",
     /// A file or folder could not be read.
     ReadFailed => "io::read",
+    /// A file or folder could not be written.
+    WriteFailed => "io::write",
     /// A file is not valid UTF-8.
     NotUtf8 => "io::not-utf8",
     /// A folder holds no `.toml` files.
@@ -91,6 +93,8 @@ codes! {
     NotNested => "resolve::not-nested",
     /// Meta-decisions that call each other in a cycle.
     MetaCycle => "resolve::meta-cycle",
+    /// A nested decision that is no meta-decision, or a meta cue outside a meta-decision.
+    NotMeta => "resolve::not-meta",
     /// A `"?"` where a concrete choice is needed.
     MisplacedHole => "resolve::misplaced-hole",
     /// Cue data that does not give the cue's values.
@@ -99,6 +103,8 @@ codes! {
     NoAdmissible => "select::no-admissible",
     /// A size bound too large for requirement reasoning.
     SizeBound => "select::size-bound",
+    /// The compiler's choices for holes make meta-decisions run in a cycle.
+    HoleCycle => "select::meta-cycle",
     /// The pinned components can never accept a choice.
     NeverAccepts => "lint::never-accepts",
     /// The loop repeats the same choice set and cues, so it cannot make progress.
@@ -109,10 +115,20 @@ codes! {
     UnmatchedPreference => "lint::unmatched-preference",
     /// A component the engine has no implementation of.
     NoImplementation => "lower::no-implementation",
+    /// A compiled program that does not validate (a bug).
+    InvalidProgram => "lower::invalid-program",
+    /// Something that should not happen did (a bug in satisfice).
+    Internal => "internal",
     /// A decision id that no loaded manifest declares, named on the command line.
     NoSuchDecision => "cli::no-such-decision",
     /// An output file that exists and is not a program artifact.
     OutputExists => "cli::output-exists",
+    /// A meta-decision named as the decision to compile or run.
+    MetaDecision => "cli::meta-decision",
+    /// A room the demo's world does not have.
+    UnknownRoom => "cli::unknown-room",
+    /// `schema --check` found schemas that differ from the types.
+    StaleSchema => "cli::stale-schema",
 }
 
 impl fmt::Display for Code {
@@ -456,31 +472,59 @@ pub fn render_human(diags: &[Diagnostic], sources: &Sources, colour: bool) -> St
     out
 }
 
-/// Renders diagnostics as JSON lines: one object per diagnostic with the file, the 1-based line
-/// and column of its main place, code, severity, message and help.
+/// A label's place as JSON: the file and the 1-based line and column of its start and end.
+fn place_json(label: &Label, sources: &Sources) -> serde_json::Value {
+    match sources.get(label.file) {
+        Some(f) => {
+            let (line, column) = f.line_col(label.span.start);
+            let (end_line, end_column) = f.line_col(label.span.end.max(label.span.start));
+            serde_json::json!({
+                "file": f.name(),
+                "line": line,
+                "column": column,
+                "end_line": end_line,
+                "end_column": end_column,
+                "message": label.text,
+            })
+        }
+        None => serde_json::json!({
+            "file": null, "line": null, "column": null, "end_line": null, "end_column": null,
+            "message": label.text,
+        }),
+    }
+}
+
+/// One diagnostic as a JSON object: the main place (`file`, 1-based `line` and `column`,
+/// `end_line` and `end_column` where its span ends, `label`), `code`, `severity`, `message`,
+/// `help`, and `labels`, the further places with their own messages.
+pub fn to_json(diag: &Diagnostic, sources: &Sources) -> serde_json::Value {
+    let primary = diag.primary.as_ref().map(|l| place_json(l, sources));
+    let field = |key: &str| {
+        primary
+            .as_ref()
+            .and_then(|p| p.get(key).cloned())
+            .unwrap_or(serde_json::Value::Null)
+    };
+    serde_json::json!({
+        "file": field("file"),
+        "line": field("line"),
+        "column": field("column"),
+        "end_line": field("end_line"),
+        "end_column": field("end_column"),
+        "label": field("message"),
+        "code": diag.code.as_str(),
+        "severity": diag.severity.as_str(),
+        "message": diag.message,
+        "help": diag.help,
+        "labels": diag.secondary.iter().map(|l| place_json(l, sources)).collect::<Vec<_>>(),
+    })
+}
+
+/// Renders diagnostics as JSON lines, one [`to_json`] object per diagnostic.
 pub fn render_json(diags: &[Diagnostic], sources: &Sources) -> String {
     let mut out = String::new();
     for diag in diags {
-        let (file, line, column) = match &diag.primary {
-            Some(label) => match sources.get(label.file) {
-                Some(f) => {
-                    let (line, col) = f.line_col(label.span.start);
-                    (Some(f.name().to_owned()), Some(line), Some(col))
-                }
-                None => (None, None, None),
-            },
-            None => (None, None, None),
-        };
-        let value = serde_json::json!({
-            "file": file,
-            "line": line,
-            "column": column,
-            "code": diag.code.as_str(),
-            "severity": diag.severity.as_str(),
-            "message": diag.message,
-            "help": diag.help,
-        });
-        out.push_str(&value.to_string());
+        out.push_str(&to_json(diag, sources).to_string());
         out.push('\n');
     }
     out

@@ -4,20 +4,214 @@
 //! would, a failure becomes a `select::no-admissible` error (or `lint::never-accepts` when the
 //! pins can accept nothing) that names the requirement and the pins that rule it out, and the
 //! selected assembly is linted for loops that cannot make progress, cues it never uses and
-//! preferences that matched nothing.
+//! preferences that matched nothing. Then what compiling would find: meta-decision cycles that
+//! the compiler's choices for holes create, nested decisions that are not meta-decisions,
+//! components the engine cannot run, and finally a compile of every decision, so that a clean
+//! check means `compile` succeeds.
 
+use crate::compile::{AssembleError, Catalog};
 use crate::diagnostic::{Code, Diagnostic};
-use crate::manifest::{DecisionManifest, ParamValue, Slot};
+use crate::manifest::{Alternatives, AlternativesFrom, DecisionManifest, ParamValue, Slot};
 use crate::model::{Library, slot_index};
 use crate::resolve::{Located, Workspace};
-use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, select};
+use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, Why, select};
 use crate::source::{FileId, Part, Path, Sources};
 
-/// Selects every decision of `ws` and appends selection errors and lints.
+/// Selects every decision of `ws` and appends selection errors and lints, then what
+/// compiling the selections would report.
 pub fn lint_workspace(ws: &Workspace, sources: &Sources, diags: &mut Vec<Diagnostic>) {
-    let lib = Library::new(ws);
+    let catalog = Catalog::new(ws);
+    let lib = catalog.library();
+    let mut selected: Vec<(&Located<DecisionManifest>, Selection)> = Vec::new();
     for d in &ws.decisions {
-        lint_decision(&lib, ws, d, sources, diags);
+        if let Some(selection) = lint_decision(lib, ws, d, sources, diags) {
+            selected.push((d, selection));
+        }
+    }
+    let before = diags.len();
+    let cyclic = hole_cycles(&selected, sources, diags);
+    not_meta(ws, &selected, sources, diags);
+    lowerable(lib, &selected, sources, diags);
+    if diags.len() > before {
+        return;
+    }
+    // Everything a manifest can get wrong is reported above; a failure here is a bug.
+    for (d, _) in &selected {
+        if cyclic.contains(&d.item.id) || is_meta(&d.item) {
+            continue;
+        }
+        match catalog.compile(&d.item.id) {
+            Ok(_) => {}
+            // Reported at the nested decision or cycle that causes them.
+            Err(
+                AssembleError::Select { .. }
+                | AssembleError::UnknownDecision(_)
+                | AssembleError::Cycle(_),
+            ) => {}
+            Err(e) => diags.push(
+                Diagnostic::error(Code::Internal, format!("`{}`: {e}", d.item.id))
+                    .at(
+                        d.file,
+                        span(sources, d.file, &Path::root().key("heuristic"), Part::Key),
+                        "compiling this failed",
+                    )
+                    .help("this is a bug in satisfice; please report it with this file"),
+            ),
+        }
+    }
+}
+
+/// Whether a decision is a meta-decision: its alternatives are its caller's cues.
+pub fn is_meta(d: &DecisionManifest) -> bool {
+    matches!(&d.gap.alternatives, Alternatives::From(s) if s.from == AlternativesFrom::ParentCues)
+}
+
+/// Reports cycles of meta-decisions that exist only because of the compiler's choices for
+/// holes (cycles of pins alone are `resolve::meta-cycle`). Returns every decision on a cycle.
+fn hole_cycles(
+    selected: &[(&Located<DecisionManifest>, Selection)],
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) -> Vec<String> {
+    let named: Vec<(String, Selection)> = selected
+        .iter()
+        .map(|(d, s)| (d.item.id.clone(), s.clone()))
+        .collect();
+    let mut on_cycles: Vec<String> = Vec::new();
+    let mut reported: Vec<Vec<String>> = Vec::new();
+    // Each decision's way back to itself, if any; a cycle is reported once.
+    for (start, _) in &named {
+        let Some(cycle) = crate::compile::cycle_through(&named, start) else {
+            continue;
+        };
+        on_cycles.extend(cycle.iter().cloned());
+        let mut key = cycle[..cycle.len() - 1].to_vec();
+        key.sort();
+        if reported.contains(&key) {
+            continue;
+        }
+        reported.push(key);
+        // The edges along the cycle: which slot of which decision runs the next one.
+        let mut edges = Vec::new();
+        for pair in cycle.windows(2) {
+            let (from, to) = (&pair[0], &pair[1]);
+            let Some((d, s)) = selected.iter().find(|(d, _)| d.item.id == *from) else {
+                continue;
+            };
+            if let Some(i) = s
+                .slots
+                .iter()
+                .position(|c| c.nested.as_deref() == Some(to.as_str()))
+            {
+                edges.push((*d, Slot::ALL[i], s.why[i], to.clone(), s.slots[i].clone()));
+            }
+        }
+        if edges.iter().all(|(.., why, _, _)| *why == Why::Pinned) {
+            continue; // resolve::meta-cycle reports it
+        }
+        let chain: Vec<String> = cycle.iter().map(|c| format!("`{c}`")).collect();
+        let mut diag = Diagnostic::error(
+            Code::HoleCycle,
+            format!(
+                "the compiler's choices make meta-decisions run in a cycle: {}",
+                chain.join(" → ")
+            ),
+        );
+        for (d, slot, why, to, _) in &edges {
+            let at = span(sources, d.file, &slot_path(*slot), Part::Value);
+            let text = if *why == Why::Pinned {
+                format!("`{}` runs `{to}` here", d.item.id)
+            } else {
+                format!("the compiler chose a component here that runs `{to}`")
+            };
+            diag = if diag.primary.is_none() {
+                diag.at(d.file, at, text)
+            } else {
+                diag.also(d.file, at, text)
+            };
+        }
+        diags.push(diag.help(
+            "pin the slot the compiler filled (for example `update_cues = \"fetch\"`), or drop the preference that steered it there",
+        ));
+    }
+    on_cycles.sort();
+    on_cycles.dedup();
+    on_cycles
+}
+
+/// A nested decision must be a meta-decision: its alternatives are the caller's cues.
+fn not_meta(
+    ws: &Workspace,
+    selected: &[(&Located<DecisionManifest>, Selection)],
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    for (d, s) in selected {
+        for (i, c) in s.slots.iter().enumerate() {
+            let Some(nested) = c.nested.as_deref().and_then(|n| ws.decision(n)) else {
+                continue;
+            };
+            if is_meta(&nested.item) {
+                continue;
+            }
+            let slot = Slot::ALL[i];
+            diags.push(
+                Diagnostic::error(
+                    Code::NotMeta,
+                    format!(
+                        "`{}` cannot run `{}` as a meta-decision: its alternatives are not the caller's cues",
+                        d.item.id, nested.item.id
+                    ),
+                )
+                .at(
+                    d.file,
+                    span(sources, d.file, &slot_path(slot), Part::Value),
+                    format!("runs `{}` to choose cues", nested.item.id),
+                )
+                .also(
+                    nested.file,
+                    span(
+                        sources,
+                        nested.file,
+                        &Path::root().key("gap").key("alternatives"),
+                        Part::Value,
+                    ),
+                    format!("`{}` takes these alternatives", nested.item.id),
+                )
+                .help("a decision run by a meta-decision component needs `alternatives = { from = \"parent_cues\" }` and meta cues such as `{ id = \"/validity\", meta = \"validity\" }`"),
+            );
+        }
+    }
+}
+
+/// Every selected component must be one the engine can run, with these parameter values.
+fn lowerable(
+    lib: &Library,
+    selected: &[(&Located<DecisionManifest>, Selection)],
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    for (d, s) in selected {
+        for (i, c) in s.slots.iter().enumerate() {
+            // Nested decisions are lowered with their callers; any index does here.
+            let Err(e) = crate::lower::step(lib, c, |_| Some(satisfice_engine::SubProgramId(0)))
+            else {
+                continue;
+            };
+            let slot = Slot::ALL[i];
+            let how = if s.why[i] == Why::Pinned {
+                "pinned here"
+            } else {
+                "the compiler chose it for this slot"
+            };
+            diags.push(
+                Diagnostic::error(Code::NoImplementation, format!("`{}`: {e}", d.item.id))
+                    .at(d.file, span(sources, d.file, &slot_path(slot), Part::Value), how)
+                    .help(
+                        "the engine runs the paper library's components (see `satisfice enumerate`); use one of them in this slot",
+                    ),
+            );
+        }
     }
 }
 
@@ -35,21 +229,21 @@ fn lint_decision(
     d: &Located<DecisionManifest>,
     sources: &Sources,
     diags: &mut Vec<Diagnostic>,
-) {
+) -> Option<Selection> {
     let file = d.file;
     let dec = &d.item;
     let plan = match Plan::new(lib, &dec.gap, &dec.heuristic) {
         Ok(plan) => plan,
         Err(e) => {
             diags.push(select_error(file, dec, &e, sources));
-            return;
+            return None;
         }
     };
     let selection = match select(lib, &plan, &dec.heuristic) {
         Ok(s) => s,
         Err(e) => {
             diags.push(select_error(file, dec, &e, sources));
-            return;
+            return None;
         }
     };
     for &i in &selection.unmatched {
@@ -73,6 +267,7 @@ fn lint_decision(
     }
     no_progress(lib, file, dec, &selection, sources, diags);
     unused_cues(lib, ws, file, dec, &selection, sources, diags);
+    Some(selection)
 }
 
 fn select_error(

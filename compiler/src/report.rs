@@ -11,7 +11,7 @@ use crate::compile::Compiled;
 use crate::manifest::{DecisionManifest, Gap, Slot};
 use crate::model::{Library, SizeSet, required_sizes};
 use crate::search::{Flow, Requirement, census, full_domains, search};
-use crate::select::{Plan, Selection, Why};
+use crate::select::{Plan, SelectError, Selection, Why};
 
 /// The library's figures.
 #[derive(Clone, Debug, Serialize)]
@@ -93,14 +93,16 @@ pub fn requirement_text(gap: &Gap) -> String {
 }
 
 /// Builds the `enumerate` report. `listing` names a decision whose admissible assemblies are
-/// listed, up to `limit`.
+/// listed, up to `limit`. An error names the decision it is about (empty for the library).
 pub fn enumerate(
     lib: &Library,
     decisions: &[&DecisionManifest],
     listing: Option<&DecisionManifest>,
     limit: usize,
-) -> Result<EnumerateReport, String> {
-    let options = lib.options(None).map_err(|e| e.to_string())?;
+) -> Result<EnumerateReport, Box<(String, SelectError)>> {
+    let options = lib
+        .options(None)
+        .map_err(|e| Box::new((String::new(), SelectError::Model(e))))?;
     let domains = full_domains(&options);
     let all = census(lib, &domains, &Requirement::NONE);
     let slots = Slot::ALL
@@ -123,12 +125,8 @@ pub fn enumerate(
     };
     let mut reports = Vec::new();
     for d in decisions {
-        let (admissible, admissible_with_pins) = admissible_counts(lib, d).ok_or_else(|| {
-            format!(
-                "`{}`: its size bound is too large for requirement reasoning",
-                d.id
-            )
-        })?;
+        let (admissible, admissible_with_pins) =
+            admissible_counts(lib, d).map_err(|e| Box::new((d.id.clone(), e)))?;
         reports.push(DecisionReport {
             id: d.id.clone(),
             requirement: requirement_text(&d.gap),
@@ -139,7 +137,7 @@ pub fn enumerate(
     let assemblies = match listing {
         Some(d) => {
             let plan =
-                Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| format!("`{}`: {e}", d.id))?;
+                Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| Box::new((d.id.clone(), e)))?;
             let domains: [Vec<&crate::model::Choice>; 7] =
                 std::array::from_fn(|s| plan.slot(s).iter().map(|c| &c.choice).collect());
             let mut listed = Vec::new();
@@ -221,7 +219,8 @@ pub fn render_enumerate(r: &EnumerateReport) -> String {
     out
 }
 
-/// The output of `satisfice run`.
+/// The output of `satisfice run`. An accepted run has `choice`; a rejected one has no
+/// `choice`, but `last_choice` (what the last iteration took, often nothing) and `reason`.
 #[derive(Clone, Debug, Serialize)]
 pub struct RunReport {
     /// The decision.
@@ -230,36 +229,60 @@ pub struct RunReport {
     pub seed: u64,
     /// Whether the choice was accepted.
     pub accepted: bool,
-    /// The choice, by name.
-    pub choice: Vec<String>,
+    /// The accepted choice, by name.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub choice: Option<Vec<String>>,
+    /// For a rejected run: the last choice taken, by name, which was not accepted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub last_choice: Option<Vec<String>>,
     /// Iterations.
     pub iterations: u32,
     /// Nested decisions run.
     pub nested_runs: u32,
-    /// Why it was rejected, in words.
-    pub reason: Option<String>,
+    /// Why it was rejected.
+    pub reason: Option<Reason>,
+}
+
+/// Why a run was rejected: a stable code and the message.
+#[derive(Clone, Debug, Serialize)]
+pub struct Reason {
+    /// `no_alternatives`, `no_cues`, `iteration_limit`, `cue_failed`, `nesting_too_deep` or
+    /// `malformed`.
+    pub code: String,
+    /// What happened, in words.
+    pub message: String,
 }
 
 impl RunReport {
     /// A report of a decision's outcome.
     pub fn new(decision: &str, seed: u64, names: &[String], d: &OwnedDecision) -> RunReport {
+        let named: Vec<String> = d
+            .choice
+            .iter()
+            .map(|&a| {
+                names
+                    .get(a as usize)
+                    .cloned()
+                    .unwrap_or_else(|| a.to_string())
+            })
+            .collect();
+        let (choice, last_choice) = if d.accepted {
+            (Some(named), None)
+        } else {
+            (None, Some(named))
+        };
         RunReport {
             decision: decision.to_owned(),
             seed,
             accepted: d.accepted,
-            choice: d
-                .choice
-                .iter()
-                .map(|&a| {
-                    names
-                        .get(a as usize)
-                        .cloned()
-                        .unwrap_or_else(|| a.to_string())
-                })
-                .collect(),
+            choice,
+            last_choice,
             iterations: d.iterations,
             nested_runs: d.nested_runs,
-            reason: d.reason.as_ref().map(ToString::to_string),
+            reason: d.reason.as_ref().map(|r| Reason {
+                code: r.code().to_owned(),
+                message: r.to_string(),
+            }),
         }
     }
 }
@@ -275,16 +298,21 @@ pub fn render_run(r: &RunReport) -> String {
         r.seed
     );
     if let Some(reason) = &r.reason {
-        out.push_str(&format!("reason: {reason}\n"));
+        out.push_str(&format!("reason: {} ({})\n", reason.message, reason.code));
     }
-    out.push_str(&format!(
-        "choice: {}\n",
-        if r.choice.is_empty() {
+    let list = |names: &[String]| {
+        if names.is_empty() {
             "(none)".to_owned()
         } else {
-            r.choice.join(", ")
+            names.join(", ")
         }
-    ));
+    };
+    if let Some(choice) = &r.choice {
+        out.push_str(&format!("choice: {}\n", list(choice)));
+    }
+    if let Some(last) = &r.last_choice {
+        out.push_str(&format!("last choice, not accepted: {}\n", list(last)));
+    }
     if r.nested_runs > 0 {
         out.push_str(&format!("meta-decisions run: {}\n", r.nested_runs));
     }
@@ -325,59 +353,184 @@ fn choice_text(c: &crate::manifest::SlotChoice) -> String {
     }
 }
 
+/// How a decision's assembly was picked, slot by slot (the `explain` report's core).
+#[derive(Clone, Debug, Serialize)]
+pub struct SelectionReport {
+    /// The decision.
+    pub decision: String,
+    /// Its name in the paper, if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Its requirement in words.
+    pub requirement: String,
+    /// The assembly in the paper's names, every parameter shown.
+    pub assembly: Vec<String>,
+    /// Per slot: the component and why.
+    pub slots: Vec<SlotPick>,
+    /// Preferences (1-based, as written) that matched no admissible assembly.
+    pub unmatched_preferences: Vec<usize>,
+}
+
+/// One slot of a [`SelectionReport`].
+#[derive(Clone, Debug, Serialize)]
+pub struct SlotPick {
+    /// The slot.
+    pub slot: String,
+    /// The component.
+    pub component: String,
+    /// Every parameter a manifest can set, with its value, in the library's order.
+    pub params: serde_json::Map<String, serde_json::Value>,
+    /// Parameters taken from the gap (such as `size.n`), with their values.
+    pub from_gap: serde_json::Map<String, serde_json::Value>,
+    /// For a meta-decision component, the decision it runs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub runs: Option<String>,
+    /// Why the slot got it.
+    pub why: String,
+}
+
+/// The selection reports of a compiled program's decisions.
+pub fn selection_reports(
+    lib: &Library,
+    decisions: &[(&DecisionManifest, &Selection)],
+) -> Vec<SelectionReport> {
+    decisions
+        .iter()
+        .map(|(d, selection)| SelectionReport {
+            decision: d.id.clone(),
+            name: d.name.clone(),
+            requirement: requirement_text(&d.gap),
+            assembly: selection
+                .slots
+                .iter()
+                .map(|c| lib.describe_full(&c.choice))
+                .collect(),
+            slots: Slot::ALL
+                .iter()
+                .zip(&selection.slots)
+                .zip(&selection.why)
+                .map(|((slot, c), why)| {
+                    let def = lib.components.get(c.choice.component).map(|m| &m.def);
+                    let mut params = serde_json::Map::new();
+                    let mut from_gap = serde_json::Map::new();
+                    for (p, v) in def
+                        .map(|d| d.params.as_slice())
+                        .unwrap_or_default()
+                        .iter()
+                        .zip(&c.choice.values)
+                    {
+                        let into = if p.bind.is_some() {
+                            &mut from_gap
+                        } else {
+                            &mut params
+                        };
+                        into.insert(
+                            p.name.clone(),
+                            serde_json::to_value(v).unwrap_or(serde_json::Value::Null),
+                        );
+                    }
+                    SlotPick {
+                        slot: slot.as_str().to_owned(),
+                        component: def.map_or_else(|| "?".to_owned(), |d| d.id.clone()),
+                        params,
+                        from_gap,
+                        runs: c.nested.clone(),
+                        why: why_text(*why, d),
+                    }
+                })
+                .collect(),
+            unmatched_preferences: selection.unmatched.iter().map(|i| i + 1).collect(),
+        })
+        .collect()
+}
+
 /// Why each slot of each decision of a compiled program got its component, as text.
-pub fn render_selection(lib: &Library, decisions: &[(&DecisionManifest, &Selection)]) -> String {
+pub fn render_selection(reports: &[SelectionReport]) -> String {
     let mut out = String::new();
-    for (k, (d, selection)) in decisions.iter().enumerate() {
+    for (k, r) in reports.iter().enumerate() {
         if k > 0 {
             out.push('\n');
         }
-        let name = d
+        let name = r
             .name
             .as_deref()
             .map(|n| format!(" ({n})"))
             .unwrap_or_default();
         out.push_str(&format!(
             "{}{name}: requirement {}\n",
-            d.id,
-            requirement_text(&d.gap)
+            r.decision, r.requirement
         ));
-        let names: Vec<String> = selection
-            .slots
-            .iter()
-            .map(|c| lib.describe_full(&c.choice))
-            .collect();
-        out.push_str(&format!("  assembly: {}\n", names.join("  ")));
-        for (i, slot) in Slot::ALL.iter().enumerate() {
-            let c = &selection.slots[i];
-            let mut form = lib.manifest_form_full(&c.choice);
-            if let Some(n) = &c.nested {
+        out.push_str(&format!("  assembly: {}\n", r.assembly.join("  ")));
+        for pick in &r.slots {
+            let pairs = |m: &serde_json::Map<String, serde_json::Value>| -> Vec<String> {
+                m.iter().map(|(k, v)| format!("{k} = {v}")).collect()
+            };
+            // As a manifest would pin it.
+            let mut form = if pick.params.is_empty() {
+                format!("\"{}\"", pick.component)
+            } else {
+                format!(
+                    "{{ component = \"{}\", {} }}",
+                    pick.component,
+                    pairs(&pick.params).join(", ")
+                )
+            };
+            if !pick.from_gap.is_empty() {
+                form.push_str(&format!(
+                    " with {} from the gap",
+                    pairs(&pick.from_gap).join(", ")
+                ));
+            }
+            if let Some(n) = &pick.runs {
                 form.push_str(&format!(" running `{n}`"));
             }
             out.push_str(&format!(
                 "  {:<20} {form}\n  {:<20}   {}\n",
-                slot.as_str(),
-                "",
-                why_text(selection.why[i], d)
+                pick.slot, "", pick.why
             ));
         }
-        for &i in &selection.unmatched {
+        for i in &r.unmatched_preferences {
             out.push_str(&format!(
-                "  preference {} matched no admissible assembly\n",
-                i + 1
+                "  preference {i} matched no admissible assembly\n"
             ));
         }
     }
     out
 }
 
-/// Admissible counts for `explain`'s header.
-pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Option<(u64, u64)> {
-    let options = lib.options(d.gap.requirements.size).ok()?;
-    let requirement = Requirement::of(&d.gap)?;
-    let full = census(lib, &full_domains(&options), &requirement).admissible;
-    let plan = Plan::new(lib, &d.gap, &d.heuristic).ok()?;
-    Some((full, plan.census(lib).admissible))
+/// The output of `satisfice explain`.
+#[derive(Clone, Debug, Serialize)]
+pub struct ExplainReport {
+    /// The decision.
+    pub decision: String,
+    /// Admissible assemblies of the whole library for its gap.
+    pub admissible: u64,
+    /// Admissible assemblies under its pins.
+    pub admissible_with_pins: u64,
+    /// How each decision of the program (the entry first) was assembled.
+    pub selections: Vec<SelectionReport>,
+    /// The run on data, if data was given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<ExplainRun>,
+}
+
+/// The run part of [`ExplainReport`].
+#[derive(Clone, Debug, Serialize)]
+pub struct ExplainRun {
+    /// The outcome.
+    pub outcome: RunReport,
+    /// Every step, as the engine reported it.
+    pub trace: Trace,
+}
+
+/// Admissible counts for `explain`'s header: the whole library's, and under the pins.
+pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Result<(u64, u64), SelectError> {
+    let options = lib
+        .options(d.gap.requirements.size)
+        .map_err(SelectError::Model)?;
+    let plan = Plan::new(lib, &d.gap, &d.heuristic)?;
+    let full = census(lib, &full_domains(&options), &plan.requirement).admissible;
+    Ok((full, plan.census(lib).admissible))
 }
 
 /// A number as people write it: integers without decimals, others with up to three; very

@@ -12,8 +12,8 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 use crate::diagnostic::{Code, Diagnostic, unknown_name_help};
 use crate::load::Manifest;
 use crate::manifest::{
-    Alternatives, Binding, Component, DataManifest, DecisionManifest, DomainItem, HOLE,
-    LibraryManifest, Param, ParamValue, Ref, Relation, Slot, SlotChoice,
+    Alternatives, AlternativesFrom, Binding, Component, DataManifest, DecisionManifest, DomainItem,
+    HOLE, LibraryManifest, Param, ParamValue, Ref, Relation, Slot, SlotChoice,
 };
 use crate::source::{FileId, Part, Path, Sources};
 
@@ -675,6 +675,37 @@ impl Cx<'_> {
             Some("id"),
             "cue",
         );
+        // A meta-decision reads only meta cues, and only a meta-decision has alternatives
+        // whose meta data (a cue's validity) a meta cue can read.
+        let meta_decision = matches!(&dec.gap.alternatives, Alternatives::From(s) if s.from == AlternativesFrom::ParentCues);
+        for (i, c) in dec.gap.cues.iter().enumerate() {
+            let at = gap.key("cues").index(i).key("id");
+            let problem = match (meta_decision, c.meta.is_some()) {
+                (true, false) => Some((
+                    format!(
+                        "cue `{}` of meta-decision `{}` is not a meta cue",
+                        c.id, dec.id
+                    ),
+                    "the alternatives are the caller's cues, which only meta cues can assess",
+                    "give it `meta = \"validity\"`, or drop it",
+                )),
+                (false, true) => Some((
+                    format!(
+                        "meta cue `{}` reads the caller's cues, but `{}` is not a meta-decision",
+                        c.id, dec.id
+                    ),
+                    "the alternatives are not cues",
+                    "meta cues belong to decisions with `alternatives = { from = \"parent_cues\" }`; drop `meta` here",
+                )),
+                _ => None,
+            };
+            if let Some((message, label, help)) = problem {
+                let diag = Diagnostic::error(Code::NotMeta, message)
+                    .at(file, self.span(file, &at, Part::Value), label)
+                    .help(help);
+                self.push(diag);
+            }
+        }
         let cues: Vec<&str> = dec.gap.cues.iter().map(|c| c.id.as_str()).collect();
         for (i, q) in dec.gap.requirements.quality.iter().enumerate() {
             if !cues.contains(&q.cue.as_str()) {

@@ -107,6 +107,21 @@ pub enum RejectReason {
     },
 }
 
+impl RejectReason {
+    /// A stable code for the reason, for scripts: `no_alternatives`, `no_cues`,
+    /// `iteration_limit`, `cue_failed`, `nesting_too_deep` or `malformed`.
+    pub fn code(&self) -> &'static str {
+        match self {
+            RejectReason::NoAlternatives => "no_alternatives",
+            RejectReason::NoCues => "no_cues",
+            RejectReason::IterationLimit => "iteration_limit",
+            RejectReason::CueFailed { .. } => "cue_failed",
+            RejectReason::NestingTooDeep => "nesting_too_deep",
+            RejectReason::Malformed { .. } => "malformed",
+        }
+    }
+}
+
 impl std::fmt::Display for RejectReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
