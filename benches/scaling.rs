@@ -1,6 +1,9 @@
 //! How every component family scales with the choice set (n alternatives) and the cues or
-//! measures (k), throughput in matrix cells per second, beside a plain loop that reads the
-//! same matrix once.
+//! measures (k), throughput in matrix cells per second, beside two floors at memory bandwidth
+//! over the same matrix: `floor_read` sums it with eight independent accumulators (which the
+//! compiler vectorises, so it runs as fast as memory delivers), and `floor_copy` copies it
+//! with `copy_from_slice`. Stages that reduce the matrix compare with the first, stages that
+//! write a matrix of the same size (assess, identity) with the second.
 //!
 //! Stated complexity, which the sweep shows:
 //! - linear in n·k: assess (table cues), identity / boolean / signed / sum aggregates,
@@ -38,6 +41,20 @@ fn matrix(n: usize, k: usize, seed: u64) -> Vec<f64> {
         .collect()
 }
 
+/// A sum with eight independent accumulators: no dependent chain of adds, so the loop
+/// vectorises and reads as fast as memory delivers.
+fn read_floor(m: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 8];
+    let chunks = m.chunks_exact(8);
+    let rest: f64 = chunks.remainder().iter().sum();
+    for chunk in chunks {
+        for (a, v) in acc.iter_mut().zip(chunk) {
+            *a += v;
+        }
+    }
+    acc.iter().sum::<f64>() + rest
+}
+
 const LINEAR: &[(usize, usize)] = &[
     (4, 1),
     (4, 8),
@@ -69,9 +86,16 @@ fn linear(c: &mut Criterion) {
         let weights = vec![1.0; k];
         g.throughput(Throughput::Elements((n * k) as u64));
 
-        // The floor: one pass over the same matrix.
-        g.bench_function(id("plain_loop_read", n, k), |b| {
-            b.iter(|| black_box(black_box(&m).iter().sum::<f64>()))
+        // The floors: one read of the matrix at memory bandwidth, and one copy of it.
+        g.bench_function(id("floor_read", n, k), |b| {
+            b.iter(|| black_box(read_floor(black_box(&m))))
+        });
+        let mut copy = vec![0.0; m.len()];
+        g.bench_function(id("floor_copy", n, k), |b| {
+            b.iter(|| {
+                copy.copy_from_slice(black_box(&m));
+                black_box(copy.len())
+            })
         });
 
         let choice: Vec<u32> = (0..n as u32).collect();

@@ -146,7 +146,14 @@ fn a_path_that_is_neither_file_nor_folder_is_a_diagnostic() {
     let fifo = std::env::temp_dir().join(format!("satisfice-fifo-{}", std::process::id()));
     let made = std::process::Command::new("mkfifo").arg(&fifo).status();
     if !made.is_ok_and(|s| s.success()) {
-        eprintln!("mkfifo unavailable; skipping");
+        // Without a FIFO this test cannot run: say so loudly, and fail where it must run.
+        eprintln!(
+            "SKIPPED a_path_that_is_neither_file_nor_folder_is_a_diagnostic: `mkfifo` is not available here"
+        );
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "`mkfifo` is missing on CI, so this test could not run"
+        );
         return;
     }
     let (code, _, err) = run(&["check", &fifo.display().to_string()]);

@@ -57,7 +57,19 @@ fn decide_on_room_takes_three_or_four_iterations_running_take_the_best_each_time
     let e = robot.experiment(50, 0, |_| {}).unwrap();
     assert_eq!(e.room_iterations, iterations);
     assert_eq!(e.ttb_runs, u64::from(iterations.iter().sum::<u32>()));
-    assert_eq!(e.objects_choice, ["object_5", "object_6"]);
+    // Every trial chose the same objects, and the report says so from the count.
+    assert_eq!(
+        e.objects_choices,
+        [(vec!["object_5".to_owned(), "object_6".to_owned()], 50)]
+    );
+    // Take-the-best's iterations are measured: each run takes one (it chooses the most
+    // valid cue at once), so they equal its runs here.
+    assert_eq!(e.ttb_iterations, e.ttb_runs);
+    let text = e.render();
+    assert!(
+        text.contains("object_5, object_6 in 50 of 50 trials"),
+        "{text}"
+    );
     let report = e.render();
     assert!(
         report.contains("Decide-On-Room") && report.contains("3690 ms"),

@@ -10,15 +10,21 @@
 use satisfice::compiler::Catalog;
 use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
 
-fn trace(program: &Program, seed: u64) -> String {
+/// The JSON trace of one run of Decide-On-Room with `machine`.
+fn trace_with(machine: &mut Machine, program: &Program, seed: u64) -> String {
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
     let mut distance = UniformCue::new(-10.0, 0.0);
     let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
     let mut trace = Trace::new();
-    Machine::new().run_with(program, Options::seed(seed), &mut cues, &mut trace);
+    machine.run_with(program, Options::seed(seed), &mut cues, &mut trace);
     trace.to_json()
+}
+
+/// The JSON trace of one run with a fresh machine.
+fn trace(program: &Program, seed: u64) -> String {
+    trace_with(&mut Machine::new(), program, seed)
 }
 
 #[test]
@@ -30,11 +36,13 @@ fn traces_are_byte_identical_across_runs_and_threads() {
         .program;
     let seeds: Vec<u64> = (0..32).collect();
     let here: Vec<String> = seeds.iter().map(|&s| trace(&program, s)).collect();
-    // Again in this thread, with a machine that has run other decisions before.
+    // Again in this thread, in reverse order, with one machine reused for all of them, so
+    // each run follows runs of other seeds on the same buffers.
+    let mut reused = Machine::new();
     let again: Vec<String> = seeds
         .iter()
         .rev()
-        .map(|&s| trace(&program, s))
+        .map(|&s| trace_with(&mut reused, &program, s))
         .rev()
         .collect();
     assert_eq!(here, again);
@@ -67,13 +75,9 @@ fn a_reused_machine_gives_the_same_trace_as_a_fresh_one() {
         .program;
     let mut machine = Machine::new();
     for seed in 0..16 {
-        let mut visited = TableCue::new(vec![1.0; 4]);
-        let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
-        let mut doorway = TableCue::new(vec![0.5; 4]);
-        let mut distance = UniformCue::new(-10.0, 0.0);
-        let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
-        let mut t = Trace::new();
-        machine.run_with(&program, Options::seed(seed), &mut cues, &mut t);
-        assert_eq!(t.to_json(), trace(&program, seed));
+        assert_eq!(
+            trace_with(&mut machine, &program, seed),
+            trace(&program, seed)
+        );
     }
 }

@@ -225,6 +225,7 @@ struct RoomWatch {
     cues: Vec<Vec<u32>>,
     nested_since: Option<Instant>,
     nested_time: Duration,
+    nested_iterations: u64,
 }
 
 impl Observer for RoomWatch {
@@ -235,10 +236,15 @@ impl Observer for RoomWatch {
                 working_set,
             } => self.cues.push(working_set.to_vec()),
             Event::Start { depth: 1, .. } => self.nested_since = Some(Instant::now()),
-            Event::Finish { depth: 1, .. } => {
+            Event::Finish {
+                depth: 1,
+                iterations,
+                ..
+            } => {
                 if let Some(t) = self.nested_since.take() {
                     self.nested_time += t.elapsed();
                 }
+                self.nested_iterations += u64::from(iterations);
             }
             _ => {}
         }
@@ -520,6 +526,7 @@ impl Robot {
             }
             e.room_iterations.push(d.iterations);
             e.ttb_runs += u64::from(d.nested_runs);
+            e.ttb_iterations += watch.nested_iterations;
             e.ttb_time += watch.nested_time;
             // Time the same decision repeated, so the clock's resolution does not matter.
             let started = Instant::now();
@@ -529,11 +536,15 @@ impl Robot {
             e.room_run += started.elapsed() / REPEATS;
             let objects = self.run_objects(&room, seed);
             e.objects_iterations += u64::from(objects.iterations);
-            e.objects_choice = objects
+            let choice: Vec<String> = objects
                 .choice
                 .iter()
                 .filter_map(|&i| room.objects.get(i as usize).map(|o| o.name.clone()))
                 .collect();
+            match e.objects_choices.iter_mut().find(|(c, _)| *c == choice) {
+                Some((_, count)) => *count += 1,
+                None => e.objects_choices.push((choice, 1)),
+            }
             let started = Instant::now();
             for _ in 0..REPEATS {
                 let _ = self.run_objects(&room, seed);
@@ -645,6 +656,8 @@ pub struct Experiment {
     pub room_iterations: Vec<u32>,
     /// Take-the-best runs in all.
     pub ttb_runs: u64,
+    /// Take-the-best iterations in all, over its runs.
+    pub ttb_iterations: u64,
     /// Time in take-the-best, summed.
     pub ttb_time: Duration,
     /// Decide-On-Room run time, summed over trials (each the mean of repeats).
@@ -655,8 +668,9 @@ pub struct Experiment {
     pub objects_iterations: u64,
     /// Decide-On-Objects run time, summed over trials.
     pub objects_run: Duration,
-    /// Decide-On-Objects' choice (the same every trial).
-    pub objects_choice: Vec<String>,
+    /// Decide-On-Objects' choices: each distinct choice and in how many trials it was made,
+    /// in order of first appearance.
+    pub objects_choices: Vec<(Vec<String>, usize)>,
 }
 
 /// One row of the paper's Table 2.
@@ -734,6 +748,7 @@ impl Experiment {
         let room_total = room_run + assembly;
         let ttb_n = self.ttb_runs.max(1) as f64;
         let ttb = micros(self.ttb_time) / ttb_n;
+        let ttb_iter = self.ttb_iterations as f64 / ttb_n;
         let objects = micros(self.objects_run) / n;
         let objects_iter = self.objects_iterations as f64 / n;
         let rows = [
@@ -745,7 +760,14 @@ impl Experiment {
                 Some(assembly),
                 room_run / room_iter.max(1.0),
             ),
-            ("Take-The-Best", self.ttb_runs, 1.0, ttb, None, ttb),
+            (
+                "Take-The-Best",
+                self.ttb_runs,
+                ttb_iter,
+                ttb,
+                None,
+                ttb / ttb_iter.max(1.0),
+            ),
             (
                 "Decide-On-Objects",
                 self.trials as u64,
@@ -816,9 +838,25 @@ impl Experiment {
             "Take-The-Best ran {} times for {} room decisions (paper: 170 for 50)\n",
             self.ttb_runs, self.trials
         ));
+        let choices: Vec<String> = self
+            .objects_choices
+            .iter()
+            .map(|(choice, count)| {
+                let chosen = if choice.is_empty() {
+                    "nothing".to_owned()
+                } else {
+                    choice.join(", ")
+                };
+                format!("{chosen} in {count} of {} trials", self.trials)
+            })
+            .collect();
         out.push_str(&format!(
-            "Decide-On-Objects chose {} every time (paper: object_5 and object_6)\n",
-            self.objects_choice.join(", ")
+            "Decide-On-Objects chose {} (paper: object_5 and object_6)\n",
+            if choices.is_empty() {
+                "nothing (no trials)".to_owned()
+            } else {
+                choices.join("; ")
+            }
         ));
         out
     }

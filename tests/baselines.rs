@@ -1,0 +1,130 @@
+//! The benchmarks' baselines decide what the engine decides: on the benches' own inputs
+//! (`benches/common`), the hand-written decisions and the bonsai-bt trees reach the same
+//! choice as the compiled programs, seed by seed, so the timings compare like with like.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+use common::{
+    Distance, Hand, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED,
+    Table,
+};
+use satisfice::engine::{Cue, Event, Machine, Observer, Options, Rng};
+
+const SEEDS: u64 = 500;
+
+#[test]
+fn decide_on_objects_baselines_agree_with_the_engine() {
+    let (objects, _, _) = common::programs();
+    let mut machine = Machine::new();
+    let mut hand = Hand::default();
+    let mut tree = common::objects_tree();
+    let (mut d, mut v, mut w, mut k) = (
+        Distance,
+        Table(&OBJ_VISITED),
+        Table(&OBJ_DOORWAY),
+        Table(&OBJ_BOOK),
+    );
+    let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+    for seed in 0..SEEDS {
+        let engine = machine.run(&objects, &mut cues, seed);
+        assert!(engine.accepted);
+        let engine = engine.choice.to_vec();
+        assert_eq!(
+            hand.objects(&mut Rng::new(seed)),
+            engine,
+            "hand, seed {seed}"
+        );
+        assert!(tree.run(seed, 10).is_some(), "tree, seed {seed}");
+        assert_eq!(tree.choice(), engine, "bonsai-bt, seed {seed}");
+    }
+}
+
+#[test]
+fn decide_on_room_baselines_agree_with_the_engine() {
+    let (_, room, fixed) = common::programs();
+    let mut machine = Machine::new();
+    let mut hand = Hand::default();
+    let mut tree = common::room_tree();
+    let (mut v, mut h, mut d, mut dist) = (
+        Table(&ROOM_VISITED),
+        Table(&ROOM_HABITS),
+        Table(&ROOM_DOORWAY),
+        Distance,
+    );
+    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    let mut both_rooms = std::collections::BTreeSet::new();
+    for seed in 0..SEEDS {
+        let engine = machine.run(&room, &mut cues, seed);
+        assert!(engine.accepted, "seed {seed}");
+        let chosen = engine.choice.to_vec();
+        assert_eq!(
+            hand.room(&mut Rng::new(seed), false).map(|r| vec![r]),
+            Some(chosen.clone()),
+            "hand, take-the-best, seed {seed}"
+        );
+        both_rooms.insert(chosen);
+
+        let engine = machine.run(&fixed, &mut cues, seed);
+        assert!(engine.accepted, "seed {seed}");
+        let chosen = engine.choice.to_vec();
+        assert_eq!(
+            hand.room(&mut Rng::new(seed), true).map(|r| vec![r]),
+            Some(chosen.clone()),
+            "hand, fixed order, seed {seed}"
+        );
+        assert_eq!(tree.run(seed, 16), Some(1), "bonsai-bt, seed {seed}");
+        assert_eq!(tree.choice(), chosen, "bonsai-bt, seed {seed}");
+    }
+    // The seeds matter: both rooms the paper's habits point to are chosen.
+    assert_eq!(both_rooms.len(), 2, "{both_rooms:?}");
+}
+
+/// The first working set of the room decision: the cue take-the-best chose.
+#[derive(Default)]
+struct FirstCues(Option<Vec<u32>>);
+
+impl Observer for FirstCues {
+    fn event(&mut self, event: Event<'_>) {
+        if let (
+            Event::Cues {
+                depth: 0,
+                working_set,
+            },
+            None,
+        ) = (event, &self.0)
+        {
+            self.0 = Some(working_set.to_vec());
+        }
+    }
+}
+
+#[test]
+fn take_the_best_baseline_agrees_with_the_engine() {
+    let (_, room, _) = common::programs();
+    let mut one_room = room.clone();
+    one_room.subprograms[0].gap.alternatives =
+        satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
+    let mut machine = Machine::new();
+    let (mut v, mut h, mut d, mut dist) = (
+        Table(&ROOM_VISITED),
+        Table(&ROOM_HABITS),
+        Table(&ROOM_DOORWAY),
+        Distance,
+    );
+    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    for seed in 0..SEEDS {
+        let mut first = FirstCues::default();
+        let decision = machine.run_with(&one_room, Options::seed(seed), &mut cues, &mut first);
+        assert!(decision.accepted);
+        let hand = Hand::take_the_best(&[false; 4], &mut Rng::new(seed)).map(|c| vec![c as u32]);
+        assert_eq!(first.0, hand, "seed {seed}");
+    }
+}
