@@ -196,14 +196,14 @@ pub fn aggregate(
             }
             // A row whose running sum left the finite range is summed again, in the same order
             // and precision but with an unbounded exponent, and then saturates.
-            s.rows.clear();
-            s.rows.extend(
-                out.iter()
-                    .enumerate()
-                    .filter(|(_, v)| !v.is_finite())
-                    .map(|(i, _)| i as u32),
-            );
-            if !s.rows.is_empty() {
+            if !all_finite(out) {
+                s.rows.clear();
+                s.rows.extend(
+                    out.iter()
+                        .enumerate()
+                        .filter(|(_, v)| !v.is_finite())
+                        .map(|(i, _)| i as u32),
+                );
                 s.wide.clear();
                 s.wide.resize(s.rows.len(), Wide::ZERO);
                 for (j, column) in m.chunks_exact(n).enumerate() {
@@ -231,6 +231,21 @@ pub fn aggregate(
             1
         }
     }
+}
+
+/// Whether every value is finite, in one vectorised pass: `v - v` is 0 for a finite `v` and
+/// NaN otherwise, and eight independent lanes add those up (no early exit, no branch), so the
+/// check costs little beside the sum it guards.
+fn all_finite(values: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 8];
+    let chunks = values.chunks_exact(8);
+    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
+    for chunk in chunks {
+        for (lane, v) in lanes.iter_mut().zip(chunk) {
+            *lane += v - v;
+        }
+    }
+    lanes.iter().sum::<f64>() + rest == 0.0
 }
 
 /// `2^e` for `e` in `[-1022, 1023]`.
@@ -378,14 +393,18 @@ pub fn cmp_real(a: f64, b: f64) -> std::cmp::Ordering {
 /// Dense ranks from scores (higher is better): `r_i` = the number of distinct scores strictly
 /// better than `scores[i]`. `sorted` is scratch.
 pub fn dense_ranks(scores: &[f64], sorted: &mut Vec<f64>, out: &mut Vec<u32>) {
+    // Adding 0.0 turns -0.0 into 0.0, so the sorted copy holds each real once; `>` already
+    // treats the two zeros as equal.
     sorted.clear();
-    sorted.extend_from_slice(scores);
-    sorted.sort_unstable_by(|a, b| cmp_real(*b, *a));
-    sorted.dedup_by(|a, b| cmp_real(*a, *b) == std::cmp::Ordering::Equal);
+    sorted.extend(scores.iter().map(|v| v + 0.0));
+    sorted.sort_unstable_by(|a, b| b.total_cmp(a));
+    sorted.dedup();
     out.clear();
-    out.extend(scores.iter().map(|s| {
-        sorted.partition_point(|v| cmp_real(*v, *s) == std::cmp::Ordering::Greater) as u32
-    }));
+    out.extend(
+        scores
+            .iter()
+            .map(|s| sorted.partition_point(|v| v > s) as u32),
+    );
 }
 
 /// The value of row `i`, column `a` of a column-major matrix with `n` rows.
