@@ -233,16 +233,16 @@ pub fn aggregate(
     }
 }
 
-/// Whether every value is finite, in one vectorised pass: `v - v` is 0 for a finite `v` and
-/// NaN otherwise, and eight independent lanes add those up (no early exit, no branch), so the
+/// Whether every value is finite, in one vectorised pass: `v * 0.0` is zero for a finite `v`
+/// and NaN otherwise, and eight independent lanes add those up (no early exit, no branch), so the
 /// check costs little beside the sum it guards.
 fn all_finite(values: &[f64]) -> bool {
     let mut lanes = [0.0f64; 8];
     let chunks = values.chunks_exact(8);
-    let rest: f64 = chunks.remainder().iter().map(|v| v - v).sum();
+    let rest: f64 = chunks.remainder().iter().map(|v| v * 0.0).sum();
     for chunk in chunks {
         for (lane, v) in lanes.iter_mut().zip(chunk) {
-            *lane += v - v;
+            *lane += v * 0.0;
         }
     }
     lanes.iter().sum::<f64>() + rest == 0.0
