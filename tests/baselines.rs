@@ -20,6 +20,16 @@ use satisfice::engine::{Cue, Event, Machine, Observer, Options, Rng};
 
 const SEEDS: u64 = 500;
 
+/// The room cues of the benches: /visited, /habits, /doorway_status, /distance.
+fn room_cues() -> (Table, Table, Table, Distance) {
+    (
+        Table(&ROOM_VISITED),
+        Table(&ROOM_HABITS),
+        Table(&ROOM_DOORWAY),
+        Distance,
+    )
+}
+
 #[test]
 fn decide_on_objects_baselines_agree_with_the_engine() {
     let (objects, _, _) = common::programs();
@@ -53,12 +63,7 @@ fn decide_on_room_baselines_agree_with_the_engine() {
     let mut machine = Machine::new();
     let mut hand = Hand::default();
     let mut tree = common::room_tree();
-    let (mut v, mut h, mut d, mut dist) = (
-        Table(&ROOM_VISITED),
-        Table(&ROOM_HABITS),
-        Table(&ROOM_DOORWAY),
-        Distance,
-    );
+    let (mut v, mut h, mut d, mut dist) = room_cues();
     let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
     let mut both_rooms = std::collections::BTreeSet::new();
     for seed in 0..SEEDS {
@@ -113,12 +118,7 @@ fn take_the_best_baseline_agrees_with_the_engine() {
     one_room.subprograms[0].gap.alternatives =
         satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
     let mut machine = Machine::new();
-    let (mut v, mut h, mut d, mut dist) = (
-        Table(&ROOM_VISITED),
-        Table(&ROOM_HABITS),
-        Table(&ROOM_DOORWAY),
-        Distance,
-    );
+    let (mut v, mut h, mut d, mut dist) = room_cues();
     let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
     for seed in 0..SEEDS {
         let mut first = FirstCues::default();

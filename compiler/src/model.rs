@@ -490,59 +490,11 @@ impl Library {
 }
 
 impl Library {
-    /// A choice as a manifest would pin it: `"id"`, or `{ component = "id", p = v, ... }`
-    /// with the parameters that differ from their defaults.
-    pub fn manifest_form(&self, choice: &Choice) -> String {
-        let Some(c) = self.components.get(choice.component) else {
-            return "\"?\"".to_owned();
-        };
-        let params: Vec<String> = c
-            .def
-            .params
-            .iter()
-            .zip(&choice.values)
-            .filter(|(p, v)| p.bind.is_none() && p.default.as_ref() != Some(*v))
-            .map(|(p, v)| format!("{} = {v}", p.name))
-            .collect();
-        if params.is_empty() {
-            format!("\"{}\"", c.def.id)
-        } else {
-            format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
-        }
-    }
-}
-
-impl Library {
-    /// A choice as a manifest pins it, with every parameter that can be pinned (those bound
-    /// to the gap cannot), then the bound ones as a note: `{ component = "size", relation =
-    /// "eq" } with n = 1 from the gap`.
-    pub fn manifest_form_full(&self, choice: &Choice) -> String {
-        let Some(c) = self.components.get(choice.component) else {
-            return "\"?\"".to_owned();
-        };
-        let pairs = || c.def.params.iter().zip(&choice.values);
-        let params: Vec<String> = pairs()
-            .filter(|(p, _)| p.bind.is_none())
-            .map(|(p, v)| format!("{} = {v}", p.name))
-            .collect();
-        let bound: Vec<String> = pairs()
-            .filter(|(p, _)| p.bind.is_some())
-            .map(|(p, v)| format!("{} = {v}", p.name))
-            .collect();
-        let mut form = if params.is_empty() {
-            format!("\"{}\"", c.def.id)
-        } else {
-            format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
-        };
-        if !bound.is_empty() {
-            form.push_str(&format!(" with {} from the gap", bound.join(", ")));
-        }
-        form
-    }
-
-    /// A choice as a suggestion to replace a pin: like [`Library::manifest_form`], but also
-    /// with every parameter the pin sets (`set`), so the suggestion shows what changes.
-    pub fn suggestion_form(&self, choice: &Choice, set: &[String]) -> String {
+    /// A choice as a manifest would pin it: `"id"`, or `{ component = "id", p = v, ... }` with
+    /// the parameters that differ from their defaults and those named in `also` (a pin's own,
+    /// so that a suggestion to replace it shows what changes). Parameters bound to the gap
+    /// cannot be pinned and are left out.
+    pub fn manifest_form(&self, choice: &Choice, also: &[String]) -> String {
         let Some(c) = self.components.get(choice.component) else {
             return "\"?\"".to_owned();
         };
@@ -552,7 +504,7 @@ impl Library {
             .iter()
             .zip(&choice.values)
             .filter(|(p, v)| {
-                p.bind.is_none() && (p.default.as_ref() != Some(*v) || set.contains(&p.name))
+                p.bind.is_none() && (p.default.as_ref() != Some(*v) || also.contains(&p.name))
             })
             .map(|(p, v)| format!("{} = {v}", p.name))
             .collect();

@@ -86,12 +86,7 @@ fn descend<'c>(
         return visit(current);
     };
     for &choice in domain {
-        let compatible = current.iter().take(slot).all(|earlier| {
-            lib.components
-                .get(choice.component)
-                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
-        });
-        if !compatible {
+        if !fits(lib, current, slot, choice) {
             continue;
         }
         if let Some(slot_value) = current.get_mut(slot) {
@@ -104,106 +99,68 @@ fn descend<'c>(
     Flow::Continue
 }
 
-/// The first admissible assembly of `domains`, searching in order and pruning every branch
-/// whose sizes are already empty (intersections only shrink).
+/// The first admissible assembly of `domains` in order.
 pub fn first<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
     requirement: &Requirement,
 ) -> Option<[&'c Choice; 7]> {
-    let mut found = None;
-    let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
-    let Ok(mut current) = <[&Choice; 7]>::try_from(first) else {
-        return None;
-    };
-    prune(
-        lib,
-        domains,
-        0,
-        SizeSet::ALL,
-        &mut current,
-        requirement,
-        &mut found,
-    );
-    found
-}
-
-fn prune<'c>(
-    lib: &Library,
-    domains: &[Vec<&'c Choice>; 7],
-    slot: usize,
-    sizes: SizeSet,
-    current: &mut [&'c Choice; 7],
-    requirement: &Requirement,
-    found: &mut Option<[&'c Choice; 7]>,
-) {
-    let Some(domain) = domains.get(slot) else {
-        if requirement.admits(current) {
-            *found = Some(*current);
-        }
-        return;
-    };
-    for &choice in domain {
-        let narrowed = sizes.and(choice.sizes);
-        if narrowed.is_empty() {
-            continue;
-        }
-        let compatible = current.iter().take(slot).all(|earlier| {
-            lib.components
-                .get(choice.component)
-                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
-        });
-        if !compatible {
-            continue;
-        }
-        if let Some(slot_value) = current.get_mut(slot) {
-            *slot_value = choice;
-        }
-        prune(
-            lib,
-            domains,
-            slot + 1,
-            narrowed,
-            current,
-            requirement,
-            found,
-        );
-        if found.is_some() {
-            return;
-        }
-    }
+    seek(lib, domains, requirement, Goal::First)
 }
 
 /// The admissible assembly of `domains` that accepts the most sizes (its set S, which lies
-/// within the requirement, is largest); among equals, the first in order. Branches are cut
-/// when their sizes, within the requirement, can no longer beat the best found.
+/// within the requirement, is largest); among equals, the first in order.
 pub fn best<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
     requirement: &Requirement,
 ) -> Option<[&'c Choice; 7]> {
+    seek(lib, domains, requirement, Goal::Widest)
+}
+
+/// What a pruned search looks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Goal {
+    /// The first admissible assembly.
+    First,
+    /// The admissible assembly with the largest S, the first of those.
+    Widest,
+}
+
+/// Depth-first search in slot order for an admissible assembly. A branch is cut when the sizes
+/// it can still accept within the requirement are none (sizes only shrink down a branch), or,
+/// for [`Goal::Widest`], no more than the best found so far.
+fn seek<'c>(
+    lib: &Library,
+    domains: &[Vec<&'c Choice>; 7],
+    requirement: &Requirement,
+    goal: Goal,
+) -> Option<[&'c Choice; 7]> {
     let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
     let mut current = <[&Choice; 7]>::try_from(first).ok()?;
     let mut found = None;
-    widest(
+    seek_from(
         lib,
         domains,
         0,
         SizeSet::ALL,
         &mut current,
         requirement,
+        goal,
         &mut found,
     );
     found.map(|(assembly, _)| assembly)
 }
 
-fn widest<'c>(
+#[allow(clippy::too_many_arguments)]
+fn seek_from<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
     slot: usize,
     sizes: SizeSet,
     current: &mut [&'c Choice; 7],
     requirement: &Requirement,
+    goal: Goal,
     found: &mut Option<([&'c Choice; 7], u32)>,
 ) {
     let Some(domain) = domains.get(slot) else {
@@ -217,32 +174,38 @@ fn widest<'c>(
     };
     for &choice in domain {
         let narrowed = sizes.and(choice.sizes);
-        // The final S lies within the requirement, so this bounds its size.
+        // The final S lies within both, so this bounds its size.
         let bound = narrowed.and(requirement.sizes).count();
-        if bound == 0 || found.is_some_and(|(_, best)| bound <= best) {
-            continue;
-        }
-        let compatible = current.iter().take(slot).all(|earlier| {
-            lib.components
-                .get(choice.component)
-                .is_none_or(|c| !c.incompatible.contains(&earlier.component))
-        });
-        if !compatible {
+        let beaten = goal == Goal::Widest && found.is_some_and(|(_, best)| bound <= best);
+        if bound == 0 || beaten || !fits(lib, current, slot, choice) {
             continue;
         }
         if let Some(slot_value) = current.get_mut(slot) {
             *slot_value = choice;
         }
-        widest(
+        seek_from(
             lib,
             domains,
             slot + 1,
             narrowed,
             current,
             requirement,
+            goal,
             found,
         );
+        if goal == Goal::First && found.is_some() {
+            return;
+        }
     }
+}
+
+/// Whether `choice` for `slot` is compatible with the choices of the slots before it.
+fn fits(lib: &Library, current: &[&Choice; 7], slot: usize, choice: &Choice) -> bool {
+    current.iter().take(slot).all(|earlier| {
+        lib.components
+            .get(choice.component)
+            .is_none_or(|c| !c.incompatible.contains(&earlier.component))
+    })
 }
 
 /// Figures about a space of assemblies.

@@ -450,7 +450,7 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
                 culprits.push(Culprit {
                     slot: Slot::ALL[s],
                     sizes,
-                    suggestion: Some(lib.suggestion_form(found[s], &plan.pinned_params[s])),
+                    suggestion: Some(lib.manifest_form(found[s], &plan.pinned_params[s])),
                 });
             }
         }
