@@ -13,8 +13,9 @@ use std::path::PathBuf;
 
 use satisfice::compiler::Catalog;
 use satisfice::compiler::check::check_paths;
-use satisfice::compiler::diagnostic::{Severity, render_human};
+use satisfice::compiler::diagnostic::Severity;
 use satisfice::compiler::lint::is_meta;
+use satisfice_cli::render::render_human;
 
 fn entries(dir: &str) -> Vec<PathBuf> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(dir)

@@ -18,8 +18,8 @@ use satisfice::compiler::manifest::{
     SizeRelation,
 };
 use satisfice::compiler::model::Library;
-use satisfice::compiler::report;
 use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
+use satisfice_cli::report;
 
 fn shipped() -> Checked {
     let checked = check_paths(&[PathBuf::from("heuristics")]);

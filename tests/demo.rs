@@ -10,7 +10,7 @@
 
 mod common;
 
-use satisfice::compiler::robot::{ROOMS, Robot, Step, World};
+use satisfice_book_search::{ROOMS, Robot, Step, World};
 
 #[test]
 fn decide_on_objects_chooses_objects_5_and_6() {

@@ -17,7 +17,7 @@
 use std::path::{Path, PathBuf};
 
 use satisfice::compiler::check::check_paths;
-use satisfice::compiler::diagnostic::render_human;
+use satisfice_cli::render::render_human;
 
 fn entries(dir: &str) -> Vec<PathBuf> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(dir)

@@ -9,7 +9,7 @@
 )]
 
 use satisfice::compiler::check::check_texts;
-use satisfice::compiler::diagnostic::render_human;
+use satisfice_cli::render::render_human;
 
 fn toml_blocks(markdown: &str) -> Vec<String> {
     let mut blocks = Vec::new();

@@ -116,7 +116,7 @@ impl Catalog {
         if checked.failed(false) {
             return Err(format!(
                 "the shipped manifests do not check:\n{}",
-                crate::diagnostic::render_human(&checked.diagnostics, &checked.sources, false)
+                crate::diagnostic::render_plain(&checked.diagnostics, &checked.sources)
             ));
         }
         Ok(Catalog::new(&checked.workspace))

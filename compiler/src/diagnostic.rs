@@ -2,13 +2,15 @@
 //!
 //! A [`Diagnostic`] has a stable [`Code`], a severity, a lowercase message, a help line and
 //! labelled spans into one or more [`Sources`] files. Stages collect diagnostics instead of
-//! stopping at the first one. [`render_human`] draws them with miette (spans underlined, no
-//! colour unless asked) and [`render_json`] writes one JSON object per diagnostic for CI.
+//! stopping at the first one. [`report`] turns one into a [`miette::Diagnostic`] for a
+//! renderer to draw (the `satisfice` command underlines spans with miette's graphical
+//! handler), [`render_json`] writes one JSON object per diagnostic for CI, and
+//! [`render_plain`] one line per diagnostic for error messages.
 
 use std::fmt;
 use std::ops::Range;
 
-use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
+use miette::{LabeledSpan, NamedSource};
 
 use crate::source::{FileId, Sources};
 
@@ -346,27 +348,28 @@ pub fn unknown_name_help<'a>(
     }
 }
 
-/// The owned form miette renders.
+/// A diagnostic with its source text, as a [`miette::Diagnostic`]: what a renderer (such as
+/// miette's graphical handler, which the `satisfice` command uses) draws.
 #[derive(Debug)]
-struct MietteReport {
+pub struct Report {
     code: Code,
     severity: miette::Severity,
     message: String,
     help: Option<String>,
     source: Option<NamedSource<std::sync::Arc<str>>>,
     labels: Vec<LabeledSpan>,
-    related: Vec<MietteReport>,
+    related: Vec<Report>,
 }
 
-impl fmt::Display for MietteReport {
+impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.message)
     }
 }
 
-impl std::error::Error for MietteReport {}
+impl std::error::Error for Report {}
 
-impl miette::Diagnostic for MietteReport {
+impl miette::Diagnostic for Report {
     fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
         Some(Box::new(self.code))
     }
@@ -414,7 +417,8 @@ fn labeled(label: &Label, primary: bool) -> LabeledSpan {
     }
 }
 
-fn to_miette(diag: &Diagnostic, sources: &Sources) -> MietteReport {
+/// The miette form of a diagnostic, with the text of the files it points into.
+pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
     let severity = match diag.severity {
         Severity::Error => miette::Severity::Error,
         Severity::Warning => miette::Severity::Warning,
@@ -429,7 +433,7 @@ fn to_miette(diag: &Diagnostic, sources: &Sources) -> MietteReport {
         if Some(label.file) == file {
             labels.push(labeled(label, false));
         } else {
-            related.push(MietteReport {
+            related.push(Report {
                 code: diag.code,
                 severity: miette::Severity::Advice,
                 message: label.text.clone().unwrap_or_else(|| "see here".to_owned()),
@@ -440,7 +444,7 @@ fn to_miette(diag: &Diagnostic, sources: &Sources) -> MietteReport {
             });
         }
     }
-    MietteReport {
+    Report {
         code: diag.code,
         severity,
         message: diag.message.clone(),
@@ -451,25 +455,62 @@ fn to_miette(diag: &Diagnostic, sources: &Sources) -> MietteReport {
     }
 }
 
-/// Renders diagnostics for people: miette's graphical report, colourless unless `colour`.
-pub fn render_human(diags: &[Diagnostic], sources: &Sources, colour: bool) -> String {
-    let theme = if colour {
-        GraphicalTheme::unicode()
-    } else {
-        GraphicalTheme::unicode_nocolor()
-    };
-    let handler = GraphicalReportHandler::new_themed(theme)
-        .with_width(100)
-        .with_links(false);
+/// Renders diagnostics as plain text, one line each: `file:line:column: severity[code]:
+/// message (help)`. Errors of the library's API display this way; the `satisfice` command
+/// draws them with miette (see [`report`]).
+pub fn render_plain(diags: &[Diagnostic], sources: &Sources) -> String {
     let mut out = String::new();
     for diag in diags {
-        let report = to_miette(diag, sources);
-        if handler.render_report(&mut out, &report).is_err() {
-            out.push_str(&format!("{}: {}\n", diag.code, diag.message));
+        let place = diag
+            .primary
+            .as_ref()
+            .and_then(|l| {
+                let f = sources.get(l.file)?;
+                let (line, column) = f.line_col(l.span.start);
+                Some(format!("{}:{line}:{column}: ", f.name()))
+            })
+            .unwrap_or_default();
+        out.push_str(&format!(
+            "{place}{}[{}]: {}",
+            diag.severity.as_str(),
+            diag.code,
+            diag.message
+        ));
+        if let Some(help) = &diag.help {
+            out.push_str(&format!(" (help: {help})"));
         }
         out.push('\n');
     }
     out
+}
+
+/// A number as people write it: integers without decimals, others with up to three; very
+/// large and very small magnitudes in scientific notation with four significant digits
+/// (`1e308`, `-1.798e308`, `5e-324`); zero as `0`.
+pub fn number(v: f64) -> String {
+    if v == 0.0 {
+        return "0".to_owned();
+    }
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let a = v.abs();
+    if !(1e-3..1e15).contains(&a) {
+        let s = format!("{v:.3e}");
+        return match s.split_once('e') {
+            Some((mantissa, exponent)) => {
+                let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+                format!("{mantissa}e{exponent}")
+            }
+            None => s,
+        };
+    }
+    if v.fract() == 0.0 {
+        format!("{v:.0}")
+    } else {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
 }
 
 /// A label's place as JSON: the file and the 1-based line and column of its start and end.
@@ -552,5 +593,25 @@ mod tests {
             did_you_mean("at_mots", ["at_least", "at_most"]),
             Some("at_most")
         );
+    }
+}
+
+#[cfg(test)]
+mod number_tests {
+    use super::number;
+
+    #[test]
+    fn numbers_print_as_people_write_them() {
+        assert_eq!(number(1e308), "1e308");
+        assert_eq!(number(-f64::MAX), "-1.798e308");
+        assert_eq!(number(5e-324), "4.941e-324");
+        assert_eq!(number(1.5e-7), "1.5e-7");
+        assert_eq!(number(0.0), "0");
+        assert_eq!(number(-0.0), "0");
+        assert_eq!(number(3.0), "3");
+        assert_eq!(number(-2.5), "-2.5");
+        assert_eq!(number(0.123456), "0.123");
+        assert_eq!(number(123456789.0), "123456789");
+        assert_eq!(number(1e15), "1e15");
     }
 }

@@ -11,7 +11,7 @@
 //!
 //! Every problem is a [`diagnostic::Diagnostic`] with a stable code, a span and a help line;
 //! no stage stops at the first one. [`schema`] generates the JSON Schemas in `schemas/` from
-//! the manifest types, and [`cli`] is the `satisfice` command.
+//! the manifest types. The `satisfice` command is the `satisfice-cli` crate.
 //!
 //! ```
 //! let checked = satisfice_compiler::check::check_texts(&[(
@@ -36,16 +36,8 @@
 //! assert_eq!(checked.workspace.decisions[0].item.id, "pick");
 //! ```
 
-// The book-search robot is an example program (`examples/book_search/`) that uses only the
-// public API; `satisfice demo` runs the same file, so it names this crate by its own name.
-extern crate self as satisfice_compiler;
-
-#[path = "../../examples/book_search/robot.rs"]
-pub mod robot;
-
 pub mod builtin;
 pub mod check;
-pub mod cli;
 pub mod compile;
 pub mod data;
 pub mod diagnostic;
@@ -54,7 +46,6 @@ pub mod load;
 pub mod lower;
 pub mod manifest;
 pub mod model;
-pub mod report;
 pub mod resolve;
 pub mod schema;
 pub mod search;

@@ -562,9 +562,9 @@ fn unused_cues(
                             i,
                             format!(
                                 "validity {} fails the threshold `{} {}` of `{}`",
-                                crate::report::number(validity),
+                                crate::diagnostic::number(validity),
                                 q.rel.symbol(),
-                                crate::report::number(q.value),
+                                crate::diagnostic::number(q.value),
                                 nested.item.id
                             ),
                         );

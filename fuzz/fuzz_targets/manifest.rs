@@ -8,8 +8,7 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     let checked = satisfice_compiler::check::check_texts(&[("fuzz.toml", text)]);
-    let _ =
-        satisfice_compiler::diagnostic::render_human(&checked.diagnostics, &checked.sources, false);
+    let _ = satisfice_cli::render::render_human(&checked.diagnostics, &checked.sources, false);
     let _ = satisfice_compiler::diagnostic::render_json(&checked.diagnostics, &checked.sources);
     let catalog = satisfice_compiler::Catalog::new(&checked.workspace);
     for d in &checked.workspace.decisions {

@@ -2,7 +2,7 @@
 
 #![allow(dead_code, reason = "each test binary uses some of the helpers")]
 
-use satisfice::compiler::cli;
+use satisfice_cli as cli;
 
 /// Runs `satisfice ARGS...` in-process: the exit code, stdout and stderr.
 pub fn run(args: &[&str]) -> (u8, String, String) {

@@ -1,5 +1,18 @@
 //! The `satisfice` command line: a thin layer over the library crates.
 //!
+//! [`run`] takes the arguments and the output streams, so tests drive the command in-process;
+//! the binary is `run` with the process's streams. The commands live here, and so does what
+//! they print: [`report`] builds and renders the enumerate, run and explain reports, and
+//! [`render`] draws diagnostics with miette.
+//!
+//! ```
+//! let (mut out, mut err) = (Vec::new(), Vec::new());
+//! let code = satisfice_cli::run(["satisfice", "--version"], &mut out, &mut err, false);
+//! assert_eq!(code, 0);
+//! assert!(String::from_utf8(out)?.starts_with("satisfice "));
+//! # Ok::<(), std::string::FromUtf8Error>(())
+//! ```
+//!
 //! Exit codes: 0 when all is well, 1 when diagnostics (or a stale check) say otherwise, 2 for
 //! usage errors (clap's own), 3 when a run completed with a rejected decision (`run`,
 //! `explain --data`). With `--format json`, a command's result goes to stdout as JSON and its
@@ -12,13 +25,17 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::check::{Checked, check_paths};
-use crate::compile::{AssembleError, Catalog, Compiled};
-use crate::diagnostic::{Code, Diagnostic, Severity, render_human, render_json, unknown_name_help};
-use crate::model::Library;
-use crate::select::SelectError;
-use crate::source::Sources;
-use crate::{report, schema};
+pub mod render;
+pub mod report;
+
+use render::render_human;
+use satisfice_compiler::check::{Checked, check_paths};
+use satisfice_compiler::compile::{AssembleError, Catalog, Compiled};
+use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, render_json, unknown_name_help};
+use satisfice_compiler::model::Library;
+use satisfice_compiler::schema;
+use satisfice_compiler::select::SelectError;
+use satisfice_compiler::source::Sources;
 
 /// The exit code of a run that completed with a rejected decision.
 pub const EXIT_REJECTED: u8 = 3;
@@ -379,7 +396,10 @@ type DataRun = (
 fn find_decision<'w>(
     checked: &'w Checked,
     id: &str,
-) -> Result<&'w crate::resolve::Located<crate::manifest::DecisionManifest>, Box<Diagnostic>> {
+) -> Result<
+    &'w satisfice_compiler::resolve::Located<satisfice_compiler::manifest::DecisionManifest>,
+    Box<Diagnostic>,
+> {
     checked.workspace.decision(id).ok_or_else(|| {
         Diagnostic::error(
             Code::NoSuchDecision,
@@ -454,7 +474,7 @@ fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
         None => None,
     };
     let lib = Library::new(&checked.workspace);
-    let decisions: Vec<&crate::manifest::DecisionManifest> = match listing {
+    let decisions: Vec<&satisfice_compiler::manifest::DecisionManifest> = match listing {
         Some(d) => vec![d],
         None => checked
             .workspace
@@ -597,7 +617,7 @@ fn run_on_data(
         None => catalog.compile(decision),
     }
     .map_err(|e| Box::new(assemble_diagnostic(&e)))?;
-    let mut cues = crate::data::DataCues::new(&d.item.gap, &data.item);
+    let mut cues = satisfice_compiler::data::DataCues::new(&d.item.gap, &data.item);
     let alternatives = cues.alternatives.clone();
     let mut trace = satisfice_engine::Trace::new();
     let mut dyn_cues = cues.as_dyn();
@@ -660,8 +680,8 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         Err(e) => return io.fail(Diagnostic::error(select_code(&e), e.to_string())),
     };
     let decisions: Vec<(
-        &crate::manifest::DecisionManifest,
-        &crate::select::Selection,
+        &satisfice_compiler::manifest::DecisionManifest,
+        &satisfice_compiler::select::Selection,
     )> = compiled
         .selections
         .iter()
@@ -787,7 +807,7 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
 }
 
 fn run_demo(args: &DemoArgs, io: &mut Io<'_>) -> u8 {
-    use crate::robot::{ROOMS, Robot, World};
+    use satisfice_book_search::{ROOMS, Robot, World};
     let book = match args.book.as_str() {
         "none" => None,
         room if ROOMS.contains(&room) => Some(room),

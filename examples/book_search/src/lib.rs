@@ -8,7 +8,21 @@
 //! the public API. [`Robot::mission`] searches the apartment; [`Robot::experiment`] repeats the
 //! paper's evaluation and measures it.
 //!
-//! This file is the `book_search` example; `satisfice demo` runs the same code.
+//! This crate is the `book_search` example: its binary (`cargo run --release -p
+//! satisfice-book-search -- --book kitchen`) runs the experiment and a mission, and
+//! `satisfice demo` runs the same code as a dependency.
+//!
+//! ```
+//! use satisfice_book_search::{Robot, World};
+//!
+//! let mut robot = Robot::new()?;
+//! let mission = robot.mission(World::paper(Some("kitchen")), 7);
+//! assert_eq!(
+//!     mission.found,
+//!     Some(("kitchen".to_owned(), "object_5".to_owned()))
+//! );
+//! # Ok::<(), String>(())
+//! ```
 
 use std::time::{Duration, Instant};
 

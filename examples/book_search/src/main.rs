@@ -1,10 +1,8 @@
-//! The book-search robot as a program of its own: `cargo run --release --example book_search
-//! -- [--trials N] [--seed N] [--book ROOM|none]`. It runs the paper's experiment, then one
-//! mission. `satisfice demo` does the same through the CLI.
+//! The book-search robot as a program of its own: `cargo run --release -p
+//! satisfice-book-search -- [--trials N] [--seed N] [--book ROOM|none]`. It runs the paper's
+//! experiment, then one mission. `satisfice demo` does the same through the CLI.
 
-mod robot;
-
-use robot::{ROOMS, Robot, World};
+use satisfice_book_search::{ROOMS, Robot, World};
 
 fn main() -> Result<(), String> {
     let mut trials = 50usize;

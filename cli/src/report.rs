@@ -1,17 +1,19 @@
 //! What `enumerate`, `run` and `explain` print, as data and as text.
 //!
-//! Each report is a serialisable struct (the `--format json` output) built from a workspace,
-//! and a plain-text rendering of it for people. Nothing here prints: the CLI does.
+//! Each report is a serialisable struct (the `--format json` output) built from the compiler's
+//! library model and selections, and a plain-text rendering of it for people. Nothing here
+//! prints: the commands do.
 
 use serde::Serialize;
 
 use satisfice_engine::{OwnedDecision, Trace, TraceEvent};
 
-use crate::compile::Compiled;
-use crate::manifest::{DecisionManifest, Gap, Slot};
-use crate::model::{Library, SizeSet, required_sizes};
-use crate::search::{Flow, Requirement, census, full_domains, search};
-use crate::select::{Plan, SelectError, Selection, Why};
+use satisfice_compiler::compile::Compiled;
+use satisfice_compiler::diagnostic::number;
+use satisfice_compiler::manifest::{DecisionManifest, Gap, Slot};
+use satisfice_compiler::model::{Library, SizeSet, required_sizes};
+use satisfice_compiler::search::{Flow, Requirement, census, full_domains, search};
+use satisfice_compiler::select::{Plan, SelectError, Selection, Why};
 
 /// The library's figures.
 #[derive(Clone, Debug, Serialize)]
@@ -138,7 +140,7 @@ pub fn enumerate(
         Some(d) => {
             let plan =
                 Plan::new(lib, &d.gap, &d.heuristic).map_err(|e| Box::new((d.id.clone(), e)))?;
-            let domains: [Vec<&crate::model::Choice>; 7] =
+            let domains: [Vec<&satisfice_compiler::model::Choice>; 7] =
                 std::array::from_fn(|s| plan.slot(s).iter().map(|c| &c.choice).collect());
             let mut listed = Vec::new();
             let mut total = 0u64;
@@ -335,10 +337,10 @@ fn why_text(why: Why, d: &DecisionManifest) -> String {
     }
 }
 
-fn choice_text(c: &crate::manifest::SlotChoice) -> String {
+fn choice_text(c: &satisfice_compiler::manifest::SlotChoice) -> String {
     match c {
-        crate::manifest::SlotChoice::Name(n) => n.clone(),
-        crate::manifest::SlotChoice::Pinned(p) => {
+        satisfice_compiler::manifest::SlotChoice::Name(n) => n.clone(),
+        satisfice_compiler::manifest::SlotChoice::Pinned(p) => {
             let mut parts: Vec<String> =
                 p.params.iter().map(|(k, v)| format!("{k} = {v}")).collect();
             if let Some(d) = &p.decision {
@@ -533,35 +535,6 @@ pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Result<(u64, u6
     Ok((full, plan.census(lib).admissible))
 }
 
-/// A number as people write it: integers without decimals, others with up to three; very
-/// large and very small magnitudes in scientific notation with four significant digits
-/// (`1e308`, `-1.798e308`, `5e-324`); zero as `0`.
-pub fn number(v: f64) -> String {
-    if v == 0.0 {
-        return "0".to_owned();
-    }
-    if !v.is_finite() {
-        return v.to_string();
-    }
-    let a = v.abs();
-    if !(1e-3..1e15).contains(&a) {
-        let s = format!("{v:.3e}");
-        return match s.split_once('e') {
-            Some((mantissa, exponent)) => {
-                let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
-                format!("{mantissa}e{exponent}")
-            }
-            None => s,
-        };
-    }
-    if v.fract() == 0.0 {
-        format!("{v:.0}")
-    } else {
-        let s = format!("{v:.3}");
-        s.trim_end_matches('0').trim_end_matches('.').to_owned()
-    }
-}
-
 /// A traced run of the entry decision as tables, one per iteration.
 pub fn render_trace(compiled: &Compiled, alternatives: &[String], trace: &Trace) -> String {
     let entry = compiled.program.subprograms.first();
@@ -713,24 +686,4 @@ fn table(
         out.push_str(&format!("    {}\n", cells.join("  ").trim_end()));
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::number;
-
-    #[test]
-    fn numbers_print_as_people_write_them() {
-        assert_eq!(number(1e308), "1e308");
-        assert_eq!(number(-f64::MAX), "-1.798e308");
-        assert_eq!(number(5e-324), "4.941e-324");
-        assert_eq!(number(1.5e-7), "1.5e-7");
-        assert_eq!(number(0.0), "0");
-        assert_eq!(number(-0.0), "0");
-        assert_eq!(number(3.0), "3");
-        assert_eq!(number(-2.5), "-2.5");
-        assert_eq!(number(0.123456), "0.123");
-        assert_eq!(number(123456789.0), "123456789");
-        assert_eq!(number(1e15), "1e15");
-    }
 }
