@@ -14,10 +14,10 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use satisfice::compiler::Catalog;
-use satisfice::compiler::builtin::{DECISIONS, LIBRARY};
 use satisfice::compiler::check::check_texts;
 use satisfice::compiler::model::Library;
 use satisfice::compiler::search::{Requirement, census, full_domains};
+use satisfice::compiler::shipped::{DECISIONS, LIBRARY};
 
 fn texts() -> Vec<(&'static str, &'static str)> {
     LIBRARY.iter().chain(DECISIONS).copied().collect()

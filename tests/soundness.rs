@@ -20,9 +20,10 @@ use satisfice::compiler::manifest::{
     Alternatives, AlternativesFrom, AlternativesSource, CueDecl, Gap, QualityRelation,
     QualityRequirement, Requirements, SizeRelation, SizeRequirement,
 };
+use satisfice::compiler::model::Candidate;
 use satisfice::compiler::model::Choice;
 use satisfice::compiler::search::{Flow, Requirement, full_domains, search, sizes_of};
-use satisfice::compiler::select::{Candidate, Selection, Why};
+use satisfice::compiler::select::{Selection, Why};
 use satisfice::engine::{Cue, Machine, Options, Rng, TableCue};
 
 fn gap(size: Option<(SizeRelation, u32)>, quality: Option<(QualityRelation, f64)>) -> Gap {

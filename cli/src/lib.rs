@@ -29,8 +29,8 @@ pub mod render;
 pub mod report;
 
 use render::render_human;
+use satisfice_compiler::catalog::{AssembleError, Catalog, Compiled};
 use satisfice_compiler::check::{Checked, check_paths};
-use satisfice_compiler::compile::{AssembleError, Catalog, Compiled};
 use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, render_json, unknown_name_help};
 use satisfice_compiler::model::Library;
 use satisfice_compiler::schema;
@@ -749,6 +749,17 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     u8::from(checked.failed(deny))
 }
 
+/// An error and its sources, joined by `: `.
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    text
+}
+
 fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
@@ -819,8 +830,8 @@ fn run_demo(args: &DemoArgs, io: &mut Io<'_>) -> u8 {
             );
         }
     };
-    let internal = |e: String| {
-        Diagnostic::error(Code::Internal, e).help(
+    let internal = |e: satisfice_book_search::RobotError| {
+        Diagnostic::error(Code::Internal, error_chain(&e)).help(
             "the demo runs the shipped manifests; this is a bug in satisfice, please report it",
         )
     };

@@ -8,7 +8,7 @@ use serde::Serialize;
 
 use satisfice_engine::{OwnedDecision, Trace, TraceEvent};
 
-use satisfice_compiler::compile::Compiled;
+use satisfice_compiler::catalog::Compiled;
 use satisfice_compiler::diagnostic::number;
 use satisfice_compiler::manifest::{DecisionManifest, Gap, Slot};
 use satisfice_compiler::model::{Library, SizeSet, required_sizes};

@@ -6,10 +6,11 @@
 
 use std::path::PathBuf;
 
-use crate::builtin;
+use crate::catalog::Catalog;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
 use crate::load::{Loaded, Manifest, Validators};
 use crate::resolve::{Input, Workspace, resolve};
+use crate::shipped;
 use crate::source::Sources;
 
 /// The outcome of checking a set of paths.
@@ -31,6 +32,65 @@ impl Checked {
         self.diagnostics
             .iter()
             .any(|d| d.severity == Severity::Error || deny_warnings)
+    }
+}
+
+/// Manifests that did not check: every diagnostic, with the files they point into.
+#[derive(Debug)]
+pub struct CheckError {
+    /// Every diagnostic, errors and warnings, sorted by file and position.
+    pub diagnostics: Vec<Diagnostic>,
+    /// The files, for rendering the diagnostics.
+    pub sources: Sources,
+}
+
+impl std::fmt::Display for CheckError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let errors = self
+            .diagnostics
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .count();
+        writeln!(
+            f,
+            "the manifests do not check ({errors} error{}):",
+            if errors == 1 { "" } else { "s" }
+        )?;
+        f.write_str(diagnostic::render_plain(&self.diagnostics, &self.sources).trim_end())
+    }
+}
+
+impl std::error::Error for CheckError {}
+
+impl Checked {
+    /// The checked manifests as a [`Catalog`], or every diagnostic if any is an error.
+    pub fn into_catalog(self) -> Result<Catalog, CheckError> {
+        if self.failed(false) {
+            return Err(CheckError {
+                diagnostics: self.diagnostics,
+                sources: self.sources,
+            });
+        }
+        Ok(Catalog::new(&self.workspace))
+    }
+}
+
+impl Catalog {
+    /// A catalog of the shipped paper library and decisions, built into the binary.
+    pub fn shipped() -> Result<Catalog, CheckError> {
+        let texts: Vec<(&str, &str)> = shipped::LIBRARY
+            .iter()
+            .chain(shipped::DECISIONS)
+            .copied()
+            .collect();
+        check_texts(&texts).into_catalog()
+    }
+
+    /// A catalog of manifest files and folders, checked as `satisfice check` checks them
+    /// (the built-in paper library and take-the-best fill in as there).
+    pub fn from_paths<P: AsRef<std::path::Path>>(paths: &[P]) -> Result<Catalog, CheckError> {
+        let paths: Vec<PathBuf> = paths.iter().map(|p| p.as_ref().to_path_buf()).collect();
+        check_paths(&paths).into_catalog()
     }
 }
 
@@ -76,11 +136,11 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
     // given, and the built-in decisions only when one is run but not declared.
     let before = loaded.manifests.len();
     if !has_library {
-        for (name, text) in builtin::LIBRARY {
+        for (name, text) in shipped::LIBRARY {
             loaded.load_text(name, (*text).to_owned(), validators);
         }
     }
-    for (name, text) in builtin::FALLBACK_DECISIONS {
+    for (name, text) in shipped::FALLBACK_DECISIONS {
         loaded.load_text(name, (*text).to_owned(), validators);
     }
     let mut fallback_library = Vec::new();

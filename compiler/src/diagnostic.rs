@@ -85,6 +85,8 @@ codes! {
     BoundParameter => "resolve::bound-parameter",
     /// A guarantee that names something the component does not have.
     BadGuarantee => "resolve::bad-guarantee",
+    /// A component with a built-in's id but another slot, or without the parameters it reads.
+    BuiltinMismatch => "resolve::builtin-mismatch",
     /// A cue that the gap does not declare.
     UnknownCue => "resolve::unknown-cue",
     /// An alternative that the gap does not declare.

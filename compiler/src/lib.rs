@@ -7,7 +7,7 @@
 //! - [`resolve`]: names, slots, domains and meta-decision cycles checked across files, into a
 //!   [`resolve::Workspace`];
 //! - [`check`]: both of the above for a set of paths, with the built-in paper library
-//!   ([`builtin`]) as the fallback library.
+//!   ([`shipped`]) as the fallback library.
 //!
 //! Every problem is a [`diagnostic::Diagnostic`] with a stable code, a span and a help line;
 //! no stage stops at the first one. [`schema`] generates the JSON Schemas in `schemas/` from
@@ -36,9 +36,9 @@
 //! assert_eq!(checked.workspace.decisions[0].item.id, "pick");
 //! ```
 
-pub mod builtin;
+pub mod builtins;
+pub mod catalog;
 pub mod check;
-pub mod compile;
 pub mod data;
 pub mod diagnostic;
 pub mod lint;
@@ -50,6 +50,7 @@ pub mod resolve;
 pub mod schema;
 pub mod search;
 pub mod select;
+pub mod shipped;
 pub mod source;
 
-pub use compile::{AssembleError, Catalog, Compiled};
+pub use catalog::{AssembleError, Catalog, Compiled};

@@ -9,13 +9,16 @@
 //! components the engine cannot run, and finally a compile of every decision, so that a clean
 //! check means `compile` succeeds.
 
-use crate::compile::{AssembleError, Catalog};
+use crate::catalog::{AssembleError, Catalog};
 use crate::diagnostic::{Code, Diagnostic};
-use crate::manifest::{Alternatives, AlternativesFrom, DecisionManifest, ParamValue, Slot};
+use crate::manifest::{Alternatives, AlternativesFrom, DecisionManifest, Slot};
+use crate::model::Candidate;
 use crate::model::{Library, slot_index};
 use crate::resolve::{Located, Workspace};
-use crate::select::{Candidate, Infeasible, Plan, SelectError, Selection, Why, select};
+use crate::select::{Infeasible, SelectError, Selection, Why};
 use crate::source::{FileId, Part, Path, Sources};
+use satisfice_engine::SubProgramId;
+use satisfice_engine::program::{Accept, KeepPolicy, Limit, Step, UpdateAlternatives, UpdateCues};
 
 /// Selects every decision of `ws` and appends selection errors and lints, then what
 /// compiling the selections would report.
@@ -24,7 +27,7 @@ pub fn lint_workspace(ws: &Workspace, sources: &Sources, diags: &mut Vec<Diagnos
     let lib = catalog.library();
     let mut selected: Vec<(&Located<DecisionManifest>, Selection)> = Vec::new();
     for d in &ws.decisions {
-        if let Some(selection) = lint_decision(lib, ws, d, sources, diags) {
+        if let Some(selection) = lint_decision(&catalog, ws, d, sources, diags) {
             selected.push((d, selection));
         }
     }
@@ -81,7 +84,7 @@ fn hole_cycles(
     let mut reported: Vec<Vec<String>> = Vec::new();
     // Each decision's way back to itself, if any; a cycle is reported once.
     for (start, _) in &named {
-        let Some(cycle) = crate::compile::cycle_through(&named, start) else {
+        let Some(cycle) = crate::catalog::cycle_through(&named, start) else {
             continue;
         };
         on_cycles.extend(cycle.iter().cloned());
@@ -224,22 +227,16 @@ fn slot_path(slot: Slot) -> Path {
 }
 
 fn lint_decision(
-    lib: &Library,
+    catalog: &Catalog,
     ws: &Workspace,
     d: &Located<DecisionManifest>,
     sources: &Sources,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Selection> {
+    let lib = catalog.library();
     let file = d.file;
     let dec = &d.item;
-    let plan = match Plan::new(lib, &dec.gap, &dec.heuristic) {
-        Ok(plan) => plan,
-        Err(e) => {
-            diags.push(select_error(file, dec, &e, sources));
-            return None;
-        }
-    };
-    let selection = match select(lib, &plan, &dec.heuristic) {
+    let selection = match catalog.select(&dec.gap, &dec.heuristic) {
         Ok(s) => s,
         Err(e) => {
             diags.push(select_error(file, dec, &e, sources));
@@ -265,8 +262,11 @@ fn lint_decision(
             .help("drop the preference, or unpin the slot it is about"),
         );
     }
-    no_progress(lib, file, dec, &selection, sources, diags);
-    unused_cues(lib, ws, file, dec, &selection, sources, diags);
+    // The lints reason about what the engine will run: the lowered steps.
+    if let Some(steps) = lowered(lib, &selection) {
+        no_progress(lib, file, dec, &selection, &steps, sources, diags);
+        unused_cues(lib, ws, file, dec, &selection, &steps, sources, diags);
+    }
     Some(selection)
 }
 
@@ -436,35 +436,44 @@ fn id_of<'a>(lib: &'a Library, c: &Candidate) -> &'a str {
         .map_or("?", |m| m.def.id.as_str())
 }
 
-fn value<'a>(lib: &'a Library, c: &'a Candidate, name: &str) -> Option<&'a ParamValue> {
-    let comp = lib.components.get(c.choice.component)?;
-    let i = comp.def.params.iter().position(|p| p.name == name)?;
-    c.choice.values.get(i)
+/// The engine steps of a selected assembly (nested decisions as a placeholder sub-program),
+/// or `None` when a component cannot be lowered (reported elsewhere).
+fn lowered(lib: &Library, s: &Selection) -> Option<[Step; 7]> {
+    let steps: Vec<Step> = s
+        .slots
+        .iter()
+        .map(|c| crate::lower::step(lib, c, |_| Some(SubProgramId(0))).ok())
+        .collect::<Option<_>>()?;
+    steps.try_into().ok()
 }
 
-fn is(lib: &Library, c: &Candidate, name: &str, v: &ParamValue) -> bool {
-    value(lib, c, name) == Some(v)
-}
-
-/// `keep(all, unlimited)` with `fetch(reuse, unlimited)`: every iteration sees the same choice
-/// set and cues, so a choice rejected once is rejected until the iteration limit.
+/// Keeping the whole choice set with unlimited capacity and reusing every cue: every iteration
+/// sees the same choice set and cues, so a choice rejected once is rejected until the
+/// iteration limit (unless ACCEPT always accepts).
 fn no_progress(
     lib: &Library,
     file: FileId,
     dec: &DecisionManifest,
     s: &Selection,
+    steps: &[Step; 7],
     sources: &Sources,
     diags: &mut Vec<Diagnostic>,
 ) {
-    let [ua, uc, .., accept] = &s.slots;
-    let unlimited = ParamValue::Symbol("unlimited".to_owned());
-    let stuck = id_of(lib, ua) == "keep"
-        && is(lib, ua, "policy", &ParamValue::Symbol("all".to_owned()))
-        && is(lib, ua, "capacity", &unlimited)
-        && id_of(lib, uc) == "fetch"
-        && is(lib, uc, "reuse", &ParamValue::Bool(true))
-        && is(lib, uc, "iter_add", &unlimited)
-        && id_of(lib, accept) != "always";
+    let accept = &s.slots[slot_index(Slot::Accept)];
+    let stuck = matches!(
+        steps,
+        [
+            Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                policy: KeepPolicy::All,
+                capacity: Limit::Unlimited,
+            }),
+            Step::UpdateCues(UpdateCues::Fetch {
+                reuse: true,
+                iter_add: Limit::Unlimited,
+            }),
+            ..,
+        ]
+    ) && !matches!(steps[6], Step::Accept(Accept::Always));
     if stuck {
         diags.push(
             Diagnostic::warning(
@@ -493,12 +502,14 @@ fn no_progress(
 
 /// Cues the heuristic can never use: beyond what `fetch` reaches within the iteration limit,
 /// or, with `take_the_best`, without a validity or below its threshold.
+#[allow(clippy::too_many_arguments)]
 fn unused_cues(
     lib: &Library,
     ws: &Workspace,
     file: FileId,
     dec: &DecisionManifest,
     s: &Selection,
+    steps: &[Step; 7],
     sources: &Sources,
     diags: &mut Vec<Diagnostic>,
 ) {
@@ -515,26 +526,30 @@ fn unused_cues(
             .help("drop the cue from the gap, or change the heuristic so it can reach it"),
         );
     };
-    match id_of(lib, uc) {
-        "fetch" => {
-            if let Some(ParamValue::Int(per)) = value(lib, uc, "iter_add") {
-                let iterations = u64::from(
-                    dec.heuristic
-                        .max_iterations
-                        .unwrap_or(crate::lower::DEFAULT_MAX_ITERATIONS),
-                );
-                let reach = iterations.saturating_mul(u64::try_from(*per).unwrap_or(0));
-                for i in 0..dec.gap.cues.len() {
-                    if i as u64 >= reach && dec.gap.cues.get(i).is_some_and(|c| c.meta.is_none()) {
-                        warn(
-                            i,
-                            format!("`fetch` adds {per} per iteration for {iterations} iterations"),
-                        );
-                    }
+    let component = id_of(lib, uc);
+    match steps[1] {
+        Step::UpdateCues(UpdateCues::Fetch {
+            iter_add: Limit::AtMost(per),
+            ..
+        }) => {
+            let iterations = u64::from(
+                dec.heuristic
+                    .max_iterations
+                    .unwrap_or(crate::lower::DEFAULT_MAX_ITERATIONS),
+            );
+            let reach = iterations.saturating_mul(u64::from(per));
+            for i in 0..dec.gap.cues.len() {
+                if i as u64 >= reach && dec.gap.cues.get(i).is_some_and(|c| c.meta.is_none()) {
+                    warn(
+                        i,
+                        format!(
+                            "`{component}` adds {per} per iteration for {iterations} iterations"
+                        ),
+                    );
                 }
             }
         }
-        "take_the_best" => {
+        Step::UpdateCues(UpdateCues::TakeTheBest { .. }) => {
             let Some(nested) = uc.nested.as_deref().and_then(|n| ws.decision(n)) else {
                 return;
             };

@@ -12,6 +12,7 @@
 use std::collections::HashMap;
 use std::path::{Path as FsPath, PathBuf};
 
+use jsonschema::JsonType;
 use jsonschema::error::ValidationErrorKind;
 use serde_json::Value;
 
@@ -650,12 +651,11 @@ fn schema_diagnostics(
         }
         ValidationErrorKind::Type { kind } => {
             let expected = match kind {
-                jsonschema::error::TypeKind::Single(t) => article(&t.to_string()),
+                jsonschema::error::TypeKind::Single(t) => article(*t).to_owned(),
                 jsonschema::error::TypeKind::Multiple(set) => set
                     .iter()
-                    .map(|t| t.to_string())
-                    .filter(|t| t != "null")
-                    .map(|t| article(&t))
+                    .filter(|t| *t != JsonType::Null)
+                    .map(article)
                     .collect::<Vec<_>>()
                     .join(" or "),
             };
@@ -824,14 +824,12 @@ fn alternatives_expected(context: &[Vec<jsonschema::ValidationError<'static>>]) 
     for branch in context {
         for e in branch {
             if let ValidationErrorKind::Type { kind } = e.kind() {
-                let list: Vec<String> = match kind {
-                    jsonschema::error::TypeKind::Single(t) => vec![t.to_string()],
-                    jsonschema::error::TypeKind::Multiple(set) => {
-                        set.iter().map(|t| t.to_string()).collect()
-                    }
+                let list: Vec<JsonType> = match kind {
+                    jsonschema::error::TypeKind::Single(t) => vec![*t],
+                    jsonschema::error::TypeKind::Multiple(set) => set.iter().collect(),
                 };
                 for t in list {
-                    let t = article(&t);
+                    let t = article(t).to_owned();
                     if !names.contains(&t) {
                         names.push(t);
                     }
@@ -846,16 +844,16 @@ fn alternatives_expected(context: &[Vec<jsonschema::ValidationError<'static>>]) 
     }
 }
 
-fn article(json_type: &str) -> String {
+/// A JSON type in the words of TOML, with its article.
+fn article(json_type: JsonType) -> &'static str {
     match json_type {
-        "object" => "a table".to_owned(),
-        "array" => "an array".to_owned(),
-        "integer" => "an integer".to_owned(),
-        "number" => "a number".to_owned(),
-        "boolean" => "a boolean".to_owned(),
-        "string" => "a string".to_owned(),
-        "null" => "nothing".to_owned(),
-        other => format!("a {other}"),
+        JsonType::Object => "a table",
+        JsonType::Array => "an array",
+        JsonType::Integer => "an integer",
+        JsonType::Number => "a number",
+        JsonType::Boolean => "a boolean",
+        JsonType::String => "a string",
+        JsonType::Null => "nothing",
     }
 }
 

@@ -1,22 +1,21 @@
 //! Lowering: selected assemblies to the engine's [`Program`].
 //!
 //! Each decision becomes a [`SubProgram`] whose seven states run its components in loop
-//! order; a `take_the_best` slot becomes a call of the nested decision's sub-program. The
+//! order; a meta-decision component becomes a call of the nested decision's sub-program. The
 //! entry decision is sub-program 0; nested decisions follow, each compiled once. Components
-//! are lowered by id to the engine's built-in implementations; a library component with no
-//! built-in implementation cannot be lowered.
+//! are lowered through the table of built-in components ([`crate::builtins`]); a library
+//! component that is not in it cannot be lowered.
 
 use satisfice_engine::program::{
-    Accept, Aggregate, AlternativesSpec, Assess, BoolOp, CondorcetPolicy, CueSpec,
-    DominatingPolicy, EliminateCount, GapSpec, KeepPolicy, Limit, MetaCueKind, Order, QualityBound,
-    QualityRel, SignedPolicy, SizeRel, Step, SubProgram, SubProgramId, Take, TakeCount,
-    UpdateAlternatives, UpdateCues,
+    AlternativesSpec, CueSpec, GapSpec, MetaCueKind, QualityBound, QualityRel, Step, SubProgram,
+    SubProgramId, UpdateCues,
 };
 use satisfice_engine::{PROGRAM_FORMAT_VERSION, Program, StateId};
 
 use crate::manifest::{Alternatives, AlternativesFrom, Gap, MetaCue, ParamValue, QualityRelation};
+use crate::model::Candidate;
 use crate::model::Library;
-use crate::select::{Candidate, Selection};
+use crate::select::Selection;
 
 /// The iteration bound of a decision that sets none.
 pub const DEFAULT_MAX_ITERATIONS: u32 = 100;
@@ -51,147 +50,44 @@ impl std::fmt::Display for LowerError {
 
 impl std::error::Error for LowerError {}
 
-fn param<'a>(lib: &'a Library, c: &'a Candidate, name: &str) -> Option<&'a ParamValue> {
-    let comp = lib.components.get(c.choice.component)?;
-    let i = comp.def.params.iter().position(|p| p.name == name)?;
-    c.choice.values.get(i)
-}
-
-fn symbol<'a>(lib: &'a Library, c: &'a Candidate, name: &str) -> Option<&'a str> {
-    match param(lib, c, name) {
-        Some(ParamValue::Symbol(s)) => Some(s),
-        _ => None,
-    }
-}
-
-fn boolean(lib: &Library, c: &Candidate, name: &str) -> Option<bool> {
-    match param(lib, c, name) {
-        Some(ParamValue::Bool(b)) => Some(*b),
-        _ => None,
-    }
-}
-
-fn limit(lib: &Library, c: &Candidate, name: &str) -> Option<Limit> {
-    match param(lib, c, name) {
-        Some(ParamValue::Symbol(s)) if s == "unlimited" => Some(Limit::Unlimited),
-        Some(ParamValue::Int(n)) if *n >= 1 => u32::try_from(*n).ok().map(Limit::AtMost),
-        _ => None,
-    }
-}
-
-/// The engine step for a candidate; `nested` maps its nested decision to a sub-program.
+/// The engine step for a candidate, from the table of built-in components; `nested` maps its
+/// nested decision to a sub-program.
 pub fn step(
     lib: &Library,
     c: &Candidate,
     nested: impl FnOnce(&str) -> Option<SubProgramId>,
 ) -> Result<Step, LowerError> {
-    let id = lib
-        .components
-        .get(c.choice.component)
-        .map(|m| m.def.id.as_str())
-        .unwrap_or("?");
+    let component = lib.components.get(c.choice.component).map(|m| &m.def);
+    let id = component.map_or("?", |d| d.id.as_str());
     let missing = |detail: &str| LowerError::NoImplementation {
         component: id.to_owned(),
         detail: detail.to_owned(),
     };
-    let bad = || missing(" with these parameter values");
-    Ok(match id {
-        "keep" => Step::UpdateAlternatives(UpdateAlternatives::Keep {
-            policy: match symbol(lib, c, "policy") {
-                Some("all") => KeepPolicy::All,
-                Some("taken") => KeepPolicy::Taken,
-                Some("none") => KeepPolicy::None,
-                _ => return Err(bad()),
-            },
-            capacity: limit(lib, c, "capacity").ok_or_else(bad)?,
-        }),
-        "fetch" => Step::UpdateCues(UpdateCues::Fetch {
-            reuse: boolean(lib, c, "reuse").ok_or_else(bad)?,
-            iter_add: limit(lib, c, "iter_add").ok_or_else(bad)?,
-        }),
-        "take_the_best" => {
-            let name = c
-                .nested
-                .as_deref()
-                .ok_or_else(|| missing(": no nested decision"))?;
-            Step::UpdateCues(UpdateCues::TakeTheBest {
-                decision: nested(name)
-                    .ok_or_else(|| missing(": its nested decision did not compile"))?,
-            })
+    let builtin = crate::builtins::find(id).ok_or_else(|| missing(""))?;
+    if builtin.slot != component.map_or(builtin.slot, |d| d.slot) {
+        return Err(missing(&format!(
+            " in `{}`",
+            component.map_or(builtin.slot, |d| d.slot)
+        )));
+    }
+    let value = |name: &str| -> Option<&ParamValue> {
+        let def = component?;
+        let i = def.params.iter().position(|p| p.name == name)?;
+        c.choice.values.get(i)
+    };
+    let nested = match &c.nested {
+        Some(name) => {
+            Some(nested(name).ok_or_else(|| missing(": its nested decision did not compile"))?)
         }
-        "all_cues" => Step::Assess(Assess::AllCues),
-        "identity" => Step::Aggregate(Aggregate::Identity),
-        "boolean" => Step::Aggregate(Aggregate::Boolean(match symbol(lib, c, "op") {
-            Some("and") => BoolOp::And,
-            Some("or") => BoolOp::Or,
-            _ => return Err(bad()),
-        })),
-        "signed" => Step::Aggregate(Aggregate::Signed(match symbol(lib, c, "policy") {
-            Some("tallying") => SignedPolicy::Tallying,
-            Some("dawes") => SignedPolicy::Dawes,
-            _ => return Err(bad()),
-        })),
-        "sum" => Step::Aggregate(Aggregate::Sum {
-            weighted: match symbol(lib, c, "policy") {
-                Some("unweighted") => false,
-                Some("weighted") => true,
-                _ => return Err(bad()),
-            },
-            normalize: boolean(lib, c, "normalize").ok_or_else(bad)?,
-        }),
-        "condorcet" => Step::Order(Order::Condorcet(match symbol(lib, c, "policy") {
-            Some("copeland") => CondorcetPolicy::Copeland,
-            Some("sequential_majority") => CondorcetPolicy::SequentialMajority,
-            Some("confirming_dimensions") => CondorcetPolicy::ConfirmingDimensions,
-            _ => return Err(bad()),
-        })),
-        "lexicographic" => Step::Order(Order::Lexicographic),
-        "dominating" => Step::Order(Order::Dominating {
-            strict: boolean(lib, c, "strict").ok_or_else(bad)?,
-            policy: match symbol(lib, c, "policy") {
-                Some("majority_rule") => DominatingPolicy::MajorityRule,
-                Some("pareto_fronts") => DominatingPolicy::ParetoFronts,
-                _ => return Err(bad()),
-            },
-        }),
-        "take_best" => Step::Take(Take::TakeBest {
-            n: match symbol(lib, c, "n") {
-                Some("one") => TakeCount::One,
-                Some("all_tied") => TakeCount::AllTied,
-                _ => return Err(bad()),
-            },
-            random_ties: boolean(lib, c, "random_ties").ok_or_else(bad)?,
-        }),
-        "eliminate_worst" => Step::Take(Take::EliminateWorst {
-            n: match param(lib, c, "n") {
-                Some(ParamValue::Symbol(s)) if s == "all_tied" => EliminateCount::AllTied,
-                Some(ParamValue::Int(n)) if *n >= 1 => {
-                    EliminateCount::Worst(u32::try_from(*n).map_err(|_| bad())?)
-                }
-                _ => return Err(bad()),
-            },
-            random_ties: boolean(lib, c, "random_ties").ok_or_else(bad)?,
-            force_take: boolean(lib, c, "force_take").ok_or_else(bad)?,
-        }),
-        "always" => Step::Accept(Accept::Always),
-        "satisficing" => Step::Accept(Accept::Satisficing),
-        "size" => Step::Accept(Accept::Size {
-            rel: match symbol(lib, c, "relation") {
-                Some("eq") => SizeRel::Eq,
-                Some("neq") => SizeRel::Neq,
-                Some("lt") => SizeRel::Lt,
-                Some("leq") => SizeRel::Leq,
-                Some("gt") => SizeRel::Gt,
-                Some("geq") => SizeRel::Geq,
-                _ => return Err(bad()),
-            },
-            n: match param(lib, c, "n") {
-                Some(ParamValue::Int(n)) => u32::try_from(*n).map_err(|_| bad())?,
-                _ => return Err(bad()),
-            },
-        }),
-        _ => return Err(missing("")),
-    })
+        None if builtin.nested => return Err(missing(": no nested decision")),
+        None => None,
+    };
+    builtin
+        .lower(&crate::builtins::Args {
+            value: &value,
+            nested,
+        })
+        .ok_or_else(|| missing(" with these parameter values"))
 }
 
 /// The engine's view of a gap.

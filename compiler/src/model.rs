@@ -146,12 +146,6 @@ pub struct ComponentModel {
     pub incompatible: Vec<usize>,
 }
 
-/// Selection candidates per slot, by the size bound they were built for.
-type CandidateCache = std::collections::HashMap<
-    Option<(SizeRelation, u32)>,
-    std::sync::Arc<[Vec<crate::select::Candidate>; 7]>,
->;
-
 /// The library as search variables.
 #[derive(Clone, Debug, Default)]
 pub struct Library {
@@ -159,10 +153,20 @@ pub struct Library {
     pub components: Vec<ComponentModel>,
     /// Component indices per slot (in [`Slot::ALL`] order), in declaration order.
     pub by_slot: [Vec<usize>; 7],
-    /// Every slot's candidates depend only on the gap's size bound, so selection builds them
-    /// once per bound (run-time assembly would otherwise spend most of its time here).
-    cache: std::sync::Arc<std::sync::Mutex<CandidateCache>>,
 }
+
+/// A slot candidate of selection: a choice, and for a meta-decision component the decision it
+/// runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Candidate {
+    /// The component and its parameter values.
+    pub choice: Choice,
+    /// The nested decision, for a component that runs one.
+    pub nested: Option<String>,
+}
+
+/// Every slot's candidates, in [`Slot::ALL`] order.
+pub type Candidates = [Vec<Candidate>; 7];
 
 /// A value for one slot variable: a component and a value for each of its parameters.
 #[derive(Clone, Debug, PartialEq)]
@@ -261,29 +265,33 @@ impl Library {
         lib
     }
 
-    /// The cached candidates for a size requirement.
-    pub fn cached_candidates(
-        &self,
-        size: Option<SizeRequirement>,
-    ) -> Option<std::sync::Arc<[Vec<crate::select::Candidate>; 7]>> {
-        self.cache
-            .lock()
-            .ok()?
-            .get(&size.map(|s| (s.rel, s.n)))
-            .cloned()
+    /// Every choice of every slot as a selection candidate (each meta-decision component with
+    /// the decision it runs by default), for a gap with this size requirement. They depend on
+    /// nothing else of the gap, so a [`crate::Catalog`] computes them once per requirement.
+    pub fn candidates(&self, size: Option<SizeRequirement>) -> Result<Candidates, ModelError> {
+        let options = self.options(size)?;
+        Ok(std::array::from_fn(|s| {
+            options
+                .slots
+                .get(s)
+                .map(|list| {
+                    list.iter()
+                        .map(|c| Candidate {
+                            nested: self.nested_default(c.component),
+                            choice: c.clone(),
+                        })
+                        .collect()
+                })
+                .unwrap_or_default()
+        }))
     }
 
-    /// Caches candidates for a size requirement, returning the shared copy.
-    pub fn cache_candidates(
-        &self,
-        size: Option<SizeRequirement>,
-        candidates: [Vec<crate::select::Candidate>; 7],
-    ) -> std::sync::Arc<[Vec<crate::select::Candidate>; 7]> {
-        let shared = std::sync::Arc::new(candidates);
-        if let Ok(mut cache) = self.cache.lock() {
-            cache.insert(size.map(|s| (s.rel, s.n)), shared.clone());
-        }
-        shared
+    /// The decision component `ci` runs by default, if it is a meta-decision component.
+    pub fn nested_default(&self, ci: usize) -> Option<String> {
+        self.components
+            .get(ci)
+            .and_then(|c| c.def.nested.as_ref())
+            .map(|n| n.default.clone())
     }
 
     /// The index of the component with this id.

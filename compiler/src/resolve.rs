@@ -321,6 +321,7 @@ impl Cx<'_> {
     /// Checks one component's own annotations; true when it is usable.
     fn check_component(&mut self, file: FileId, path: &Path, c: &Component) -> bool {
         let before = self.diags.len();
+        self.check_builtin(file, path, c);
         let mut seen: HashMap<&str, usize> = HashMap::new();
         for (i, p) in c.params.iter().enumerate() {
             let ppath = path.key("params").index(i);
@@ -378,6 +379,57 @@ impl Cx<'_> {
             }
         }
         self.diags.len() == before
+    }
+
+    /// A component with the id of a built-in runs on the engine's implementation: it must fill
+    /// that implementation's slot and declare the parameters it reads.
+    fn check_builtin(&mut self, file: FileId, path: &Path, c: &Component) {
+        let Some(builtin) = crate::builtins::find(&c.id) else {
+            return;
+        };
+        if builtin.slot != c.slot {
+            let diag = Diagnostic::error(
+                Code::BuiltinMismatch,
+                format!(
+                    "`{}` is a built-in component of slot `{}`, declared here for `{}`",
+                    c.id, builtin.slot, c.slot
+                ),
+            )
+            .at(
+                file,
+                self.span(file, &path.key("slot"), Part::Value),
+                format!("the engine's `{}` fills `{}`", c.id, builtin.slot),
+            )
+            .help(format!(
+                "write `slot = \"{}\"`, or give a component of your own another id",
+                builtin.slot
+            ));
+            self.push(diag);
+        }
+        let missing: Vec<String> = builtin
+            .params
+            .iter()
+            .filter(|name| !c.params.iter().any(|p| p.name == **name))
+            .map(|name| format!("`{name}`"))
+            .collect();
+        if !missing.is_empty() {
+            let diag = Diagnostic::error(
+                Code::BuiltinMismatch,
+                format!(
+                    "built-in component `{}` needs the parameter{} {}",
+                    c.id,
+                    if missing.len() == 1 { "" } else { "s" },
+                    missing.join(", ")
+                ),
+            )
+            .at(
+                file,
+                self.span(file, &path.key("id"), Part::Value),
+                "the engine reads them",
+            )
+            .help("declare them (see `heuristics/library/paper.toml`), or give a component of your own another id");
+            self.push(diag);
+        }
     }
 
     /// Reports a value outside a parameter's domain, at `path`.

@@ -16,18 +16,9 @@
 //! When nothing is admissible, [`Infeasible`] says why: whether the library can meet the gap at
 //! all, what the pinned components guarantee, and which pins, left open, would make it work.
 
-use crate::manifest::{Gap, HOLE, Heuristic, ParamValue, SizeRequirement, Slot, SlotChoice};
-use crate::model::{Choice, Library, ModelError, SizeSet, slot_index};
+use crate::manifest::{Gap, HOLE, Heuristic, ParamValue, Slot, SlotChoice};
+use crate::model::{Candidate, Candidates, Choice, Library, ModelError, SizeSet, slot_index};
 use crate::search::{Requirement, best, first};
-
-/// A slot candidate: a choice, and for a meta-decision component the decision it runs.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Candidate {
-    /// The component and its parameter values.
-    pub choice: Choice,
-    /// The nested decision, for a component that runs one.
-    pub nested: Option<String>,
-}
 
 /// Why a slot got its component.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -163,41 +154,18 @@ pub struct Plan {
     pub pinned_params: [Vec<String>; 7],
     /// The gap's requirement.
     pub requirement: Requirement,
-    /// The whole library's choices per slot (shared, computed once per size bound).
-    pub library: std::sync::Arc<[Vec<Candidate>; 7]>,
+    /// The whole library's choices per slot (shared, computed once per size requirement).
+    pub library: std::sync::Arc<Candidates>,
 }
 
-/// The library's candidates for a size bound, computed once and shared.
-fn library_candidates(
-    lib: &Library,
-    size: Option<SizeRequirement>,
-) -> Result<std::sync::Arc<[Vec<Candidate>; 7]>, SelectError> {
-    if let Some(hit) = lib.cached_candidates(size) {
-        return Ok(hit);
-    }
-    let options = lib.options(size).map_err(SelectError::Model)?;
-    let candidates: [Vec<Candidate>; 7] = std::array::from_fn(|s| {
-        options
-            .slots
-            .get(s)
-            .map(|list| {
-                list.iter()
-                    .map(|c| Candidate {
-                        nested: nested_default(lib, c.component),
-                        choice: c.clone(),
-                    })
-                    .collect()
-            })
-            .unwrap_or_default()
-    });
-    Ok(lib.cache_candidates(size, candidates))
-}
-
-fn nested_default(lib: &Library, ci: usize) -> Option<String> {
-    lib.components
-        .get(ci)
-        .and_then(|c| c.def.nested.as_ref())
-        .map(|n| n.default.clone())
+/// The requirement of a gap, or the error for a size bound the model cannot represent.
+pub fn requirement_of(gap: &Gap) -> Result<Requirement, SelectError> {
+    Requirement::of(gap).ok_or_else(|| {
+        SelectError::Model(ModelError::BoundTooLarge {
+            component: None,
+            n: gap.requirements.size.map_or(0, |s| u64::from(s.n)),
+        })
+    })
 }
 
 /// A pinned component: its id, its nested decision if named, and its set parameters.
@@ -221,16 +189,25 @@ fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
 }
 
 impl Plan {
-    /// Builds the plan of a heuristic for a gap.
+    /// Builds the plan of a heuristic for a gap, computing the library's candidates.
     pub fn new(lib: &Library, gap: &Gap, heuristic: &Heuristic) -> Result<Plan, SelectError> {
+        requirement_of(gap)?;
+        let candidates = lib
+            .candidates(gap.requirements.size)
+            .map_err(SelectError::Model)?;
+        Plan::with_candidates(lib, std::sync::Arc::new(candidates), gap, heuristic)
+    }
+
+    /// Builds the plan of a heuristic for a gap from the library's candidates for its size
+    /// requirement ([`Library::candidates`]), which callers may share between plans.
+    pub fn with_candidates(
+        lib: &Library,
+        library: std::sync::Arc<Candidates>,
+        gap: &Gap,
+        heuristic: &Heuristic,
+    ) -> Result<Plan, SelectError> {
         let size = gap.requirements.size;
-        let requirement = Requirement::of(gap).ok_or_else(|| {
-            SelectError::Model(ModelError::BoundTooLarge {
-                component: None,
-                n: gap.requirements.size.map_or(0, |s| u64::from(s.n)),
-            })
-        })?;
-        let library = library_candidates(lib, size)?;
+        let requirement = requirement_of(gap)?;
         let mut slots: [Option<Vec<Candidate>>; 7] = Default::default();
         let mut pinned = [false; 7];
         let mut pinned_params: [Vec<String>; 7] = Default::default();
@@ -277,7 +254,7 @@ impl Plan {
             }
             let nested = decision
                 .map(str::to_owned)
-                .or_else(|| nested_default(lib, ci));
+                .or_else(|| lib.nested_default(ci));
             let mut candidates = Vec::new();
             for values in crate::model::product(&lists) {
                 candidates.push(Candidate {

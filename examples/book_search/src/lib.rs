@@ -21,7 +21,7 @@
 //!     mission.found,
 //!     Some(("kitchen".to_owned(), "object_5".to_owned()))
 //! );
-//! # Ok::<(), String>(())
+//! # Ok::<(), satisfice_book_search::RobotError>(())
 //! ```
 
 use std::time::{Duration, Instant};
@@ -31,6 +31,48 @@ use satisfice_compiler::manifest::{
     Alternatives, AlternativesFrom, AlternativesSource, Gap, Heuristic,
 };
 use satisfice_engine::{Cue, CueError, Event, Machine, Observer, Options, Program, Rng};
+
+/// Why the robot could not start or finish its experiment.
+#[derive(Debug)]
+pub enum RobotError {
+    /// The shipped manifests did not check.
+    Manifests(satisfice_compiler::check::CheckError),
+    /// The shipped manifests lack a decision the robot needs.
+    MissingDecision(&'static str),
+    /// A decision could not be compiled or assembled.
+    Assemble(Box<satisfice_compiler::AssembleError>),
+    /// The paper's world lacks something the experiment needs.
+    World(&'static str),
+    /// Decide-On-Room was rejected in the experiment, which the paper's world never causes.
+    Rejected {
+        /// The trial's seed.
+        seed: u64,
+    },
+}
+
+impl std::fmt::Display for RobotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RobotError::Manifests(_) => f.write_str("the shipped manifests do not check"),
+            RobotError::MissingDecision(d) => write!(f, "the shipped manifests have no `{d}`"),
+            RobotError::Assemble(_) => f.write_str("a decision could not be assembled"),
+            RobotError::World(what) => write!(f, "the paper's world has no {what}"),
+            RobotError::Rejected { seed } => {
+                write!(f, "Decide-On-Room was rejected for seed {seed}")
+            }
+        }
+    }
+}
+
+impl std::error::Error for RobotError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            RobotError::Manifests(e) => Some(e),
+            RobotError::Assemble(e) => Some(e.as_ref()),
+            _ => None,
+        }
+    }
+}
 
 /// The rooms of the paper's apartment, in gap order.
 pub const ROOMS: [&str; 4] = ["office", "bedroom", "living_room", "kitchen"];
@@ -304,27 +346,27 @@ pub struct Robot {
 impl Robot {
     /// Starts the robot: checks the shipped manifests, compiles Decide-On-Objects and
     /// assembles Decide-On-Room at run time.
-    pub fn new() -> Result<Robot, String> {
-        let catalog = Catalog::shipped()?;
+    pub fn new() -> Result<Robot, RobotError> {
+        let catalog = Catalog::shipped().map_err(RobotError::Manifests)?;
         let room = catalog
             .decision("decide_on_room")
-            .ok_or("the shipped manifests have no decide_on_room")?;
+            .ok_or(RobotError::MissingDecision("decide_on_room"))?;
         let (room_gap, room_heuristic) = (room.gap.clone(), room.heuristic.clone());
         // Objects differ from room to room: the robot passes their number at run time.
         let objects_decl = catalog
             .decision("decide_on_objects")
-            .ok_or("the shipped manifests have no decide_on_objects")?;
+            .ok_or(RobotError::MissingDecision("decide_on_objects"))?;
         let mut objects_gap = objects_decl.gap.clone();
         objects_gap.alternatives = Alternatives::From(AlternativesSource {
             from: AlternativesFrom::Host,
         });
         let objects = catalog
             .assemble("decide_on_objects", &objects_gap, &objects_decl.heuristic)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| RobotError::Assemble(Box::new(e)))?;
         let started = Instant::now();
         let room_program = catalog
             .assemble("decide_on_room", &room_gap, &room_heuristic)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| RobotError::Assemble(Box::new(e)))?;
         let assembly_time = started.elapsed();
         Ok(Robot {
             catalog,
@@ -339,12 +381,12 @@ impl Robot {
 
     /// Assembles Decide-On-Room again, as the paper did before every decision; returns the
     /// time it took.
-    pub fn reassemble_room(&mut self) -> Result<Duration, String> {
+    pub fn reassemble_room(&mut self) -> Result<Duration, RobotError> {
         let started = Instant::now();
         let program = self
             .catalog
             .assemble("decide_on_room", &self.room_gap, &self.room_heuristic)
-            .map_err(|e| e.to_string())?;
+            .map_err(|e| RobotError::Assemble(Box::new(e)))?;
         let took = started.elapsed();
         self.room = program;
         Ok(took)
@@ -518,13 +560,13 @@ impl Robot {
         trials: usize,
         seed: u64,
         mut progress: impl FnMut(usize),
-    ) -> Result<Experiment, String> {
+    ) -> Result<Experiment, RobotError> {
         let world = World::paper(None);
         let room = world
             .rooms
             .get(1)
             .cloned()
-            .ok_or("the paper's world has no bedroom")?;
+            .ok_or(RobotError::World("bedroom"))?;
         let mut e = Experiment {
             trials,
             room_iterations: Vec::with_capacity(trials),
@@ -536,7 +578,7 @@ impl Robot {
             let mut watch = RoomWatch::default();
             let d = self.run_room(&world, seed, &mut watch);
             if !d.accepted {
-                return Err(format!("Decide-On-Room was rejected for seed {seed}"));
+                return Err(RobotError::Rejected { seed });
             }
             e.room_iterations.push(d.iterations);
             e.ttb_runs += u64::from(d.nested_runs);

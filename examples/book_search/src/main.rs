@@ -4,7 +4,22 @@
 
 use satisfice_book_search::{ROOMS, Robot, World};
 
-fn main() -> Result<(), String> {
+fn main() -> std::process::ExitCode {
+    match run() {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            let mut source = e.source();
+            while let Some(s) = source {
+                eprintln!("  because: {s}");
+                source = s.source();
+            }
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut trials = 50usize;
     let mut seed = 0u64;
     let mut book = Some("bedroom".to_owned());
@@ -16,7 +31,7 @@ fn main() -> Result<(), String> {
             "--seed" => seed = value.parse().map_err(|e| format!("--seed: {e}"))?,
             "--book" if value == "none" => book = None,
             "--book" if ROOMS.contains(&value.as_str()) => book = Some(value),
-            other => return Err(format!("unknown option {other} {value}")),
+            other => return Err(format!("unknown option {other} {value}").into()),
         }
     }
     let mut robot = Robot::new()?;

@@ -1,4 +1,4 @@
-//! The compiler's built-in manifests (`compiler/builtin/`, packaged with the crate) are the
+//! The compiler's built-in manifests (`compiler/shipped/`, packaged with the crate) are the
 //! shipped `heuristics/` files, byte for byte.
 
 #![allow(
@@ -8,14 +8,14 @@
     reason = "tests fail by panicking"
 )]
 
-use satisfice::compiler::builtin;
+use satisfice::compiler::shipped;
 
 #[test]
 fn built_in_manifests_are_the_shipped_files() {
-    for (name, text) in builtin::LIBRARY
+    for (name, text) in shipped::LIBRARY
         .iter()
-        .chain(builtin::DECISIONS)
-        .chain(builtin::FALLBACK_DECISIONS)
+        .chain(shipped::DECISIONS)
+        .chain(shipped::FALLBACK_DECISIONS)
     {
         let shipped = std::fs::read_to_string(name).unwrap_or_else(|e| panic!("{name}: {e}"));
         let file = std::path::Path::new(name)
@@ -24,7 +24,7 @@ fn built_in_manifests_are_the_shipped_files() {
             .to_string_lossy();
         assert!(
             shipped == *text,
-            "compiler/builtin/{file} differs from {name}; copy it: cp {name} compiler/builtin/"
+            "compiler/shipped/{file} differs from {name}; copy it: cp {name} compiler/shipped/"
         );
     }
 }

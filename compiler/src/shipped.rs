@@ -2,7 +2,7 @@
 //!
 //! They are copies, inside this package, of `heuristics/library/paper.toml` and the three
 //! decisions in `heuristics/decisions/` (so the crate packages on its own);
-//! `tests/builtin.rs` fails when a copy differs from its original. Their display names are the
+//! `tests/shipped.rs` fails when a copy differs from its original. Their display names are the
 //! originals' paths.
 //!
 //! The paper library is the default library: a check or compile that is given no library of
@@ -13,14 +13,14 @@
 /// The shipped component library, as `(display name, text)` pairs.
 pub const LIBRARY: &[(&str, &str)] = &[(
     "heuristics/library/paper.toml",
-    include_str!("../builtin/paper.toml"),
+    include_str!("../shipped/paper.toml"),
 )];
 
 /// The built-in decisions that fill in when a heuristic runs one and no manifest declares it:
 /// the paper's take-the-best, which the `take_the_best` component runs by default.
 pub const FALLBACK_DECISIONS: &[(&str, &str)] = &[(
     "heuristics/decisions/take_the_best.toml",
-    include_str!("../builtin/take_the_best.toml"),
+    include_str!("../shipped/take_the_best.toml"),
 )];
 
 /// The shipped decisions, as `(display name, text)` pairs: the meta-decisions that
@@ -28,14 +28,14 @@ pub const FALLBACK_DECISIONS: &[(&str, &str)] = &[(
 pub const DECISIONS: &[(&str, &str)] = &[
     (
         "heuristics/decisions/take_the_best.toml",
-        include_str!("../builtin/take_the_best.toml"),
+        include_str!("../shipped/take_the_best.toml"),
     ),
     (
         "heuristics/decisions/decide_on_objects.toml",
-        include_str!("../builtin/decide_on_objects.toml"),
+        include_str!("../shipped/decide_on_objects.toml"),
     ),
     (
         "heuristics/decisions/decide_on_room.toml",
-        include_str!("../builtin/decide_on_room.toml"),
+        include_str!("../shipped/decide_on_room.toml"),
     ),
 ];

@@ -1,8 +1,8 @@
 //! The compiler's back end and its run-time API: [`Catalog`].
 //!
-//! A catalog is built once from a resolved workspace (or from the shipped manifests, with
-//! [`Catalog::shipped`]); it holds the library model and the decisions that meta-decision
-//! components may call. [`Catalog::assemble`] selects an assembly for a gap and heuristic given
+//! A catalog is built once from a resolved workspace ([`Catalog::new`]), or from manifests in
+//! one call ([`Catalog::shipped`], [`Catalog::from_paths`], which check them first); it holds
+//! the library model and the decisions that meta-decision components may call. [`Catalog::assemble`] selects an assembly for a gap and heuristic given
 //! as Rust values and lowers it, with its meta-decisions, to an engine [`Program`], without
 //! parsing any TOML: this is how a host assembles new heuristics at run time.
 //!
@@ -20,13 +20,14 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+use std::sync::{Arc, Mutex};
 
 use satisfice_engine::{Program, ProgramError};
 
 use crate::lower::{self, LowerError, Lowerable};
-use crate::manifest::{DecisionManifest, Gap, Heuristic};
-use crate::model::Library;
+use crate::manifest::{DecisionManifest, Gap, Heuristic, SizeRelation, SizeRequirement};
+use crate::model::{Candidates, Library};
 use crate::resolve::Workspace;
 use crate::select::{Plan, SelectError, Selection, select};
 
@@ -85,11 +86,19 @@ pub struct Compiled {
     pub selections: Vec<(String, Selection)>,
 }
 
-/// The library model and the decisions, ready to assemble heuristics.
-#[derive(Clone, Debug)]
+/// A gap's size requirement as a cache key (`None`: no requirement).
+type SizeKey = Option<(SizeRelation, u32)>;
+
+/// The library model and the decisions, ready to assemble heuristics. Its parts cannot be
+/// changed once built, so the selection candidates it caches per size requirement never go
+/// stale. Share one catalog between threads with `Arc`.
+#[derive(Debug)]
 pub struct Catalog {
     library: Library,
     decisions: BTreeMap<String, DecisionManifest>,
+    /// The library's candidates depend only on the gap's size requirement, so they are built
+    /// once per requirement (run-time assembly would otherwise spend most of its time there).
+    candidates: Mutex<HashMap<SizeKey, Arc<Candidates>>>,
 }
 
 impl Catalog {
@@ -102,24 +111,27 @@ impl Catalog {
                 .iter()
                 .map(|d| (d.item.id.clone(), d.item.clone()))
                 .collect(),
+            candidates: Mutex::new(HashMap::new()),
         }
     }
 
-    /// A catalog of the shipped paper library and decisions, built into the binary.
-    pub fn shipped() -> Result<Catalog, String> {
-        let texts: Vec<(&str, &str)> = crate::builtin::LIBRARY
-            .iter()
-            .chain(crate::builtin::DECISIONS)
-            .copied()
-            .collect();
-        let checked = crate::check::check_texts(&texts);
-        if checked.failed(false) {
-            return Err(format!(
-                "the shipped manifests do not check:\n{}",
-                crate::diagnostic::render_plain(&checked.diagnostics, &checked.sources)
-            ));
+    /// The library's candidates for a size requirement, from the cache when they were built
+    /// before.
+    fn candidates(&self, size: Option<SizeRequirement>) -> Result<Arc<Candidates>, SelectError> {
+        let key = size.map(|s| (s.rel, s.n));
+        if let Some(hit) = self
+            .candidates
+            .lock()
+            .ok()
+            .and_then(|c| c.get(&key).cloned())
+        {
+            return Ok(hit);
         }
-        Ok(Catalog::new(&checked.workspace))
+        let built = Arc::new(self.library.candidates(size).map_err(SelectError::Model)?);
+        if let Ok(mut cache) = self.candidates.lock() {
+            cache.insert(key, built.clone());
+        }
+        Ok(built)
     }
 
     /// The library model.
@@ -134,7 +146,9 @@ impl Catalog {
 
     /// Selects the assembly of a heuristic for a gap.
     pub fn select(&self, gap: &Gap, heuristic: &Heuristic) -> Result<Selection, SelectError> {
-        let plan = Plan::new(&self.library, gap, heuristic)?;
+        crate::select::requirement_of(gap)?;
+        let candidates = self.candidates(gap.requirements.size)?;
+        let plan = Plan::with_candidates(&self.library, candidates, gap, heuristic)?;
         select(&self.library, &plan, heuristic)
     }
 

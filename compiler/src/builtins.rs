@@ -1,0 +1,297 @@
+//! The table of built-in components: every component the engine implements, by id.
+//!
+//! A library may declare any component. One whose id is in [`BUILTINS`] runs on the engine's
+//! own implementation: lowering reads its parameters by name and builds the engine [`Step`]
+//! from them ([`Builtin::lower`]). Resolution checks that a library's declaration of a
+//! built-in fills the built-in's slot and has the parameters it reads, and the lints reason
+//! about the lowered steps, so they follow the table too. This is the one source file that
+//! names a built-in component's id: a test fails if another one does.
+
+use satisfice_engine::SubProgramId;
+use satisfice_engine::program::{
+    Accept, Aggregate, Assess, BoolOp, CondorcetPolicy, DominatingPolicy, EliminateCount,
+    KeepPolicy, Limit, Order, SignedPolicy, SizeRel, Step, Take, TakeCount, UpdateAlternatives,
+    UpdateCues,
+};
+
+use crate::manifest::{ParamValue, Slot};
+
+/// What lowering knows of one choice: its parameter values by name, and for a meta-decision
+/// component the sub-program its nested decision became.
+pub struct Args<'a> {
+    /// The value of a parameter, by name.
+    pub value: &'a dyn Fn(&str) -> Option<&'a ParamValue>,
+    /// The nested decision's sub-program, if the choice runs one and it was compiled.
+    pub nested: Option<SubProgramId>,
+}
+
+impl Args<'_> {
+    fn symbol(&self, name: &str) -> Option<&str> {
+        match (self.value)(name) {
+            Some(ParamValue::Symbol(s)) => Some(s),
+            _ => None,
+        }
+    }
+
+    fn boolean(&self, name: &str) -> Option<bool> {
+        match (self.value)(name) {
+            Some(ParamValue::Bool(b)) => Some(*b),
+            _ => None,
+        }
+    }
+
+    /// `"unlimited"` or a count of at least 1.
+    fn limit(&self, name: &str) -> Option<Limit> {
+        match (self.value)(name) {
+            Some(ParamValue::Symbol(s)) if s == "unlimited" => Some(Limit::Unlimited),
+            Some(ParamValue::Int(n)) if *n >= 1 => u32::try_from(*n).ok().map(Limit::AtMost),
+            _ => None,
+        }
+    }
+
+    fn count(&self, name: &str) -> Option<u32> {
+        match (self.value)(name) {
+            Some(ParamValue::Int(n)) => u32::try_from(*n).ok(),
+            _ => None,
+        }
+    }
+}
+
+/// One built-in component.
+pub struct Builtin {
+    /// Its id, as libraries declare it.
+    pub id: &'static str,
+    /// The slot it fills.
+    pub slot: Slot,
+    /// The parameters the engine reads, by name.
+    pub params: &'static [&'static str],
+    /// Whether it runs a nested decision (a meta-decision component).
+    pub nested: bool,
+    /// The engine step for these arguments; `None` when the values are not ones it runs.
+    lower: fn(&Args<'_>) -> Option<Step>,
+}
+
+impl Builtin {
+    /// The engine step for a choice of this component, or `None` when its parameter values
+    /// (or its missing nested decision) are not ones the engine runs.
+    pub fn lower(&self, args: &Args<'_>) -> Option<Step> {
+        (self.lower)(args)
+    }
+}
+
+/// The built-in component with this id.
+pub fn find(id: &str) -> Option<&'static Builtin> {
+    BUILTINS.iter().find(|b| b.id == id)
+}
+
+/// Every built-in component, in slot order: the paper library of `components.md` section 3.
+pub const BUILTINS: &[Builtin] = &[
+    Builtin {
+        id: "keep",
+        slot: Slot::UpdateAlternatives,
+        params: &["policy", "capacity"],
+        nested: false,
+        lower: |a| {
+            Some(Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                policy: match a.symbol("policy")? {
+                    "all" => KeepPolicy::All,
+                    "taken" => KeepPolicy::Taken,
+                    "none" => KeepPolicy::None,
+                    _ => return None,
+                },
+                capacity: a.limit("capacity")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "fetch",
+        slot: Slot::UpdateCues,
+        params: &["reuse", "iter_add"],
+        nested: false,
+        lower: |a| {
+            Some(Step::UpdateCues(UpdateCues::Fetch {
+                reuse: a.boolean("reuse")?,
+                iter_add: a.limit("iter_add")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "take_the_best",
+        slot: Slot::UpdateCues,
+        params: &[],
+        nested: true,
+        lower: |a| {
+            Some(Step::UpdateCues(UpdateCues::TakeTheBest {
+                decision: a.nested?,
+            }))
+        },
+    },
+    Builtin {
+        id: "all_cues",
+        slot: Slot::Assess,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Assess(Assess::AllCues)),
+    },
+    Builtin {
+        id: "identity",
+        slot: Slot::Aggregate,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Aggregate(Aggregate::Identity)),
+    },
+    Builtin {
+        id: "boolean",
+        slot: Slot::Aggregate,
+        params: &["op"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Aggregate(Aggregate::Boolean(
+                match a.symbol("op")? {
+                    "and" => BoolOp::And,
+                    "or" => BoolOp::Or,
+                    _ => return None,
+                },
+            )))
+        },
+    },
+    Builtin {
+        id: "signed",
+        slot: Slot::Aggregate,
+        params: &["policy"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Aggregate(Aggregate::Signed(
+                match a.symbol("policy")? {
+                    "tallying" => SignedPolicy::Tallying,
+                    "dawes" => SignedPolicy::Dawes,
+                    _ => return None,
+                },
+            )))
+        },
+    },
+    Builtin {
+        id: "sum",
+        slot: Slot::Aggregate,
+        params: &["policy", "normalize"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Aggregate(Aggregate::Sum {
+                weighted: match a.symbol("policy")? {
+                    "unweighted" => false,
+                    "weighted" => true,
+                    _ => return None,
+                },
+                normalize: a.boolean("normalize")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "condorcet",
+        slot: Slot::Order,
+        params: &["policy"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Order(Order::Condorcet(match a.symbol("policy")? {
+                "copeland" => CondorcetPolicy::Copeland,
+                "sequential_majority" => CondorcetPolicy::SequentialMajority,
+                "confirming_dimensions" => CondorcetPolicy::ConfirmingDimensions,
+                _ => return None,
+            })))
+        },
+    },
+    Builtin {
+        id: "lexicographic",
+        slot: Slot::Order,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Order(Order::Lexicographic)),
+    },
+    Builtin {
+        id: "dominating",
+        slot: Slot::Order,
+        params: &["strict", "policy"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Order(Order::Dominating {
+                strict: a.boolean("strict")?,
+                policy: match a.symbol("policy")? {
+                    "majority_rule" => DominatingPolicy::MajorityRule,
+                    "pareto_fronts" => DominatingPolicy::ParetoFronts,
+                    _ => return None,
+                },
+            }))
+        },
+    },
+    Builtin {
+        id: "take_best",
+        slot: Slot::Take,
+        params: &["n", "random_ties"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Take(Take::TakeBest {
+                n: match a.symbol("n")? {
+                    "one" => TakeCount::One,
+                    "all_tied" => TakeCount::AllTied,
+                    _ => return None,
+                },
+                random_ties: a.boolean("random_ties")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "eliminate_worst",
+        slot: Slot::Take,
+        params: &["n", "random_ties", "force_take"],
+        nested: false,
+        lower: |a| {
+            let n = match a.symbol("n") {
+                Some("all_tied") => EliminateCount::AllTied,
+                Some(_) => return None,
+                None => match a.count("n")? {
+                    0 => return None,
+                    n => EliminateCount::Worst(n),
+                },
+            };
+            Some(Step::Take(Take::EliminateWorst {
+                n,
+                random_ties: a.boolean("random_ties")?,
+                force_take: a.boolean("force_take")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "always",
+        slot: Slot::Accept,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Accept(Accept::Always)),
+    },
+    Builtin {
+        id: "satisficing",
+        slot: Slot::Accept,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Accept(Accept::Satisficing)),
+    },
+    Builtin {
+        id: "size",
+        slot: Slot::Accept,
+        params: &["relation", "n"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Accept(Accept::Size {
+                rel: match a.symbol("relation")? {
+                    "eq" => SizeRel::Eq,
+                    "neq" => SizeRel::Neq,
+                    "lt" => SizeRel::Lt,
+                    "leq" => SizeRel::Leq,
+                    "gt" => SizeRel::Gt,
+                    "geq" => SizeRel::Geq,
+                    _ => return None,
+                },
+                n: a.count("n")?,
+            }))
+        },
+    },
+];
