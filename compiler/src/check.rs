@@ -1,17 +1,19 @@
-//! `satisfice check`: load, validate and resolve manifests, returning every diagnostic.
+//! `satisfice check`: load, validate, resolve and lint manifests, returning every diagnostic.
 //!
-//! This is the front end every other command starts from: it runs [`crate::load`] on the given
-//! paths, adds the built-in paper library when the paths hold no library of their own, and runs
-//! [`crate::resolve`] over the result.
+//! This is the front end every other command starts from: it loads the given paths or texts
+//! ([`crate::syntax::load`]), adds the shipped paper library when they hold no library of
+//! their own and the shipped take-the-best when it is run but not declared, resolves the
+//! result ([`crate::resolve`]) and lints it ([`crate::lint`]). [`Catalog::shipped`] and
+//! [`Catalog::from_paths`] build a catalog from checked manifests in one call.
 
 use std::path::PathBuf;
 
 use crate::catalog::Catalog;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
-use crate::load::{Loaded, Manifest, Validators};
 use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
 use crate::source::Sources;
+use crate::syntax::load::{Loaded, Manifest, Validators};
 
 /// The outcome of checking a set of paths.
 #[derive(Debug)]

@@ -1,17 +1,27 @@
-//! The satisfice compiler: TOML manifests to checked, resolved decision heuristics.
+//! The satisfice compiler: TOML manifests to checked decision heuristics, and those to engine
+//! programs.
 //!
-//! The pipeline, one module per step:
+//! The pipeline, one module (or folder) per step, each importing only earlier ones:
 //!
-//! - [`load`]: files to spanned documents, schema-checked (jsonschema) and deserialized into
-//!   the [`manifest`] types;
-//! - [`resolve`]: names, slots, domains and meta-decision cycles checked across files, into a
-//!   [`resolve::Workspace`];
-//! - [`check`]: both of the above for a set of paths, with the built-in paper library
-//!   ([`shipped`]) as the fallback library.
+//! - [`syntax`]: files to spanned documents ([`source`]), schema-checked (jsonschema) and
+//!   deserialized into the [`manifest`] types;
+//! - [`resolve`]: names, slots, domains, built-ins and meta-decision cycles checked across
+//!   files, into a [`resolve::Workspace`];
+//! - [`model`], [`search`], [`select`]: the library as search variables, the branch-and-bound
+//!   search over assemblies, and the selection of one for a decision's pins, holes and
+//!   preferences (with a diagnosis when none is admissible);
+//! - [`lower`]: a selection to an engine [`satisfice_engine::Program`], through the table of
+//!   built-in components ([`builtins`]), the one place that names them;
+//! - [`lint`]: selection errors and lints with spans, and what compiling would report;
+//! - [`catalog`]: [`Catalog`], the run-time entry point: compile a decision, or assemble one
+//!   for a new gap;
+//! - [`check`]: all of it for a set of paths or texts, with the shipped paper library and
+//!   take-the-best ([`shipped`]) as fallbacks; [`Catalog::from_paths`] in one call.
 //!
 //! Every problem is a [`diagnostic::Diagnostic`] with a stable code, a span and a help line;
 //! no stage stops at the first one. [`schema`] generates the JSON Schemas in `schemas/` from
-//! the manifest types. The `satisfice` command is the `satisfice-cli` crate.
+//! the manifest types; [`data`] turns cue data into engine cues. The `satisfice` command is
+//! the `satisfice-cli` crate.
 //!
 //! ```
 //! let checked = satisfice_compiler::check::check_texts(&[(
@@ -33,7 +43,10 @@
 //! "#,
 //! )]);
 //! assert!(checked.diagnostics.is_empty());
-//! assert_eq!(checked.workspace.decisions[0].item.id, "pick");
+//! let catalog = checked.into_catalog()?;
+//! let program = catalog.compile("pick")?.program;
+//! assert_eq!(program.subprograms[0].name, "pick");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 pub mod builtins;
@@ -42,7 +55,6 @@ pub mod check;
 pub mod data;
 pub mod diagnostic;
 pub mod lint;
-pub mod load;
 pub mod lower;
 pub mod manifest;
 pub mod model;
@@ -52,5 +64,6 @@ pub mod search;
 pub mod select;
 pub mod shipped;
 pub mod source;
+pub mod syntax;
 
 pub use catalog::{AssembleError, Catalog, Compiled};

@@ -1,0 +1,205 @@
+//! Cue data manifests, checked against their decision's gap.
+
+use super::*;
+
+impl Cx<'_> {
+    /// Checks cue data against its decision; true when it is usable. Data for a decision that
+    /// failed its own checks is still checked against that decision's gap; data for a decision
+    /// whose file failed its schema is left alone (that file's errors say what is wrong).
+    pub(super) fn check_data(
+        &mut self,
+        ws: &Workspace,
+        failed: &[Located<DecisionManifest>],
+        unloaded: &HashSet<&str>,
+        file: FileId,
+        data: &DataManifest,
+    ) -> bool {
+        let before = self.diags.len();
+        let (decision, usable) = match ws.decision(&data.decision) {
+            Some(d) => (d, true),
+            None => match failed.iter().find(|d| d.item.id == data.decision) {
+                Some(d) => (d, false),
+                None if unloaded.contains(data.decision.as_str()) => return false,
+                None => {
+                    let diag = Diagnostic::error(
+                        Code::UnknownDecision,
+                        format!("unknown decision `{}`", data.decision),
+                    )
+                    .at(
+                        file,
+                        self.value_span(file, &Path::root().key("decision")),
+                        "no such decision",
+                    )
+                    .help(unknown_name_help(
+                        "decision",
+                        &data.decision,
+                        ws.decisions
+                            .iter()
+                            .chain(failed)
+                            .map(|d| d.item.id.as_str())
+                            .chain(unloaded.iter().copied()),
+                    ));
+                    self.push(diag);
+                    return false;
+                }
+            },
+        };
+        let gap = &decision.item.gap;
+        let alternatives: Vec<&str> = match (&data.alternatives, &gap.alternatives) {
+            (Some(list), _) => {
+                self.check_unique(
+                    file,
+                    &Path::root().key("alternatives"),
+                    list.iter().map(String::as_str),
+                    None,
+                    "alternative",
+                );
+                list.iter().map(String::as_str).collect()
+            }
+            (None, Alternatives::List(list)) => list.iter().map(String::as_str).collect(),
+            (None, Alternatives::From(_)) => {
+                let diag = Diagnostic::error(
+                    Code::BadCueData,
+                    format!(
+                        "decision `{}` takes its alternatives at run time",
+                        data.decision
+                    ),
+                )
+                .at(
+                    file,
+                    self.value_span(file, &Path::root().key("decision")),
+                    "its gap lists no alternatives",
+                )
+                .help("list them here with `alternatives = [...]`");
+                self.push(diag);
+                return false;
+            }
+        };
+        if data.alternatives.as_ref().is_some_and(Vec::is_empty) {
+            let diag = Diagnostic::error(Code::Empty, "`alternatives` must not be empty")
+                .at(
+                    file,
+                    self.value_span(file, &Path::root().key("alternatives")),
+                    "empty list",
+                )
+                .help("list at least one alternative, or drop the key to use the gap's");
+            self.push(diag);
+        }
+        self.check_unique(
+            file,
+            &Path::root().key("cues"),
+            data.cues.iter().map(|c| c.id.as_str()),
+            Some("id"),
+            "cue",
+        );
+        let gap_cues: Vec<&str> = gap.cues.iter().map(|c| c.id.as_str()).collect();
+        for (i, cue) in data.cues.iter().enumerate() {
+            let path = Path::root().key("cues").index(i);
+            if !gap_cues.contains(&cue.id.as_str()) {
+                let diag = Diagnostic::error(
+                    Code::UnknownCue,
+                    format!(
+                        "cue `{}` is not a cue of decision `{}`",
+                        cue.id, data.decision
+                    ),
+                )
+                .at(
+                    file,
+                    self.value_span(file, &path.key("id")),
+                    "not in the gap",
+                )
+                .help(unknown_name_help("cue", &cue.id, gap_cues.iter().copied()));
+                self.push(diag);
+                continue;
+            }
+            match (&cue.values, &cue.uniform) {
+                (Some(values), None) => {
+                    for name in values.keys() {
+                        if !alternatives.contains(&name.as_str()) {
+                            let diag = Diagnostic::error(
+                                Code::UnknownAlternative,
+                                format!(
+                                    "`{name}` is not an alternative of decision `{}`",
+                                    data.decision
+                                ),
+                            )
+                            .at(
+                                file,
+                                self.key_span(file, &path.key("values").key(name)),
+                                "unknown alternative",
+                            )
+                            .help(unknown_name_help(
+                                "alternative",
+                                name,
+                                alternatives.iter().copied(),
+                            ));
+                            self.push(diag);
+                        }
+                    }
+                    let missing: Vec<String> = alternatives
+                        .iter()
+                        .filter(|a| !values.contains_key(**a))
+                        .map(|a| format!("`{a}`"))
+                        .collect();
+                    if !missing.is_empty() {
+                        let diag = Diagnostic::error(
+                            Code::BadCueData,
+                            format!("cue `{}` has no value for {}", cue.id, missing.join(", ")),
+                        )
+                        .at(file, self.key_span(file, &path.key("values")), "incomplete")
+                        .help("give a value for every alternative");
+                        self.push(diag);
+                    }
+                }
+                (None, Some(u)) => {
+                    if u.min >= u.max {
+                        let diag = Diagnostic::error(
+                            Code::BadCueData,
+                            format!("cue `{}` draws from an empty range", cue.id),
+                        )
+                        .at(
+                            file,
+                            self.value_span(file, &path.key("uniform")),
+                            "`min` must be below `max`",
+                        )
+                        .help("swap the bounds, or give fixed `values`");
+                        self.push(diag);
+                    }
+                }
+                (Some(_), Some(_)) | (None, None) => {
+                    let diag = Diagnostic::error(
+                        Code::BadCueData,
+                        format!("cue `{}` needs exactly one of `values` and `uniform`", cue.id),
+                    )
+                    .at(file, self.value_span(file, &path.key("id")), "this cue")
+                    .help("write `values = { alt = 1.0, ... }` or `uniform = { min = 0.0, max = 1.0 }`");
+                    self.push(diag);
+                }
+            }
+        }
+        for (ci, c) in gap.cues.iter().enumerate() {
+            if c.meta.is_none() && !data.cues.iter().any(|d| d.id == c.id) {
+                let diag = Diagnostic::error(
+                    Code::BadCueData,
+                    format!("no data for cue `{}` of decision `{}`", c.id, data.decision),
+                )
+                .at(
+                    file,
+                    self.key_span(file, &Path::root().key("cues")),
+                    "cue missing here",
+                )
+                .also(
+                    decision.file,
+                    self.value_span(
+                        decision.file,
+                        &Path::root().key("gap").key("cues").index(ci).key("id"),
+                    ),
+                    format!("`{}` is declared here", c.id),
+                )
+                .help(format!("add a `[[cues]]` entry with `id = \"{}\"`", c.id));
+                self.push(diag);
+            }
+        }
+        usable && self.diags.len() == before
+    }
+}

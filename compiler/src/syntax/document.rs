@@ -1,0 +1,154 @@
+//! TOML and JSON to the spanned document ([`Node`]), and the document to JSON for the schema
+//! check.
+
+use serde_json::Value;
+
+use crate::diagnostic::{Code, Diagnostic};
+use crate::source::{Entry, FileId, Node, NodeValue, Path, Seg};
+
+/// The byte offset of a 1-based line and column.
+pub(super) fn offset_of(text: &str, line: usize, column: usize) -> usize {
+    let line_start: usize = text
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
+    (line_start + column.saturating_sub(1)).min(text.len())
+}
+
+/// A JSON value as a document tree, without spans.
+pub(super) fn json_node(value: &Value) -> Node {
+    let value = match value {
+        Value::Null => NodeValue::String(String::new()),
+        Value::Bool(b) => NodeValue::Bool(*b),
+        Value::Number(n) => match n.as_i64() {
+            Some(i) => NodeValue::Integer(i),
+            None => NodeValue::Float(n.as_f64().unwrap_or(f64::NAN)),
+        },
+        Value::String(s) => NodeValue::String(s.clone()),
+        Value::Array(items) => NodeValue::Array(items.iter().map(json_node).collect()),
+        Value::Object(map) => NodeValue::Table(
+            map.iter()
+                .map(|(k, v)| Entry {
+                    key: k.clone(),
+                    key_span: 0..0,
+                    value: json_node(v),
+                })
+                .collect(),
+        ),
+    };
+    Node { span: 0..0, value }
+}
+
+pub(super) fn table_node(span: std::ops::Range<usize>, table: &toml::de::DeTable<'_>) -> Node {
+    let mut entries: Vec<Entry> = table
+        .iter()
+        .map(|(k, v)| Entry {
+            key: k.get_ref().to_string(),
+            key_span: k.span(),
+            value: value_node(v.span(), v.get_ref()),
+        })
+        .collect();
+    entries.sort_by_key(|e| e.key_span.start);
+    Node {
+        span,
+        value: NodeValue::Table(entries),
+    }
+}
+
+fn value_node(span: std::ops::Range<usize>, value: &toml::de::DeValue<'_>) -> Node {
+    use toml::de::DeValue;
+    let value = match value {
+        DeValue::String(s) => NodeValue::String(s.to_string()),
+        DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()) {
+            Ok(n) => NodeValue::Integer(n),
+            // Too large for i64: kept as a float so that range checks report it.
+            Err(_) => NodeValue::Float(i.as_str().parse().unwrap_or(f64::INFINITY)),
+        },
+        DeValue::Float(f) => {
+            NodeValue::Float(f.as_str().replace('_', "").parse().unwrap_or(f64::NAN))
+        }
+        DeValue::Boolean(b) => NodeValue::Bool(*b),
+        DeValue::Datetime(d) => NodeValue::Datetime(d.to_string()),
+        DeValue::Array(items) => NodeValue::Array(
+            items
+                .iter()
+                .map(|v| value_node(v.span(), v.get_ref()))
+                .collect(),
+        ),
+        DeValue::Table(t) => return table_node(span, t),
+    };
+    Node { span, value }
+}
+
+/// The document as JSON for the schema check. Non-finite floats have no JSON form: they are
+/// reported here and replaced by `null`, which the schema then reports as the wrong type only
+/// if no better message exists (the caller drops those duplicates).
+pub(super) fn to_json(
+    node: &Node,
+    id: FileId,
+    path: &Path,
+    diags: &mut Vec<Diagnostic>,
+    nonfinite: &mut Vec<Path>,
+) -> Value {
+    match &node.value {
+        NodeValue::Table(entries) => Value::Object(
+            entries
+                .iter()
+                .map(|e| {
+                    let p = path.key(&e.key);
+                    (e.key.clone(), to_json(&e.value, id, &p, diags, nonfinite))
+                })
+                .collect(),
+        ),
+        NodeValue::Array(items) => Value::Array(
+            items
+                .iter()
+                .enumerate()
+                .map(|(i, v)| to_json(v, id, &path.index(i), diags, nonfinite))
+                .collect(),
+        ),
+        NodeValue::String(s) | NodeValue::Datetime(s) => Value::String(s.clone()),
+        NodeValue::Integer(n) => Value::from(*n),
+        NodeValue::Float(f) => match serde_json::Number::from_f64(*f) {
+            Some(n) => Value::Number(n),
+            None => {
+                diags.push(
+                    Diagnostic::error(Code::NonFinite, format!("`{path}` is not a finite number"))
+                        .at(id, node.span.clone(), "infinite or not a number")
+                        .help("use a finite number"),
+                );
+                nonfinite.push(path.clone());
+                Value::Null
+            }
+        },
+        NodeValue::Bool(b) => Value::Bool(*b),
+    }
+}
+
+pub(super) fn type_name(node: Option<&Node>) -> &'static str {
+    match node.map(|n| &n.value) {
+        Some(NodeValue::Table(_)) => "a table",
+        Some(NodeValue::Array(_)) => "an array",
+        Some(NodeValue::String(_)) => "a string",
+        Some(NodeValue::Integer(_)) => "an integer",
+        Some(NodeValue::Float(_)) => "a float",
+        Some(NodeValue::Bool(_)) => "a boolean",
+        Some(NodeValue::Datetime(_)) => "a date-time",
+        None => "nothing",
+    }
+}
+
+pub(super) fn node_at<'a>(doc: &'a Node, path: &Path) -> Option<&'a Node> {
+    let mut node = doc;
+    for seg in &path.0 {
+        node = match (seg, &node.value) {
+            (Seg::Key(k), NodeValue::Table(entries)) => {
+                &entries.iter().find(|e| e.key == *k)?.value
+            }
+            (Seg::Index(i), NodeValue::Array(items)) => items.get(*i)?,
+            _ => return None,
+        };
+    }
+    Some(node)
+}

@@ -1,0 +1,336 @@
+//! Loading: files on disk to typed manifests, collecting every problem on the way.
+//!
+//! Step one: read the file (it must exist and be UTF-8).
+//! Step two: parse the TOML with spans kept (recovering, so several syntax errors show at once)
+//! into a [`Node`] tree.
+//! Step three: pick the schema by the `kind` key and validate the document against it with
+//! jsonschema, mapping each violation's JSON path back to the TOML span of the key or value.
+//! Step four: deserialize the document into the manifest types.
+//!
+//! Steps two and three live in `document.rs` and `schema_check.rs`; cross-file checks (names,
+//! slots, domains, cycles) come after, in [`crate::resolve`].
+
+use std::path::{Path as FsPath, PathBuf};
+
+use serde_json::Value;
+
+use super::document::{json_node, offset_of, table_node, to_json};
+pub use super::schema_check::Validators;
+use super::schema_check::deserialize;
+use crate::diagnostic::{Code, Diagnostic, unknown_name_help};
+use crate::manifest::{DataManifest, DecisionManifest, LibraryManifest};
+use crate::schema::ManifestKind;
+use crate::source::{FileId, Node, NodeValue, Part, Path, SourceFile, Sources};
+
+/// A manifest that loaded, with the file it came from.
+#[derive(Clone, Debug)]
+pub enum Manifest {
+    /// A component library.
+    Library(FileId, LibraryManifest),
+    /// A decision.
+    Decision(FileId, Box<DecisionManifest>),
+    /// Cue data.
+    Data(FileId, DataManifest),
+}
+
+/// The result of loading: every file read, every manifest that loaded, every problem found.
+#[derive(Debug, Default)]
+pub struct Loaded {
+    /// The files, for rendering diagnostics.
+    pub sources: Sources,
+    /// The manifests that passed parsing, schema and deserialization.
+    pub manifests: Vec<Manifest>,
+    /// The problems.
+    pub diagnostics: Vec<Diagnostic>,
+    /// Decisions, by id, whose files failed their schema: they exist, but have no types.
+    pub unloaded_decisions: Vec<(FileId, String)>,
+}
+
+impl Loaded {
+    /// Loads every `.toml` file at or below each path (folders are walked in name order).
+    /// A file reached twice (named twice, or through overlapping folders, or by two spellings
+    /// of its path) is loaded once, under the name it was first reached by.
+    pub fn from_paths(paths: &[PathBuf], validators: &Validators) -> Loaded {
+        let mut loaded = Loaded::default();
+        let mut seen: std::collections::HashSet<PathBuf> = std::collections::HashSet::new();
+        for path in paths {
+            let mut files = Vec::new();
+            match collect_files(path, &mut files) {
+                Ok(()) if files.is_empty() => loaded.diagnostics.push(
+                    Diagnostic::error(
+                        Code::NoManifests,
+                        format!("no `.toml` files in `{}`", path.display()),
+                    )
+                    .help("pass manifest files, or folders that hold them"),
+                ),
+                Ok(()) => {
+                    for file in files {
+                        let canonical =
+                            std::fs::canonicalize(&file).unwrap_or_else(|_| file.clone());
+                        if seen.insert(canonical.clone()) {
+                            loaded.load_file(&file, Some(canonical), validators);
+                        }
+                    }
+                }
+                Err(diag) => loaded.diagnostics.push(*diag),
+            }
+        }
+        loaded
+    }
+
+    /// Reads and loads one file; `canonical` is recorded as the file's path.
+    pub fn load_file(
+        &mut self,
+        path: &FsPath,
+        canonical: Option<PathBuf>,
+        validators: &Validators,
+    ) {
+        let name = path.display().to_string();
+        match std::fs::read(path) {
+            Ok(bytes) => {
+                let id = self.load_bytes(&name, bytes, validators);
+                if let Some(c) = canonical {
+                    self.sources.set_path(id, c);
+                }
+            }
+            Err(e) => self.diagnostics.push(
+                Diagnostic::error(Code::ReadFailed, format!("cannot read `{name}`: {e}"))
+                    .help("check the file's permissions"),
+            ),
+        }
+    }
+
+    /// Loads one file's contents under a display name.
+    pub fn load_bytes(&mut self, name: &str, bytes: Vec<u8>, validators: &Validators) -> FileId {
+        let text = match String::from_utf8(bytes) {
+            Ok(text) => text,
+            Err(e) => {
+                let at = e.utf8_error().valid_up_to();
+                let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+                // The lossy text has the same prefix, so `at` is a valid offset in it.
+                let id = self.sources.add(SourceFile::new(name, lossy));
+                self.diagnostics.push(
+                    Diagnostic::error(Code::NotUtf8, format!("`{name}` is not valid UTF-8"))
+                        .at(
+                            id,
+                            at..at + char::REPLACEMENT_CHARACTER.len_utf8(),
+                            "this byte is not UTF-8",
+                        )
+                        .help("save the file as UTF-8"),
+                );
+                return id;
+            }
+        };
+        self.load_text(name, text, validators)
+    }
+
+    /// Loads one file's text under a display name, returning the file's id.
+    pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
+        if name.ends_with(".json") {
+            return self.load_json(name, text, validators);
+        }
+        let (doc, errors) = toml::de::DeTable::parse_recoverable(&text);
+        let syntax_ok = errors.is_empty();
+        let node = table_node(doc.span(), doc.get_ref());
+        let id = self
+            .sources
+            .add(SourceFile::new(name, text.as_str()).with_doc(node));
+        for err in errors {
+            let span = err.span().unwrap_or(0..0);
+            let message = err.message().trim().to_owned();
+            self.diagnostics.push(
+                Diagnostic::error(Code::Syntax, "invalid TOML")
+                    .at(id, span, message)
+                    .help("see https://toml.io for the syntax"),
+            );
+        }
+        if syntax_ok {
+            self.check_loaded(id, validators);
+        }
+        id
+    }
+
+    /// Steps three and four for a parsed file: its kind, its schema, its types. A decision
+    /// that fails them is still recorded by id, so other files can refer to it without being
+    /// told it does not exist.
+    fn check_loaded(&mut self, id: FileId, validators: &Validators) {
+        let Some(file) = self.sources.get(id) else {
+            return;
+        };
+        let Some(doc) = file.doc() else {
+            return;
+        };
+        let mut diags = Vec::new();
+        let manifest = check_document(id, file, doc, validators, &mut diags);
+        self.diagnostics.extend(diags);
+        match manifest {
+            Some(m) => self.manifests.push(m),
+            None => {
+                let is_decision = doc.get("kind").and_then(Node::as_str) == Some("decision");
+                if let (true, Some(decision)) = (is_decision, doc.get("id").and_then(Node::as_str))
+                {
+                    self.unloaded_decisions.push((id, decision.to_owned()));
+                }
+            }
+        }
+    }
+}
+
+impl Loaded {
+    /// Loads a manifest written as JSON (the same format; cue data is often generated). JSON
+    /// keeps no spans here, so problems after parsing point at the start of the file.
+    fn load_json(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
+        match serde_json::from_str::<Value>(&text) {
+            Ok(value) => {
+                let node = json_node(&value);
+                let id = self
+                    .sources
+                    .add(SourceFile::new(name, text.as_str()).with_doc(node));
+                self.check_loaded(id, validators);
+                id
+            }
+            Err(e) => {
+                let offset = offset_of(&text, e.line(), e.column());
+                let id = self.sources.add(SourceFile::new(name, text.as_str()));
+                self.diagnostics.push(
+                    Diagnostic::error(Code::JsonSyntax, format!("invalid JSON: {e}"))
+                        .at(id, offset..offset, "here")
+                        .help("see https://json.org for the syntax"),
+                );
+                id
+            }
+        }
+    }
+}
+
+fn collect_files(path: &FsPath, out: &mut Vec<PathBuf>) -> Result<(), Box<Diagnostic>> {
+    let meta = std::fs::metadata(path).map_err(|e| {
+        let diag = if e.kind() == std::io::ErrorKind::NotFound {
+            Diagnostic::error(
+                Code::NotFound,
+                format!("path `{}` does not exist", path.display()),
+            )
+            .help("check the spelling; paths are relative to the current folder")
+        } else {
+            Diagnostic::error(
+                Code::ReadFailed,
+                format!("cannot read `{}`: {e}", path.display()),
+            )
+        };
+        Box::new(diag)
+    })?;
+    if meta.is_file() {
+        out.push(path.to_path_buf());
+        return Ok(());
+    }
+    if !meta.is_dir() {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::ReadFailed,
+                format!("`{}` is neither a file nor a folder", path.display()),
+            )
+            .help("pass manifest files, or folders that hold them"),
+        ));
+    }
+    let entries = std::fs::read_dir(path).map_err(|e| {
+        Box::new(Diagnostic::error(
+            Code::ReadFailed,
+            format!("cannot read folder `{}`: {e}", path.display()),
+        ))
+    })?;
+    let mut children: Vec<PathBuf> = entries.filter_map(|e| e.ok().map(|e| e.path())).collect();
+    children.sort();
+    for child in children {
+        if child.is_dir() {
+            collect_files(&child, out)?;
+        } else if child.extension().is_some_and(|e| e == "toml") {
+            out.push(child);
+        }
+    }
+    Ok(())
+}
+
+fn check_document(
+    id: FileId,
+    file: &SourceFile,
+    doc: &Node,
+    validators: &Validators,
+    diags: &mut Vec<Diagnostic>,
+) -> Option<Manifest> {
+    let kinds = ManifestKind::ALL.map(ManifestKind::as_str);
+    let kind = match doc.get("kind").map(|n| &n.value) {
+        Some(NodeValue::String(k)) => match ManifestKind::ALL.into_iter().find(|m| m.as_str() == k)
+        {
+            Some(kind) => kind,
+            None => {
+                diags.push(
+                    Diagnostic::error(Code::Kind, format!("unknown manifest kind `{k}`"))
+                        .at(
+                            id,
+                            file.span(&Path::root().key("kind"), Part::Value),
+                            "not a manifest kind",
+                        )
+                        .help(unknown_name_help("kind", k, kinds)),
+                );
+                return None;
+            }
+        },
+        Some(_) => {
+            diags.push(
+                Diagnostic::error(Code::Kind, "`kind` must be a string")
+                    .at(
+                        id,
+                        file.span(&Path::root().key("kind"), Part::Value),
+                        "expected a string",
+                    )
+                    .help("write `kind = \"library\"`, `\"decision\"` or `\"data\"`"),
+            );
+            return None;
+        }
+        None => {
+            diags.push(
+                Diagnostic::error(Code::Kind, "missing `kind`: the file is no manifest")
+                    .at(id, 0..0, "")
+                    .help("start the file with `kind = \"library\"`, `\"decision\"` or `\"data\"`"),
+            );
+            return None;
+        }
+    };
+
+    let mut own = Vec::new();
+    let mut nonfinite = Vec::new();
+    let json = to_json(doc, id, &Path::root(), &mut own, &mut nonfinite);
+    validators.check(kind, &json, id, file, doc, &mut own);
+    // A non-finite number is already reported; drop the schema's view of the `null` it became.
+    own.retain(|d| {
+        d.code == Code::NonFinite
+            || !nonfinite.iter().any(|p| {
+                d.primary
+                    .as_ref()
+                    .is_some_and(|l| l.span == file.span(p, Part::Value))
+            })
+    });
+    let clean = own.is_empty();
+    diags.extend(own);
+    if !clean {
+        return None;
+    }
+
+    // Step four: deserialize.
+    let result = match kind {
+        ManifestKind::Library => deserialize(json).map(|m| Manifest::Library(id, m)),
+        ManifestKind::Decision => deserialize(json).map(|m| Manifest::Decision(id, Box::new(m))),
+        ManifestKind::Data => deserialize(json).map(|m| Manifest::Data(id, m)),
+    };
+    match result {
+        Ok(m) => Some(m),
+        Err((path, message)) => {
+            diags.push(
+                Diagnostic::error(Code::InvalidValue, format!("invalid value at `{path}`"))
+                    .at(id, file.span(&path, Part::Value), message)
+                    .help("see the schema for the expected form"),
+            );
+            None
+        }
+    }
+}

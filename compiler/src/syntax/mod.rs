@@ -1,0 +1,11 @@
+//! The front of the compiler: text to typed manifests, every problem collected on the way.
+//!
+//! [`load`] reads files (each once) into [`crate::source::SourceFile`]s, builds each document
+//! from TOML (recovering, so several syntax errors show at once) or JSON, checks it against
+//! the schema of its `kind`, mapping each violation back to the key or value it is about, and
+//! deserializes it into the [`crate::manifest`] types. Cross-file checks come after, in
+//! [`crate::resolve`].
+
+mod document;
+pub mod load;
+mod schema_check;
