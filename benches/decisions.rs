@@ -36,7 +36,12 @@ fn decide_on_objects(c: &mut Criterion) {
         let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
         b.iter(|| {
             seed = seed.wrapping_add(1);
-            black_box(machine.run(&objects, &mut cues, seed).choice.len())
+            black_box(
+                machine
+                    .run(&objects.program, &objects.cues, &mut cues, seed)
+                    .choice
+                    .len(),
+            )
         })
     });
     let mut hand = Hand::default();
@@ -72,7 +77,12 @@ fn decide_on_room(c: &mut Criterion) {
     g.bench_function("engine_take_the_best", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
-            black_box(machine.run(&room, &mut cues, seed).choice.len())
+            black_box(
+                machine
+                    .run(&room.program, &room.cues, &mut cues, seed)
+                    .choice
+                    .len(),
+            )
         })
     });
     g.bench_function("hand_written_take_the_best", |b| {
@@ -84,7 +94,12 @@ fn decide_on_room(c: &mut Criterion) {
     g.bench_function("engine_fixed_order", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
-            black_box(machine.run(&fixed, &mut cues, seed).choice.len())
+            black_box(
+                machine
+                    .run(&fixed.program, &fixed.cues, &mut cues, seed)
+                    .choice
+                    .len(),
+            )
         })
     });
     g.bench_function("hand_written_fixed_order", |b| {
@@ -109,10 +124,11 @@ fn decide_on_room(c: &mut Criterion) {
 /// gap has one room (accepted in one iteration).
 fn take_the_best(c: &mut Criterion) {
     let (_, room, _) = common::programs();
-    let mut one_room = room.clone();
+    let mut one_room = room.program.program().clone();
     one_room.subprograms[0].gap.alternatives =
         satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
-    one_room.validate().unwrap();
+    let one_room = satisfice::engine::ValidProgram::new(one_room).unwrap();
+    let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
     let mut g = c.benchmark_group("take_the_best");
     let mut machine = Machine::new();
     let mut seed = 0u64;
@@ -126,7 +142,11 @@ fn take_the_best(c: &mut Criterion) {
     g.bench_function("engine_in_a_one_room_decision", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
-            black_box(machine.run(&one_room, &mut cues, seed).nested_runs)
+            black_box(
+                machine
+                    .run(&one_room, &one_room_cues, &mut cues, seed)
+                    .nested_runs,
+            )
         })
     });
     g.bench_function("hand_written", |b| {

@@ -44,7 +44,7 @@ fn decide_on_objects_baselines_agree_with_the_engine() {
     );
     let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
     for seed in 0..SEEDS {
-        let engine = machine.run(&objects, &mut cues, seed);
+        let engine = machine.run(&objects.program, &objects.cues, &mut cues, seed);
         assert!(engine.accepted);
         let engine = engine.choice.to_vec();
         assert_eq!(
@@ -67,7 +67,7 @@ fn decide_on_room_baselines_agree_with_the_engine() {
     let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
     let mut both_rooms = std::collections::BTreeSet::new();
     for seed in 0..SEEDS {
-        let engine = machine.run(&room, &mut cues, seed);
+        let engine = machine.run(&room.program, &room.cues, &mut cues, seed);
         assert!(engine.accepted, "seed {seed}");
         let chosen = engine.choice.to_vec();
         assert_eq!(
@@ -77,7 +77,7 @@ fn decide_on_room_baselines_agree_with_the_engine() {
         );
         both_rooms.insert(chosen);
 
-        let engine = machine.run(&fixed, &mut cues, seed);
+        let engine = machine.run(&fixed.program, &fixed.cues, &mut cues, seed);
         assert!(engine.accepted, "seed {seed}");
         let chosen = engine.choice.to_vec();
         assert_eq!(
@@ -114,15 +114,23 @@ impl Observer for FirstCues {
 #[test]
 fn take_the_best_baseline_agrees_with_the_engine() {
     let (_, room, _) = common::programs();
-    let mut one_room = room.clone();
+    let mut one_room = room.program.program().clone();
     one_room.subprograms[0].gap.alternatives =
         satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
+    let one_room = satisfice::engine::ValidProgram::new(one_room).unwrap();
+    let binding = one_room.bind(common::ROOM_CUES).unwrap();
     let mut machine = Machine::new();
     let (mut v, mut h, mut d, mut dist) = room_cues();
     let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
     for seed in 0..SEEDS {
         let mut first = FirstCues::default();
-        let decision = machine.run_with(&one_room, Options::seed(seed), &mut cues, &mut first);
+        let decision = machine.run_with(
+            &one_room,
+            &binding,
+            Options::seed(seed),
+            &mut cues,
+            &mut first,
+        );
         assert!(decision.accepted);
         let hand = Hand::take_the_best(&[false; 4], &mut Rng::new(seed)).map(|c| vec![c as u32]);
         assert_eq!(first.0, hand, "seed {seed}");

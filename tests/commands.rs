@@ -161,7 +161,8 @@ fn compile_writes_an_artifact_the_engine_loads_and_keeps_other_files() {
     let (code, _, err) = run(&["compile", "decide_on_room", "-o", &out_s]);
     assert_eq!(code, 0, "{err}");
     let program =
-        satisfice::engine::Program::from_json(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        satisfice::engine::ValidProgram::from_json(&std::fs::read_to_string(&out).unwrap())
+            .unwrap();
     assert_eq!(program.subprograms.len(), 2);
     // Compiling again over an artifact is fine.
     assert_eq!(run(&["compile", "decide_on_room", "-o", &out_s]).0, 0);

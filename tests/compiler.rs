@@ -18,7 +18,7 @@ use satisfice::compiler::manifest::{
     SizeRelation,
 };
 use satisfice::compiler::model::Library;
-use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
+use satisfice::engine::{Cue, Machine, Options, TableCue, Trace, UniformCue, ValidProgram};
 use satisfice_cli::report;
 
 fn shipped() -> Checked {
@@ -265,6 +265,18 @@ fn decide_on_room_is_assembled_as_in_the_papers_table_1() {
     assert_eq!(compiled.program.max_depth, 1);
 }
 
+/// An error with its sources, as the library reports them: the context first, the cause in
+/// `source()`.
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    text
+}
+
 fn room_cues() -> (TableCue, TableCue, TableCue, UniformCue) {
     (
         TableCue::new(vec![1.0; 4]),
@@ -274,13 +286,22 @@ fn room_cues() -> (TableCue, TableCue, TableCue, UniformCue) {
     )
 }
 
-fn run_room(program: &Program, seed: u64) -> (satisfice::engine::OwnedDecision, String) {
+fn run_room(program: &ValidProgram, seed: u64) -> (satisfice::engine::OwnedDecision, String) {
     let (mut a, mut b, mut c, mut d) = room_cues();
+    let binding = program
+        .bind(["/visited", "/habits", "/doorway_status", "/distance"])
+        .unwrap();
     let mut cues: [&mut dyn Cue; 4] = [&mut a, &mut b, &mut c, &mut d];
     let mut trace = Trace::new();
     let outcome = Machine::new()
-        .run_with(program, Options::seed(seed), &mut cues, &mut trace)
-        .to_owned();
+        .run_with(
+            program,
+            &binding,
+            Options::seed(seed),
+            &mut cues,
+            &mut trace,
+        )
+        .owned();
     (outcome, trace.to_json())
 }
 
@@ -305,9 +326,12 @@ fn compiled_decisions_reproduce_the_scenario() {
     let mut visited = TableCue::new(vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0]);
     let mut doorway = TableCue::new(vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0]);
     let mut book = TableCue::new(vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6]);
+    let binding = objects
+        .bind(["/distance", "/visited", "/in_doorway", "/is_book"])
+        .unwrap();
     let mut cues: [&mut dyn Cue; 4] = [&mut distance, &mut visited, &mut doorway, &mut book];
     let mut machine = Machine::new();
-    let d = machine.run(&objects, &mut cues, 9);
+    let d = machine.run(&objects, &binding, &mut cues, 9);
     assert!(d.accepted);
     assert_eq!(d.choice, &[4, 5]);
 }
@@ -318,7 +342,7 @@ fn a_compiled_artifact_runs_exactly_like_the_program_in_memory() {
     let catalog = Catalog::new(&checked.workspace);
     for id in ["decide_on_room", "decide_on_objects"] {
         let program = catalog.compile(id).unwrap().program;
-        let loaded = Program::from_json(&program.to_json()).unwrap();
+        let loaded = ValidProgram::from_json(&program.to_json()).unwrap();
         assert_eq!(loaded, program);
         if id == "decide_on_room" {
             for seed in 0..20 {
@@ -388,10 +412,7 @@ accept = "?"
     let err = catalog
         .assemble("impossible", &impossible, &heuristic)
         .unwrap_err();
-    assert!(
-        err.to_string().contains("no assembly of the library"),
-        "{err}"
-    );
+    assert!(chain(&err).contains("no assembly of the library"), "{err}");
 }
 
 /// Selects `heuristic` (TOML) for a gap with this size requirement over four alternatives;
@@ -472,7 +493,7 @@ accept = { component = "size", n = 2 }
     .unwrap();
     let err = catalog.assemble("pick", &gap, &heuristic).unwrap_err();
     assert!(
-        err.to_string().contains("`size.n` is taken from the gap"),
+        chain(&err).contains("`size.n` is taken from the gap"),
         "{err}"
     );
 }

@@ -8,22 +8,31 @@
 )]
 
 use satisfice::compiler::Catalog;
-use satisfice::engine::{Cue, Machine, Options, Program, TableCue, Trace, UniformCue};
+use satisfice::engine::{Cue, Machine, Options, TableCue, Trace, UniformCue, ValidProgram};
 
 /// The JSON trace of one run of Decide-On-Room with `machine`.
-fn trace_with(machine: &mut Machine, program: &Program, seed: u64) -> String {
+fn trace_with(machine: &mut Machine, program: &ValidProgram, seed: u64) -> String {
+    let binding = program
+        .bind(["/visited", "/habits", "/doorway_status", "/distance"])
+        .unwrap();
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
     let mut distance = UniformCue::new(-10.0, 0.0);
     let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
     let mut trace = Trace::new();
-    machine.run_with(program, Options::seed(seed), &mut cues, &mut trace);
+    machine.run_with(
+        program,
+        &binding,
+        Options::seed(seed),
+        &mut cues,
+        &mut trace,
+    );
     trace.to_json()
 }
 
 /// The JSON trace of one run with a fresh machine.
-fn trace(program: &Program, seed: u64) -> String {
+fn trace(program: &ValidProgram, seed: u64) -> String {
     trace_with(&mut Machine::new(), program, seed)
 }
 

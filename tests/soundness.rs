@@ -137,7 +137,8 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
             ];
             let program =
                 lower::program(lib, &decisions, |id| (id == "take_the_best").then_some(1)).unwrap();
-            program.validate().unwrap();
+            let program = satisfice::engine::ValidProgram::new(program).unwrap();
+            let binding = program.bind(["/a", "/b", "/c"]).unwrap();
             let mut rng = Rng::new(index);
             for p in 0..problems {
                 let n = 1 + rng.below(7) as usize;
@@ -152,6 +153,7 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
                 let mut cues: [&mut dyn Cue; 3] = [&mut a, &mut b, &mut c];
                 let d = machine.run_with(
                     &program,
+                    &binding,
                     Options {
                         seed: p,
                         alternatives: Some(n),

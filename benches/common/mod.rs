@@ -17,7 +17,7 @@ use satisfice::engine::program::{
     Accept, Aggregate, CondorcetPolicy, DominatingPolicy, EliminateCount, KeepPolicy, Limit, Order,
     SignedPolicy, SizeRel, Step, Take, TakeCount, UpdateCues,
 };
-use satisfice::engine::{Cue, CueError, Program, Rng};
+use satisfice::engine::{Binding, Cue, CueError, Rng, ValidProgram};
 
 /// The objects' facts: /visited, /in_doorway, /is_book (the paper's test world).
 pub const OBJ_VISITED: [f64; 6] = [1.0, 1.0, 0.0, 0.0, 1.0, 1.0];
@@ -62,23 +62,45 @@ impl Cue for Table {
     }
 }
 
+/// The object cues by name, in the order the benches pass them.
+pub const OBJECT_CUES: [&str; 4] = ["/distance", "/visited", "/in_doorway", "/is_book"];
+/// The room cues by name, in the order the benches pass them.
+pub const ROOM_CUES: [&str; 4] = ["/visited", "/habits", "/doorway_status", "/distance"];
+
+/// A program and the benches' cues bound to it.
+pub struct Ready {
+    pub program: ValidProgram,
+    pub cues: Binding,
+}
+
+impl Ready {
+    fn new(program: ValidProgram, names: [&str; 4]) -> Ready {
+        let cues = program.bind(names).unwrap();
+        Ready { program, cues }
+    }
+}
+
 /// The shipped decisions, compiled: (objects, room with take-the-best, room with a fixed cue
 /// order).
-pub fn programs() -> (Program, Program, Program) {
+pub fn programs() -> (Ready, Ready, Ready) {
     let catalog = Catalog::shipped().unwrap();
     let objects = catalog.compile("decide_on_objects").unwrap().program;
     let room = catalog.compile("decide_on_room").unwrap().program;
     // The form a behaviour-tree version takes: cues in a fixed order (by validity), one per
     // iteration, instead of a take-the-best meta-decision.
-    let mut fixed = room.clone();
+    let mut fixed = room.program().clone();
     fixed.subprograms.truncate(1);
     fixed.max_depth = 0;
     fixed.subprograms[0].states[1].step = Step::UpdateCues(UpdateCues::Fetch {
         reuse: false,
         iter_add: Limit::AtMost(1),
     });
-    fixed.validate().unwrap();
-    (objects, room, fixed)
+    let fixed = ValidProgram::new(fixed).unwrap();
+    (
+        Ready::new(objects, OBJECT_CUES),
+        Ready::new(room, ROOM_CUES),
+        Ready::new(fixed, ROOM_CUES),
+    )
 }
 
 // ---- hand-written -----------------------------------------------------------------------------

@@ -426,6 +426,7 @@ fn select_code(e: &SelectError) -> Code {
         SelectError::BoundParameter { .. } => Code::BoundParameter,
         SelectError::Infeasible(i) if i.never_accepts() => Code::NeverAccepts,
         SelectError::Infeasible(_) => Code::NoAdmissible,
+        _ => Code::Internal,
     }
 }
 
@@ -457,8 +458,12 @@ fn assemble_diagnostic(e: &AssembleError) -> Diagnostic {
             Code::InvalidProgram,
             "this is a bug in satisfice; please report it with the manifests",
         ),
+        _ => (
+            Code::Internal,
+            "this is a bug in satisfice; please report it",
+        ),
     };
-    Diagnostic::error(code, e.to_string()).help(help)
+    Diagnostic::error(code, error_chain(e)).help(help)
 }
 
 fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
@@ -618,17 +623,24 @@ fn run_on_data(
     }
     .map_err(|e| Box::new(assemble_diagnostic(&e)))?;
     let mut cues = satisfice_compiler::data::DataCues::new(&d.item.gap, &data.item);
+    let binding = cues.bind(&compiled.program).map_err(|e| {
+        Box::new(
+            Diagnostic::error(Code::BadCueData, format!("`{name}`: {e}"))
+                .help("give one entry per cue of the decision's gap"),
+        )
+    })?;
     let alternatives = cues.alternatives.clone();
     let mut trace = satisfice_engine::Trace::new();
     let mut dyn_cues = cues.as_dyn();
     let outcome = satisfice_engine::Machine::new()
         .run_with(
             &compiled.program,
+            &binding,
             satisfice_engine::Options::seed(seed),
             &mut dyn_cues,
             &mut trace,
         )
-        .to_owned();
+        .owned();
     Ok((compiled, alternatives, outcome, trace))
 }
 

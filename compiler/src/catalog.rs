@@ -3,7 +3,7 @@
 //! A catalog is built once from a resolved workspace ([`Catalog::new`]), or from manifests in
 //! one call ([`Catalog::shipped`], [`Catalog::from_paths`], which check them first); it holds
 //! the library model and the decisions that meta-decision components may call. [`Catalog::assemble`] selects an assembly for a gap and heuristic given
-//! as Rust values and lowers it, with its meta-decisions, to an engine [`Program`], without
+//! as Rust values and lowers it, with its meta-decisions, to an engine [`ValidProgram`], without
 //! parsing any TOML: this is how a host assembles new heuristics at run time.
 //!
 //! ```
@@ -23,7 +23,7 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 
-use satisfice_engine::{Program, ProgramError};
+use satisfice_engine::{ProgramError, ValidProgram};
 
 use crate::lower::{self, LowerError, Lowerable};
 use crate::manifest::{DecisionManifest, Gap, Heuristic, SizeRelation, SizeRequirement};
@@ -33,6 +33,7 @@ use crate::select::{Plan, SelectError, Selection, select};
 
 /// Why a decision could not be assembled.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum AssembleError {
     /// A nested decision that the catalog does not hold.
     UnknownDecision(String),
@@ -59,7 +60,9 @@ impl std::fmt::Display for AssembleError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             AssembleError::UnknownDecision(d) => write!(f, "unknown decision `{d}`"),
-            AssembleError::Select { decision, error } => write!(f, "`{decision}`: {error}"),
+            AssembleError::Select { decision, .. } => {
+                write!(f, "no assembly could be selected for `{decision}`")
+            }
             AssembleError::Lower(e) => e.fmt(f),
             AssembleError::Cycle(chain) => {
                 let chain: Vec<String> = chain.iter().map(|d| format!("`{d}`")).collect();
@@ -69,19 +72,28 @@ impl std::fmt::Display for AssembleError {
                 f,
                 "`{d}` is a meta-decision: it chooses cues for the decision that runs it, and cannot run on its own"
             ),
-            AssembleError::Invalid(e) => write!(f, "the compiled program does not validate: {e}"),
+            AssembleError::Invalid(_) => f.write_str("the compiled program does not validate"),
         }
     }
 }
 
-impl std::error::Error for AssembleError {}
+impl std::error::Error for AssembleError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            AssembleError::Select { error, .. } => Some(error),
+            AssembleError::Invalid(e) => Some(e),
+            // Lower's message is the whole story: Display shows it.
+            _ => None,
+        }
+    }
+}
 
 /// A compiled decision: the program, and the selection of each of its decisions (the entry
 /// first), for explanations.
 #[derive(Clone, Debug)]
 pub struct Compiled {
-    /// The program.
-    pub program: Program,
+    /// The program, validated.
+    pub program: ValidProgram,
     /// `(decision id, selection)` for the entry and each nested decision, in sub-program order.
     pub selections: Vec<(String, Selection)>,
 }
@@ -159,7 +171,7 @@ impl Catalog {
         name: &str,
         gap: &Gap,
         heuristic: &Heuristic,
-    ) -> Result<Program, AssembleError> {
+    ) -> Result<ValidProgram, AssembleError> {
         self.assemble_all(name, gap, heuristic).map(|c| c.program)
     }
 
@@ -256,7 +268,7 @@ impl Catalog {
             order.iter().position(|(n, _)| n == id)
         })
         .map_err(AssembleError::Lower)?;
-        program.validate().map_err(AssembleError::Invalid)?;
+        let program = ValidProgram::new(program).map_err(AssembleError::Invalid)?;
         Ok(Compiled {
             program,
             selections: order,

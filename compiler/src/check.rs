@@ -13,7 +13,7 @@ use crate::diagnostic::{self, Code, Diagnostic, Severity};
 use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
 use crate::source::Sources;
-use crate::syntax::load::{Loaded, Manifest, Validators};
+use crate::syntax::load::{Loaded, Manifest, SchemaError, Validators};
 
 /// The outcome of checking a set of paths.
 #[derive(Debug)]
@@ -98,11 +98,12 @@ impl Catalog {
 
 /// The schema validators, compiled once per process (compiling them costs milliseconds).
 fn validators() -> Result<&'static Validators, String> {
-    static VALIDATORS: std::sync::OnceLock<Result<Validators, String>> = std::sync::OnceLock::new();
+    static VALIDATORS: std::sync::OnceLock<Result<Validators, SchemaError>> =
+        std::sync::OnceLock::new();
     VALIDATORS
         .get_or_init(Validators::new)
         .as_ref()
-        .map_err(Clone::clone)
+        .map_err(ToString::to_string)
 }
 
 /// Checks manifest files and folders.

@@ -2,17 +2,19 @@
 //!
 //! A data manifest gives each cue of a decision's gap either a value per alternative (a
 //! [`TableCue`]) or a uniform range drawn afresh at each assessment (a [`UniformCue`]). The
-//! resolver has already checked that every cue and alternative is covered.
+//! resolver has already checked that every cue and alternative is covered. The cues bind to
+//! a compiled program by name ([`DataCues::bind`]).
 
-use satisfice_engine::{Cue, TableCue, UniformCue};
+use satisfice_engine::{BindError, Binding, Cue, TableCue, UniformCue, ValidProgram};
 
 use crate::manifest::{Alternatives, DataManifest, Gap};
 
-/// The engine cues of a data manifest, one per cue of the gap in gap order.
+/// The engine cues of a data manifest, one per cue of the gap the host supplies (meta cues
+/// are the engine's), with their names.
 pub struct DataCues {
     /// The alternatives, in the order the cues are indexed by.
     pub alternatives: Vec<String>,
-    cues: Vec<Source>,
+    cues: Vec<(String, Source)>,
 }
 
 enum Source {
@@ -21,9 +23,8 @@ enum Source {
 }
 
 impl DataCues {
-    /// Builds the cues for `gap` from `data`. A meta cue, or a cue the data does not give, gets
-    /// an empty table: the engine computes meta cues itself, and the resolver has reported any
-    /// other missing cue.
+    /// Builds the cues for `gap` from `data`. Meta cues are left out (the engine computes
+    /// them); a cue the data does not give gets an empty table (the resolver has reported it).
     pub fn new(gap: &Gap, data: &DataManifest) -> DataCues {
         let alternatives = match (&data.alternatives, &gap.alternatives) {
             (Some(list), _) | (None, Alternatives::List(list)) => list.clone(),
@@ -32,9 +33,10 @@ impl DataCues {
         let cues = gap
             .cues
             .iter()
+            .filter(|decl| decl.meta.is_none())
             .map(|decl| {
                 let entry = data.cues.iter().find(|c| c.id == decl.id);
-                match entry {
+                let source = match entry {
                     Some(c) => match (&c.values, &c.uniform) {
                         (Some(values), _) => Source::Table(TableCue::new(
                             alternatives
@@ -46,17 +48,23 @@ impl DataCues {
                         (None, None) => Source::Table(TableCue::new(Vec::new())),
                     },
                     None => Source::Table(TableCue::new(Vec::new())),
-                }
+                };
+                (decl.id.clone(), source)
             })
             .collect();
         DataCues { alternatives, cues }
     }
 
-    /// The cues as the engine takes them.
+    /// Binds the cues to a program compiled for the data's decision, by name.
+    pub fn bind(&self, program: &ValidProgram) -> Result<Binding, BindError> {
+        program.bind(self.cues.iter().map(|(name, _)| name.as_str()))
+    }
+
+    /// The cues as the engine takes them, in the order [`DataCues::bind`] named them.
     pub fn as_dyn(&mut self) -> Vec<&mut dyn Cue> {
         self.cues
             .iter_mut()
-            .map(|c| match c {
+            .map(|(_, c)| match c {
                 Source::Table(t) => t as &mut dyn Cue,
                 Source::Uniform(u) => u as &mut dyn Cue,
             })

@@ -18,6 +18,7 @@ macro_rules! codes {
     ($( $(#[$doc:meta])* $variant:ident => $name:literal, )*) => {
         /// A stable diagnostic code. The string form never changes once released.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        #[non_exhaustive]
         pub enum Code {
             $( $(#[$doc])* $variant, )*
         }

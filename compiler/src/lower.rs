@@ -22,6 +22,7 @@ pub const DEFAULT_MAX_ITERATIONS: u32 = 100;
 
 /// Why an assembly cannot be lowered.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum LowerError {
     /// The engine has no implementation of the component (or of this parameter value).
     NoImplementation {

@@ -190,6 +190,7 @@ pub struct Options {
 
 /// Why the model cannot represent something.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ModelError {
     /// A size bound larger than [`MAX_SIZE_BOUND`].
     BoundTooLarge {
@@ -214,6 +215,8 @@ impl std::fmt::Display for ModelError {
         }
     }
 }
+
+impl std::error::Error for ModelError {}
 
 /// Slot index in loop order.
 pub fn slot_index(slot: Slot) -> usize {

@@ -111,6 +111,7 @@ impl std::fmt::Display for Infeasible {
 
 /// Why selection failed.
 #[derive(Clone, Debug, PartialEq)]
+#[non_exhaustive]
 pub enum SelectError {
     /// The model cannot represent the gap or library.
     Model(ModelError),

@@ -3,11 +3,13 @@
 //! A decision closes a gap (alternatives, cues, requirements) with a loop of seven components:
 //! update alternatives, update cues, assess, aggregate, order, take, accept. The compiler lowers
 //! a heuristic to a [`Program`]: plain, serialisable data, one [`SubProgram`] per decision, each
-//! a `Vec` of [`State`]s. A [`Machine`] runs a program on the host's [`Cue`]s with a seed:
-//! no behaviour tree, no messages, and no allocation once its buffers have grown.
+//! a `Vec` of [`State`]s. [`ValidProgram::new`] checks a program once; the host binds its
+//! [`Cue`]s to the program's cues by name, once ([`ValidProgram::bind`]); then a [`Machine`]
+//! runs it with a seed, as often as needed: no behaviour tree, no messages, no re-checking and
+//! no allocation once its buffers have grown.
 //!
 //! This crate depends on nothing of the compiler (no TOML, schemas or diagnostics): a program
-//! can be loaded from JSON ([`Program::from_json`]) and run alone.
+//! can be loaded from JSON ([`ValidProgram::from_json`]) and run alone.
 //!
 //! # Example
 //!
@@ -16,7 +18,7 @@
 //!
 //! ```
 //! use satisfice_engine::program::*;
-//! use satisfice_engine::{Cue, Machine, Program, TableCue, PROGRAM_FORMAT_VERSION};
+//! use satisfice_engine::{Cue, Machine, Program, TableCue, ValidProgram, PROGRAM_FORMAT_VERSION};
 //!
 //! let objects: Vec<String> = (1..=6).map(|i| format!("object_{i}")).collect();
 //! let cue = |name: &str| CueSpec { name: name.into(), validity: None, weight: 1.0, meta: None };
@@ -48,32 +50,40 @@
 //!         max_iterations: 10,
 //!     }],
 //! };
-//! program.validate()?;
+//! let program = ValidProgram::new(program)?;
 //!
+//! // The host's cues, in an order of its own, bound by name once.
+//! let binding = program.bind(["/is_book", "/visited", "/in_doorway"])?;
+//! let mut is_book = TableCue::new(vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6]);
 //! let mut visited = TableCue::new(vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0]);
 //! let mut in_doorway = TableCue::new(vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0]);
-//! let mut is_book = TableCue::new(vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6]);
-//! let mut cues: [&mut dyn Cue; 3] = [&mut visited, &mut in_doorway, &mut is_book];
+//! let mut cues: [&mut dyn Cue; 3] = [&mut is_book, &mut visited, &mut in_doorway];
 //!
 //! let mut machine = Machine::new();
-//! let decision = machine.run(&program, &mut cues, 7);
+//! let decision = machine.run(&program, &binding, &mut cues, 7);
 //! assert!(decision.accepted);
-//! assert_eq!(decision.choice, &[4, 5]); // object_5 and object_6
-//! # Ok::<(), satisfice_engine::ProgramError>(())
+//! let chosen: Vec<&str> = decision.choice.iter().filter_map(|&i| program.alternative(i)).collect();
+//! assert_eq!(chosen, ["object_5", "object_6"]);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+// The component functions are public for the benchmarks, which time them one by one; they
+// are not a stable API: programs reach them through the machine.
+#[doc(hidden)]
 pub mod components;
 pub mod cue;
 pub mod machine;
 pub mod observe;
 pub mod program;
 pub mod rng;
+pub mod valid;
 
 pub use cue::{Cue, CueError, TableCue, UniformCue};
 pub use machine::{Decision, Machine, Options, OwnedDecision};
 pub use observe::{Event, NoObserver, Observer, Trace, TraceEvent};
 pub use program::{Program, ProgramError, State, StateId, SubProgram, SubProgramId};
 pub use rng::Rng;
+pub use valid::{BindError, Binding, ValidProgram};
 
 use serde::{Deserialize, Serialize};
 
@@ -82,6 +92,7 @@ pub const PROGRAM_FORMAT_VERSION: u32 = 1;
 
 /// Why a decision was rejected.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[non_exhaustive]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "reason", rename_all = "snake_case")]
 pub enum RejectReason {
@@ -121,6 +132,8 @@ impl RejectReason {
         }
     }
 }
+
+impl std::error::Error for RejectReason {}
 
 impl std::fmt::Display for RejectReason {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {

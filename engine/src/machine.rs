@@ -16,6 +16,7 @@ use crate::program::{
     SubProgramId, Transition, UpdateAlternatives, UpdateCues,
 };
 use crate::rng::Rng;
+use crate::valid::{Binding, ValidProgram};
 
 /// The outcome of a run, borrowing the machine's buffers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -35,8 +36,8 @@ pub struct Decision<'m> {
 }
 
 impl Decision<'_> {
-    /// An owned copy.
-    pub fn to_owned(&self) -> OwnedDecision {
+    /// An owned copy, which outlives the machine's next run.
+    pub fn owned(&self) -> OwnedDecision {
         OwnedDecision {
             choice: self.choice.to_vec(),
             accepted: self.accepted,
@@ -150,16 +151,23 @@ impl Machine {
         Machine::default()
     }
 
-    /// Runs `program` with `cues` (one per cue of the entry gap, in gap order; entries for
-    /// meta cues are not used) and `seed`.
-    pub fn run(&mut self, program: &Program, cues: &mut [&mut dyn Cue], seed: u64) -> Decision<'_> {
-        self.run_with(program, Options::seed(seed), cues, &mut NoObserver)
+    /// Runs `program` with `seed`. `cues` are the host's cues in the order `binding` (from
+    /// [`ValidProgram::bind`]) named them.
+    pub fn run(
+        &mut self,
+        program: &ValidProgram,
+        binding: &Binding,
+        cues: &mut [&mut dyn Cue],
+        seed: u64,
+    ) -> Decision<'_> {
+        self.run_with(program, binding, Options::seed(seed), cues, &mut NoObserver)
     }
 
     /// Runs `program` with options and an observer that sees every step.
     pub fn run_with<O: Observer>(
         &mut self,
-        program: &Program,
+        program: &ValidProgram,
+        binding: &Binding,
         options: Options,
         cues: &mut [&mut dyn Cue],
         observer: &mut O,
@@ -170,14 +178,33 @@ impl Machine {
         if self.frames.len() < needed {
             self.frames.resize_with(needed, Frame::default);
         }
-        let result = match self.prepare_entry(program, options) {
+        let prepared = if !binding.fits(program) {
+            Err(malformed(
+                "the cues were bound to another program; bind them to this one",
+            ))
+        } else if cues.len() != binding.len() {
+            Err(RejectReason::Malformed {
+                message: format!(
+                    "{} cues were passed, but the binding names {}",
+                    cues.len(),
+                    binding.len()
+                ),
+            })
+        } else {
+            self.prepare_entry(program, options)
+        };
+        let mut host = Host {
+            binding: Some(binding),
+            cues,
+        };
+        let result = match prepared {
             Ok(()) => run_decision(
                 program,
                 program.entry,
                 0,
                 &mut self.frames,
                 &mut rng,
-                cues,
+                &mut host,
                 observer,
                 &mut self.nested_runs,
             ),
@@ -242,6 +269,22 @@ impl Machine {
     }
 }
 
+/// The host's cues as a run finds them: through the binding. A meta-decision has none (it
+/// reads only meta cues, which the machine computes).
+struct Host<'a, 'c> {
+    binding: Option<&'a Binding>,
+    cues: &'a mut [&'c mut dyn Cue],
+}
+
+impl Host<'_, '_> {
+    /// The host's cue for cue `j` of the gap.
+    fn cue(&mut self, j: usize) -> Option<&mut dyn Cue> {
+        let position = self.binding?.host(j)?;
+        let cue = self.cues.get_mut(position)?;
+        Some(&mut **cue)
+    }
+}
+
 /// Runs one decision in `frames[0]`; deeper frames serve its meta-decisions.
 #[allow(clippy::too_many_arguments)]
 fn run_decision<O: Observer>(
@@ -250,7 +293,7 @@ fn run_decision<O: Observer>(
     depth: u32,
     frames: &mut [Frame],
     rng: &mut Rng,
-    cues: &mut [&mut dyn Cue],
+    cues: &mut Host<'_, '_>,
     observer: &mut O,
     nested_runs: &mut u32,
 ) -> Result<(), RejectReason> {
@@ -305,7 +348,7 @@ fn iterate<O: Observer>(
     frame: &mut Frame,
     deeper: &mut [Frame],
     rng: &mut Rng,
-    cues: &mut [&mut dyn Cue],
+    cues: &mut Host<'_, '_>,
     observer: &mut O,
     nested_runs: &mut u32,
 ) -> Result<(), RejectReason> {
@@ -398,7 +441,10 @@ fn iterate<O: Observer>(
                         depth + 1,
                         deeper,
                         rng,
-                        &mut [],
+                        &mut Host {
+                            binding: None,
+                            cues: &mut [],
+                        },
                         observer,
                         nested_runs,
                     );
@@ -527,7 +573,7 @@ fn assess(
     sub: &SubProgram,
     frame: &mut Frame,
     rng: &mut Rng,
-    cues: &mut [&mut dyn Cue],
+    cues: &mut Host<'_, '_>,
 ) -> Result<(), RejectReason> {
     frame.m.clear();
     frame.weights.clear();
@@ -563,7 +609,7 @@ fn assess(
                 }
                 Ok(())
             }
-            None => match cues.get_mut(j as usize) {
+            None => match cues.cue(j as usize) {
                 Some(cue) => cue.evaluate(&frame.c, rng, &mut frame.m),
                 None => Err(CueError::new("no implementation was supplied for this cue")),
             },

@@ -11,6 +11,7 @@ use crate::RejectReason;
 
 /// One step of a run, borrowed from the machine's buffers.
 #[derive(Clone, Copy, Debug)]
+#[non_exhaustive]
 pub enum Event<'a> {
     /// A decision starts (depth 0 is the entry decision, deeper ones are meta-decisions).
     Start {
@@ -117,6 +118,7 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 /// An owned copy of an [`Event`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "event", rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum TraceEvent {
     /// See [`Event::Start`].
     Start {

@@ -4,8 +4,8 @@
 //! meta-decisions it calls. Each sub-program is a `Vec` of [`State`]s indexed by [`StateId`];
 //! a state is one component step with its parameters resolved into enums, and a [`Transition`]
 //! saying where to go next. Programs are serialisable (serde) with a format version, and
-//! [`Program::validate`] rejects malformed ones with an error value, so a program loaded from
-//! a file can be run without further checks.
+//! [`Program::validate`] rejects malformed ones with an error value; a program that passed it
+//! is a [`crate::ValidProgram`], the only kind the machine runs.
 
 use serde::{Deserialize, Serialize};
 
@@ -202,6 +202,7 @@ pub enum EmptyReason {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Step {
     /// UPDATE_ALTERNATIVES.
     UpdateAlternatives(UpdateAlternatives),
@@ -259,6 +260,7 @@ impl Limit {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum UpdateAlternatives {
     /// `keep`: keep part of the previous choice set, refill in gap order up to `capacity`.
     Keep {
@@ -286,6 +288,7 @@ pub enum KeepPolicy {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum UpdateCues {
     /// `fetch`: keep the previous working set or not, then add up to `iter_add` unused cues.
     Fetch {
@@ -305,6 +308,7 @@ pub enum UpdateCues {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Assess {
     /// `all_cues`: every cue of the working set on the whole choice set.
     AllCues,
@@ -314,6 +318,7 @@ pub enum Assess {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Aggregate {
     /// `identity`: E = M.
     Identity,
@@ -356,6 +361,7 @@ pub enum SignedPolicy {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Order {
     /// `condorcet`: pairwise majorities.
     Condorcet(CondorcetPolicy),
@@ -420,6 +426,7 @@ pub enum EliminateCount {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Take {
     /// `take_best`.
     TakeBest {
@@ -443,6 +450,7 @@ pub enum Take {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum Accept {
     /// Accept.
     Always,
@@ -493,6 +501,7 @@ impl SizeRel {
 
 /// Why a program is malformed.
 #[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum ProgramError {
     /// The format version is not the one this engine reads.
     UnknownVersion {
@@ -578,8 +587,10 @@ impl std::fmt::Display for ProgramError {
 impl std::error::Error for ProgramError {}
 
 impl Program {
-    /// Parses a program from JSON and validates it.
-    pub fn from_json(text: &str) -> Result<Program, ProgramError> {
+    /// Parses a program from JSON, checking its format version first (so a program of another
+    /// version gets that error rather than a shape error), but not validating it: see
+    /// [`crate::ValidProgram::from_json`].
+    pub fn parse_json(text: &str) -> Result<Program, ProgramError> {
         // Read the version first, so a program of another version gets that error rather than
         // a shape error.
         #[derive(Deserialize)]
@@ -593,10 +604,7 @@ impl Program {
                 found: header.format_version,
             });
         }
-        let program: Program =
-            serde_json::from_str(text).map_err(|e| ProgramError::Malformed(e.to_string()))?;
-        program.validate()?;
-        Ok(program)
+        serde_json::from_str(text).map_err(|e| ProgramError::Malformed(e.to_string()))
     }
 
     /// The program as pretty JSON.

@@ -64,8 +64,7 @@ fn room() -> Program {
 
 #[test]
 fn a_second_run_allocates_nothing() {
-    let program = room();
-    program.validate().unwrap();
+    let (program, binding) = common::ready(room());
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
@@ -75,11 +74,11 @@ fn a_second_run_allocates_nothing() {
 
     // Warm up over several seeds, so both the 3- and the 4-iteration paths have grown buffers.
     for seed in 0..8 {
-        assert!(machine.run(&program, &mut cues, seed).accepted);
+        assert!(machine.run(&program, &binding, &mut cues, seed).accepted);
     }
     for seed in 0..32 {
         let before = allocations();
-        let d = machine.run(&program, &mut cues, seed);
+        let d = machine.run(&program, &binding, &mut cues, seed);
         let after = allocations();
         assert!(d.accepted);
         assert_eq!(d.choice, &[2], "living room is nearest by the table");
@@ -87,7 +86,9 @@ fn a_second_run_allocates_nothing() {
     }
     // The counter does count: a fresh machine allocates on its first run.
     let before = allocations();
-    let _ = Machine::new().run(&program, &mut cues, 0).accepted;
+    let _ = Machine::new()
+        .run(&program, &binding, &mut cues, 0)
+        .accepted;
     assert!(allocations() > before);
 }
 
@@ -137,7 +138,7 @@ fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
             max_iterations: 3,
         }],
     };
-    program.validate().unwrap();
+    let (program, binding) = common::ready(program);
     let mut tables: Vec<TableCue> = (0..k)
         .map(|j| {
             TableCue::new(
@@ -157,11 +158,12 @@ fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
     let d = machine
         .run_with(
             &program,
+            &binding,
             options,
             &mut cues,
             &mut satisfice_engine::NoObserver,
         )
-        .to_owned();
+        .owned();
     let allocated = BYTES.with(Cell::get) - before;
     assert!(d.accepted && !d.choice.is_empty());
     // The matrix is n x k values; the machine needs it, a one-column evaluation and a few
@@ -176,6 +178,7 @@ fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
     let _ = machine
         .run_with(
             &program,
+            &binding,
             options,
             &mut cues,
             &mut satisfice_engine::NoObserver,

@@ -565,6 +565,7 @@ impl Reference<'_> {
                             })
                         })
                 }
+                other => panic!("the reference does not know {other:?}"),
             };
             record.accepted = Some(accepted);
             self.keep_log(depth, record);
@@ -645,6 +646,7 @@ impl Reference<'_> {
                 let removed: Vec<usize> = order[..count].to_vec();
                 (0..n).filter(|p| !removed.contains(p)).collect()
             }
+            other => panic!("the reference does not know {other:?}"),
         }
     }
 }
@@ -722,6 +724,7 @@ fn aggregate(agg: Aggregate, m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<V
                 .collect();
             vec![sums]
         }
+        other => panic!("the reference does not know {other:?}"),
     }
 }
 
@@ -813,6 +816,7 @@ fn order_ranks(order: Order, e: &[Vec<f64>], n: usize) -> Vec<u32> {
             }
             front
         }
+        other => panic!("the reference does not know {other:?}"),
     }
 }
 
@@ -1088,6 +1092,7 @@ fn engine_reason(r: &RejectReason) -> String {
         RejectReason::CueFailed { cue, .. } => format!("cue_failed {cue}"),
         RejectReason::NestingTooDeep => "nesting_too_deep".into(),
         RejectReason::Malformed { message } => format!("malformed {message}"),
+        other => panic!("the reference does not know {other:?}"),
     }
 }
 
@@ -1115,7 +1120,15 @@ fn run_engine(program: &Program, cues: &[RefCue], seed: u64) -> (Outcome, Vec<It
         .collect();
     let mut recorder = Recorder::default();
     let mut machine = Machine::new();
-    let d = machine.run_with(program, Options::seed(seed), &mut dyn_cues, &mut recorder);
+    let program = satisfice_engine::ValidProgram::new(program.clone()).unwrap();
+    let binding = program.bind(program.cue_names()).unwrap();
+    let d = machine.run_with(
+        &program,
+        &binding,
+        Options::seed(seed),
+        &mut dyn_cues,
+        &mut recorder,
+    );
     (
         Outcome {
             choice: d.choice.to_vec(),

@@ -11,9 +11,9 @@
 
 mod common;
 
-use common::{objects_program, room_program};
+use common::{objects_program, ready, room_program};
 use satisfice_engine::{
-    Cue, Event, Machine, Observer, Options, Program, TableCue, Trace, TraceEvent, UniformCue,
+    Cue, Event, Machine, Observer, Options, TableCue, Trace, TraceEvent, UniformCue, ValidProgram,
 };
 
 /// The paper's test world as cue values (scenario.md): object_1 and object_2 in a doorway,
@@ -30,8 +30,7 @@ fn is_book(confidence: f64) -> f64 {
 
 #[test]
 fn decide_on_objects_chooses_objects_5_and_6() {
-    let program = objects_program();
-    program.validate().unwrap();
+    let (program, binding) = ready(objects_program());
     let mut distance = UniformCue::new(-10.0, 0.0);
     let mut visited = TableCue::new(vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0]);
     let mut in_doorway = TableCue::new(vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0]);
@@ -40,7 +39,13 @@ fn decide_on_objects_chooses_objects_5_and_6() {
     for seed in 0..50 {
         let mut trace = Trace::new();
         let mut cues: [&mut dyn Cue; 4] = [&mut distance, &mut visited, &mut in_doorway, &mut book];
-        let d = machine.run_with(&program, Options::seed(seed), &mut cues, &mut trace);
+        let d = machine.run_with(
+            &program,
+            &binding,
+            Options::seed(seed),
+            &mut cues,
+            &mut trace,
+        );
         assert!(d.accepted);
         assert_eq!(d.choice, &[4, 5], "seed {seed}");
         assert_eq!(d.iterations, 1);
@@ -76,8 +81,7 @@ impl Observer for CueLog {
 
 #[test]
 fn decide_on_room_takes_three_or_four_iterations_with_take_the_best_each_time() {
-    let program = room_program();
-    program.validate().unwrap();
+    let (program, binding) = ready(room_program());
     let mut visited = TableCue::new(vec![1.0; 4]);
     // Clean and dirty tableware found: bedroom and living room 1, office and kitchen 0.
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
@@ -90,7 +94,7 @@ fn decide_on_room_takes_three_or_four_iterations_with_take_the_best_each_time() 
     for seed in 0..seeds {
         let mut log = CueLog::default();
         let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
-        let d = machine.run_with(&program, Options::seed(seed), &mut cues, &mut log);
+        let d = machine.run_with(&program, &binding, Options::seed(seed), &mut cues, &mut log);
         assert!(d.accepted, "seed {seed}: {:?}", d.reason);
         assert_eq!(d.choice.len(), 1);
         // The book is in the bedroom or the living room by habits.
@@ -133,13 +137,14 @@ fn take_the_best_rejects_when_no_cue_is_valid_enough() {
     for c in &mut program.subprograms[0].gap.cues {
         c.validity = Some(0.4);
     }
+    let (program, binding) = ready(program);
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
     let mut distance = UniformCue::new(-10.0, 0.0);
     let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
     let mut machine = Machine::new();
-    let d = machine.run(&program, &mut cues, 1);
+    let d = machine.run(&program, &binding, &mut cues, 1);
     assert!(!d.accepted);
     assert_eq!(d.reason, Some(&satisfice_engine::RejectReason::NoCues));
     assert!(d.choice.is_empty());
@@ -150,12 +155,13 @@ fn take_the_best_rejects_when_no_cue_is_valid_enough() {
 fn a_cue_without_validity_fails_the_meta_decision_with_its_name() {
     let mut program = room_program();
     program.subprograms[0].gap.cues[0].validity = None;
+    let (program, binding) = ready(program);
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
     let mut distance = UniformCue::new(-10.0, 0.0);
     let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
-    let d = Machine::new().run(&program, &mut cues, 1).to_owned();
+    let d = Machine::new().run(&program, &binding, &mut cues, 1).owned();
     assert!(!d.accepted);
     let reason = d.reason.unwrap().to_string();
     assert!(
@@ -166,7 +172,7 @@ fn a_cue_without_validity_fails_the_meta_decision_with_its_name() {
 
 #[test]
 fn same_seed_gives_the_same_trace() {
-    let program = room_program();
+    let (program, binding) = ready(room_program());
     let run = |seed| {
         let mut visited = TableCue::new(vec![1.0; 4]);
         let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
@@ -174,7 +180,13 @@ fn same_seed_gives_the_same_trace() {
         let mut distance = UniformCue::new(-10.0, 0.0);
         let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
         let mut trace = Trace::new();
-        Machine::new().run_with(&program, Options::seed(seed), &mut cues, &mut trace);
+        Machine::new().run_with(
+            &program,
+            &binding,
+            Options::seed(seed),
+            &mut cues,
+            &mut trace,
+        );
         trace.to_json()
     };
     assert_eq!(run(11), run(11));
@@ -189,8 +201,8 @@ fn same_seed_gives_the_same_trace() {
 fn programs_survive_a_json_round_trip() {
     for program in [objects_program(), room_program()] {
         let text = program.to_json();
-        let back = Program::from_json(&text).unwrap();
-        assert_eq!(back, program);
+        let back = ValidProgram::from_json(&text).unwrap();
+        assert_eq!(back.program(), &program);
     }
 }
 
@@ -212,14 +224,14 @@ fn an_empty_choice_set_is_rejected_before_the_meta_decision_runs() {
         rel: SizeRel::Eq,
         n: 0,
     });
-    program.validate().unwrap();
+    let (program, binding) = ready(program);
     let mut visited = TableCue::new(vec![1.0; 4]);
     let mut habits = TableCue::new(vec![0.0, 1.0, 1.0, 0.0]);
     let mut doorway = TableCue::new(vec![0.5; 4]);
     let mut distance = TableCue::new(vec![-1.0, -2.0, -3.0, -4.0]);
     let mut cues: [&mut dyn Cue; 4] = [&mut visited, &mut habits, &mut doorway, &mut distance];
     let mut machine = Machine::new();
-    let d = machine.run(&program, &mut cues, 0);
+    let d = machine.run(&program, &binding, &mut cues, 0);
     assert!(!d.accepted);
     assert_eq!(d.reason, Some(&RejectReason::NoAlternatives));
     assert_eq!(d.iterations, 2);

@@ -281,6 +281,7 @@ proptest! {
                         }
                     }
                 }
+                other => panic!("an order this test does not know: {other:?}"),
             }
         }
     }
@@ -336,12 +337,14 @@ proptest! {
             }],
         };
         prop_assert!(program.validate().is_ok());
+        let program = satisfice_engine::ValidProgram::new(program).unwrap();
+        let binding = program.bind(["/table", "/noise"]).unwrap();
         let run = || {
             let mut table = TableCue::new(values.clone());
             let mut noise = UniformCue::new(-1.0, 1.0);
             let mut cues: [&mut dyn Cue; 2] = [&mut table, &mut noise];
             let mut trace = Trace::new();
-            let d = Machine::new().run_with(&program, Options::seed(seed), &mut cues, &mut trace).to_owned();
+            let d = Machine::new().run_with(&program, &binding, Options::seed(seed), &mut cues, &mut trace).owned();
             (d, trace.to_json())
         };
         let (a, b) = (run(), run());

@@ -7,10 +7,12 @@
     reason = "tests fail by panicking"
 )]
 
+mod common;
+
 use satisfice_engine::program::*;
 use satisfice_engine::{
     Cue, CueError, Machine, Options, PROGRAM_FORMAT_VERSION, Program, ProgramError, RejectReason,
-    Rng, TableCue,
+    Rng, TableCue, ValidProgram,
 };
 
 fn steps() -> [Step; 7] {
@@ -207,27 +209,28 @@ fn malformed_programs_are_rejected() {
         let err = p.validate().expect_err(what);
         assert!(expected(&err), "{what}: {err:?}");
         assert!(!err.to_string().is_empty());
-        // The machine runs even an unvalidated bad program without panicking.
-        let mut score = TableCue::new(vec![1.0, 2.0, 3.0]);
-        let mut cues: [&mut dyn Cue; 1] = [&mut score];
-        let _ = Machine::new().run(&p, &mut cues, 0).to_owned();
+        // The machine runs only validated programs, and this one cannot become one.
+        assert_eq!(ValidProgram::new(p).unwrap_err(), err, "{what}");
     }
 }
 
 #[test]
 fn program_files_that_are_not_programs_are_rejected() {
     let good = program().to_json();
-    assert_eq!(Program::from_json(&good).unwrap(), program());
+    assert_eq!(
+        ValidProgram::from_json(&good).unwrap().program(),
+        &program()
+    );
     assert!(matches!(
-        Program::from_json(&good[..good.len() / 2]),
+        ValidProgram::from_json(&good[..good.len() / 2]),
         Err(ProgramError::Malformed(_))
     ));
     assert!(matches!(
-        Program::from_json("[]"),
+        ValidProgram::from_json("[]"),
         Err(ProgramError::Malformed(_))
     ));
     assert!(matches!(
-        Program::from_json(""),
+        ValidProgram::from_json(""),
         Err(ProgramError::Malformed(_))
     ));
     let other = good.replacen(
@@ -236,22 +239,22 @@ fn program_files_that_are_not_programs_are_rejected() {
         1,
     );
     assert!(matches!(
-        Program::from_json(&other),
+        ValidProgram::from_json(&other),
         Err(ProgramError::UnknownVersion { found: 2 })
     ));
     let edited = good.replacen("\"lexicographic\"", "\"alphabetical\"", 1);
     assert!(matches!(
-        Program::from_json(&edited),
+        ValidProgram::from_json(&edited),
         Err(ProgramError::Malformed(_))
     ));
     // JSON of another schema (a cue data manifest) is no program either.
     let other_schema =
         r#"{"kind": "data", "decision": "pick", "cues": [{"id": "/score", "values": {"a": 1.0}}]}"#;
-    let err = Program::from_json(other_schema).unwrap_err();
+    let err = ValidProgram::from_json(other_schema).unwrap_err();
     assert!(matches!(err, ProgramError::Malformed(_)), "{err:?}");
     // The errors say what is wrong.
     assert!(err.to_string().starts_with("not a program: "), "{err}");
-    let err = Program::from_json(&other).unwrap_err().to_string();
+    let err = ValidProgram::from_json(&other).unwrap_err().to_string();
     assert!(
         err.contains("version 2") && err.contains("version 1"),
         "{err}"
@@ -259,16 +262,23 @@ fn program_files_that_are_not_programs_are_rejected() {
     // A program that parses but does not validate is rejected too.
     let unbounded = good.replacen("\"max_iterations\": 5", "\"max_iterations\": 0", 1);
     assert!(matches!(
-        Program::from_json(&unbounded),
+        ValidProgram::from_json(&unbounded),
         Err(ProgramError::NoIterationBound { .. })
     ));
 }
 
 fn run_one(p: &Program, cue: &mut dyn Cue, options: Options) -> satisfice_engine::OwnedDecision {
+    let (p, binding) = common::ready(p.clone());
     let mut cues: [&mut dyn Cue; 1] = [cue];
     Machine::new()
-        .run_with(p, options, &mut cues, &mut satisfice_engine::NoObserver)
-        .to_owned()
+        .run_with(
+            &p,
+            &binding,
+            options,
+            &mut cues,
+            &mut satisfice_engine::NoObserver,
+        )
+        .owned()
 }
 
 fn failure(p: &Program, cue: &mut dyn Cue) -> String {
@@ -311,9 +321,29 @@ fn bad_cue_answers_reject_the_decision_with_the_cues_name() {
     assert_eq!(failure(&p, &mut broken), "/score: sensor offline");
     let mut small_table = TableCue::new(vec![1.0]);
     assert!(failure(&p, &mut small_table).starts_with("/score: the table has 1 values"));
-    // No implementation supplied at all.
-    let d = Machine::new().run(&p, &mut [], 0).to_owned();
-    assert!(matches!(d.reason, Some(RejectReason::CueFailed { .. })));
+    // No cue passed at all, though the binding names one: rejected, not a panic.
+    let (valid, binding) = common::ready(p.clone());
+    let d = Machine::new().run(&valid, &binding, &mut [], 0).owned();
+    assert!(
+        matches!(d.reason, Some(RejectReason::Malformed { .. })),
+        "{d:?}"
+    );
+    // Cues bound to another program are rejected too.
+    let (other, other_binding) = common::ready(p.clone());
+    let mut score = TableCue::new(vec![1.0, 2.0, 3.0]);
+    let mut cues: [&mut dyn Cue; 1] = [&mut score];
+    let d = Machine::new()
+        .run(&valid, &other_binding, &mut cues, 0)
+        .owned();
+    assert!(
+        matches!(d.reason, Some(RejectReason::Malformed { .. })),
+        "{d:?}"
+    );
+    assert!(
+        Machine::new()
+            .run(&other, &other_binding, &mut cues, 0)
+            .accepted
+    );
 }
 
 #[test]

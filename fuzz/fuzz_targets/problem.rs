@@ -160,9 +160,12 @@ fuzz_target!(|p: Problem| {
             max_iterations: u32::from(p.iterations % 20) + 1,
         }],
     };
-    if program.validate().is_err() {
+    let Ok(program) = satisfice_engine::ValidProgram::new(program) else {
         return;
-    }
+    };
+    let Ok(binding) = program.bind(program.cue_names()) else {
+        return;
+    };
     let value = |i: usize| {
         p.values
             .get(i % p.values.len().max(1))
@@ -176,6 +179,7 @@ fuzz_target!(|p: Problem| {
     let mut machine = Machine::new();
     let d = machine.run_with(
         &program,
+        &binding,
         Options {
             seed: p.seed,
             alternatives: Some(n),

@@ -15,8 +15,8 @@ use std::path::{Path as FsPath, PathBuf};
 use serde_json::Value;
 
 use super::document::{json_node, offset_of, table_node, to_json};
-pub use super::schema_check::Validators;
 use super::schema_check::deserialize;
+pub use super::schema_check::{SchemaError, Validators};
 use crate::diagnostic::{Code, Diagnostic, unknown_name_help};
 use crate::manifest::{DataManifest, DecisionManifest, LibraryManifest};
 use crate::schema::ManifestKind;

@@ -37,17 +37,40 @@ impl Validators {
     }
 
     /// Builds the validators from the generated schemas.
-    pub fn new() -> Result<Validators, String> {
+    pub fn new() -> Result<Validators, SchemaError> {
         let mut by_kind = HashMap::new();
         for kind in ManifestKind::ALL {
             let schema = schema::for_kind(kind);
-            let validator = jsonschema::validator_for(&schema)
-                .map_err(|e| format!("the {} schema does not compile: {e}", kind.as_str()))?;
+            let validator = jsonschema::validator_for(&schema).map_err(|e| SchemaError {
+                kind: kind.as_str(),
+                message: e.to_string(),
+            })?;
             by_kind.insert(kind, (schema, validator));
         }
         Ok(Validators { by_kind })
     }
 }
+
+/// A generated schema that jsonschema cannot compile: a bug in satisfice.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct SchemaError {
+    /// The manifest kind whose schema it is.
+    pub kind: &'static str,
+    /// What jsonschema said.
+    pub message: String,
+}
+
+impl std::fmt::Display for SchemaError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the {} schema does not compile: {}",
+            self.kind, self.message
+        )
+    }
+}
+
+impl std::error::Error for SchemaError {}
 
 pub(super) fn deserialize<T: serde::de::DeserializeOwned>(
     json: Value,

@@ -3,7 +3,15 @@
 #![allow(dead_code, reason = "each test binary uses some of these")]
 
 use satisfice_engine::program::*;
-use satisfice_engine::{PROGRAM_FORMAT_VERSION, Program};
+use satisfice_engine::{Binding, PROGRAM_FORMAT_VERSION, Program, ValidProgram};
+
+/// A hand-built program, validated, with its host cues bound in gap order: the tests pass
+/// their cues in that order.
+pub fn ready(program: Program) -> (ValidProgram, Binding) {
+    let program = ValidProgram::new(program).expect("a valid program");
+    let binding = program.bind(program.cue_names()).expect("the cues bind");
+    (program, binding)
+}
 
 pub fn cue(name: &str, validity: Option<f64>) -> CueSpec {
     CueSpec {

@@ -30,7 +30,9 @@ use satisfice_compiler::Catalog;
 use satisfice_compiler::manifest::{
     Alternatives, AlternativesFrom, AlternativesSource, Gap, Heuristic,
 };
-use satisfice_engine::{Cue, CueError, Event, Machine, Observer, Options, Program, Rng};
+use satisfice_engine::{
+    Binding, Cue, CueError, Event, Machine, Observer, Options, Rng, ValidProgram,
+};
 
 /// Why the robot could not start or finish its experiment.
 #[derive(Debug)]
@@ -41,6 +43,8 @@ pub enum RobotError {
     MissingDecision(&'static str),
     /// A decision could not be compiled or assembled.
     Assemble(Box<satisfice_compiler::AssembleError>),
+    /// The robot's cues do not fit a decision's gap.
+    Bind(satisfice_engine::BindError),
     /// The paper's world lacks something the experiment needs.
     World(&'static str),
     /// Decide-On-Room was rejected in the experiment, which the paper's world never causes.
@@ -56,6 +60,7 @@ impl std::fmt::Display for RobotError {
             RobotError::Manifests(_) => f.write_str("the shipped manifests do not check"),
             RobotError::MissingDecision(d) => write!(f, "the shipped manifests have no `{d}`"),
             RobotError::Assemble(_) => f.write_str("a decision could not be assembled"),
+            RobotError::Bind(_) => f.write_str("the robot's cues do not fit a decision"),
             RobotError::World(what) => write!(f, "the paper's world has no {what}"),
             RobotError::Rejected { seed } => {
                 write!(f, "Decide-On-Room was rejected for seed {seed}")
@@ -69,10 +74,17 @@ impl std::error::Error for RobotError {
         match self {
             RobotError::Manifests(e) => Some(e),
             RobotError::Assemble(e) => Some(e.as_ref()),
+            RobotError::Bind(e) => Some(e),
             _ => None,
         }
     }
 }
+
+/// The robot's room cues, by name, in the order it passes them to every run.
+const ROOM_CUES: [&str; 4] = ["/visited", "/habits", "/doorway_status", "/distance"];
+
+/// The robot's object cues, by name, in the order it passes them to every run.
+const OBJECT_CUES: [&str; 4] = ["/distance", "/visited", "/in_doorway", "/is_book"];
 
 /// The rooms of the paper's apartment, in gap order.
 pub const ROOMS: [&str; 4] = ["office", "bedroom", "living_room", "kitchen"];
@@ -336,8 +348,10 @@ pub struct Robot {
     catalog: Catalog,
     room_gap: Gap,
     room_heuristic: Heuristic,
-    room: Program,
-    objects: Program,
+    room: ValidProgram,
+    room_cues: Binding,
+    objects: ValidProgram,
+    objects_cues: Binding,
     machine: Machine,
     /// How long assembling Decide-On-Room at start-up took.
     pub assembly_time: Duration,
@@ -368,12 +382,16 @@ impl Robot {
             .assemble("decide_on_room", &room_gap, &room_heuristic)
             .map_err(|e| RobotError::Assemble(Box::new(e)))?;
         let assembly_time = started.elapsed();
+        let room_cues = room_program.bind(ROOM_CUES).map_err(RobotError::Bind)?;
+        let objects_cues = objects.bind(OBJECT_CUES).map_err(RobotError::Bind)?;
         Ok(Robot {
             catalog,
             room_gap,
             room_heuristic,
             room: room_program,
+            room_cues,
             objects,
+            objects_cues,
             machine: Machine::new(),
             assembly_time,
         })
@@ -388,6 +406,7 @@ impl Robot {
             .assemble("decide_on_room", &self.room_gap, &self.room_heuristic)
             .map_err(|e| RobotError::Assemble(Box::new(e)))?;
         let took = started.elapsed();
+        self.room_cues = program.bind(ROOM_CUES).map_err(RobotError::Bind)?;
         self.room = program;
         Ok(took)
     }
@@ -421,8 +440,8 @@ impl Robot {
             alternatives: None,
         };
         self.machine
-            .run_with(&self.room, options, &mut cues, observer)
-            .to_owned()
+            .run_with(&self.room, &self.room_cues, options, &mut cues, observer)
+            .owned()
     }
 
     /// Decides the room to search next.
@@ -477,11 +496,12 @@ impl Robot {
         self.machine
             .run_with(
                 &self.objects,
+                &self.objects_cues,
                 options,
                 &mut cues,
                 &mut satisfice_engine::NoObserver,
             )
-            .to_owned()
+            .owned()
     }
 
     /// Decides which objects of a room to inspect.

@@ -1,0 +1,240 @@
+//! Validated programs, and the host's cues bound to them by name.
+//!
+//! A [`Program`] is plain data: built by hand, compiled, or read from JSON. [`ValidProgram`]
+//! is one that passed [`Program::validate`]; it is the only kind a [`crate::Machine`] runs, so
+//! no run checks the program again. Cues are bound by name: [`ValidProgram::bind`] takes the
+//! names of the host's cues in the host's order, once, and returns a [`Binding`] that every
+//! run uses to find the cue for each cue of the gap. Reordering the cues in a manifest
+//! therefore changes nothing for the host.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::program::{AlternativesSpec, Program, ProgramError};
+
+/// Gives every validated program an identity, so a binding is used with its own program only.
+static NEXT_ID: AtomicU64 = AtomicU64::new(1);
+
+/// A program that passed [`Program::validate`]. It reads like the [`Program`] it wraps
+/// (`Deref`) but cannot be changed; [`ValidProgram::into_program`] hands the program back for
+/// editing, after which it must be validated again.
+#[derive(Clone, Debug)]
+pub struct ValidProgram {
+    program: Program,
+    id: u64,
+}
+
+impl PartialEq for ValidProgram {
+    fn eq(&self, other: &ValidProgram) -> bool {
+        self.program == other.program
+    }
+}
+
+impl std::ops::Deref for ValidProgram {
+    type Target = Program;
+
+    fn deref(&self) -> &Program {
+        &self.program
+    }
+}
+
+impl TryFrom<Program> for ValidProgram {
+    type Error = ProgramError;
+
+    fn try_from(program: Program) -> Result<ValidProgram, ProgramError> {
+        ValidProgram::new(program)
+    }
+}
+
+impl ValidProgram {
+    /// Validates a program.
+    pub fn new(program: Program) -> Result<ValidProgram, ProgramError> {
+        program.validate()?;
+        Ok(ValidProgram {
+            program,
+            id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+        })
+    }
+
+    /// Parses a program from JSON (checking its format version first) and validates it.
+    pub fn from_json(text: &str) -> Result<ValidProgram, ProgramError> {
+        ValidProgram::new(Program::parse_json(text)?)
+    }
+
+    /// The program.
+    pub fn program(&self) -> &Program {
+        &self.program
+    }
+
+    /// The program back, to edit it.
+    pub fn into_program(self) -> Program {
+        self.program
+    }
+
+    /// The names of the entry gap's cues the host supplies (meta cues, which the engine
+    /// computes, left out), in gap order.
+    pub fn cue_names(&self) -> impl Iterator<Item = &str> {
+        self.program
+            .entry()
+            .into_iter()
+            .flat_map(|s| s.gap.cues.iter())
+            .filter(|c| c.meta.is_none())
+            .map(|c| c.name.as_str())
+    }
+
+    /// The entry gap's alternatives by name, when the gap names them (not when the host gives
+    /// their number at run time).
+    pub fn alternative_names(&self) -> Option<&[String]> {
+        match &self.program.entry()?.gap.alternatives {
+            AlternativesSpec::Named(names) => Some(names),
+            _ => None,
+        }
+    }
+
+    /// The name of alternative `index` of the entry gap, such as a member of a decision's
+    /// choice.
+    pub fn alternative(&self, index: u32) -> Option<&str> {
+        self.alternative_names()?
+            .get(index as usize)
+            .map(String::as_str)
+    }
+
+    /// Binds the host's cues by name: `names` are the cues the host will pass to every run,
+    /// in the order it will pass them. Every cue of the entry gap the host supplies must be
+    /// named once; nothing else may be.
+    pub fn bind<N: AsRef<str>>(
+        &self,
+        names: impl IntoIterator<Item = N>,
+    ) -> Result<Binding, BindError> {
+        let gap = self.program.entry().map(|s| &s.gap.cues[..]).unwrap_or(&[]);
+        let mut host: Vec<Option<u32>> = vec![None; gap.len()];
+        let mut count = 0usize;
+        for (position, name) in names.into_iter().enumerate() {
+            let name = name.as_ref();
+            let Some(j) = gap.iter().position(|c| c.name == name) else {
+                return Err(BindError::UnknownCue {
+                    name: name.to_owned(),
+                    known: self.cue_names().map(str::to_owned).collect(),
+                });
+            };
+            if gap.get(j).is_some_and(|c| c.meta.is_some()) {
+                return Err(BindError::MetaCue {
+                    name: name.to_owned(),
+                });
+            }
+            let Some(slot) = host.get_mut(j) else {
+                continue;
+            };
+            if slot.is_some() {
+                return Err(BindError::DuplicateCue {
+                    name: name.to_owned(),
+                });
+            }
+            *slot = Some(u32::try_from(position).unwrap_or(u32::MAX));
+            count = position + 1;
+        }
+        if let Some((c, _)) = gap
+            .iter()
+            .zip(&host)
+            .find(|(c, h)| c.meta.is_none() && h.is_none())
+        {
+            return Err(BindError::MissingCue {
+                name: c.name.clone(),
+            });
+        }
+        Ok(Binding {
+            program: self.id,
+            host,
+            count,
+        })
+    }
+
+    /// The identity a binding of this program carries.
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
+}
+
+/// Where each cue of a program's entry gap is among the host's cues: made once by
+/// [`ValidProgram::bind`], used by every run of that program.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Binding {
+    program: u64,
+    /// Per cue of the gap, in gap order: its position among the host's cues (`None` for a
+    /// meta cue).
+    host: Vec<Option<u32>>,
+    /// How many cues the host passes.
+    count: usize,
+}
+
+impl Binding {
+    /// How many cues the host passes to each run.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether the host passes no cues.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// Whether this binding was made for `program`.
+    pub(crate) fn fits(&self, program: &ValidProgram) -> bool {
+        self.program == program.id()
+    }
+
+    /// The host's position of gap cue `j`.
+    pub(crate) fn host(&self, j: usize) -> Option<usize> {
+        self.host.get(j).copied().flatten().map(|p| p as usize)
+    }
+}
+
+/// Why the host's cues could not be bound to a program.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum BindError {
+    /// A name that is no cue of the gap.
+    UnknownCue {
+        /// The name.
+        name: String,
+        /// The cues the host must supply.
+        known: Vec<String>,
+    },
+    /// A cue of the gap that no name binds.
+    MissingCue {
+        /// The cue.
+        name: String,
+    },
+    /// A cue named twice.
+    DuplicateCue {
+        /// The cue.
+        name: String,
+    },
+    /// A meta cue, which the engine computes itself.
+    MetaCue {
+        /// The cue.
+        name: String,
+    },
+}
+
+impl std::fmt::Display for BindError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BindError::UnknownCue { name, known } => {
+                let known: Vec<String> = known.iter().map(|k| format!("`{k}`")).collect();
+                write!(
+                    f,
+                    "`{name}` is no cue of the program's gap (its cues: {})",
+                    known.join(", ")
+                )
+            }
+            BindError::MissingCue { name } => write!(f, "no cue is bound to `{name}`"),
+            BindError::DuplicateCue { name } => write!(f, "cue `{name}` is bound twice"),
+            BindError::MetaCue { name } => write!(
+                f,
+                "`{name}` is a meta cue, computed by the engine; leave it out"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for BindError {}
