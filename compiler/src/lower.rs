@@ -182,6 +182,7 @@ pub fn program(
         entry: SubProgramId(0),
         max_depth,
         subprograms,
+        components: Vec::new(),
     })
 }
 

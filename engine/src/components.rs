@@ -15,8 +15,8 @@
 
 use crate::cue::{Cue, CueError};
 use crate::program::{
-    Accept, Aggregate, BoolOp, CondorcetPolicy, DominatingPolicy, EliminateCount, KeepPolicy,
-    Order, QualityBound, SignedPolicy, Take, TakeCount,
+    Accept, Aggregate, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy, EliminateCount,
+    KeepPolicy, Order, QualityBound, SignedPolicy, Take, TakeCount,
 };
 use crate::rng::Rng;
 
@@ -24,6 +24,7 @@ use crate::rng::Rng;
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     idx: Vec<u32>,
+    derived: Vec<f64>,
     rows: Vec<u32>,
     wide: Vec<Wide>,
     scores: Vec<f64>,
@@ -55,6 +56,108 @@ pub fn keep(
     while out.len() < capacity && *next_unfetched < alternatives {
         out.push(*next_unfetched as u32);
         *next_unfetched += 1;
+    }
+}
+
+/// `keep_untaken`: the new choice set is the previous one minus the previous choice (the
+/// alternatives not taken: a rejected choice is dropped and the rest ranked again), truncated
+/// to `capacity`, then refilled in gap order with alternatives not fetched before, up to
+/// `capacity` in total.
+#[allow(clippy::too_many_arguments)]
+pub fn keep_untaken(
+    capacity: usize,
+    prev_c: &[u32],
+    prev_taken: &[u32],
+    next_unfetched: &mut usize,
+    alternatives: usize,
+    out: &mut Vec<u32>,
+    s: &mut Scratch,
+) {
+    out.clear();
+    s.flags.clear();
+    s.flags.resize(alternatives, false);
+    for &a in prev_taken {
+        if let Some(f) = s.flags.get_mut(a as usize) {
+            *f = true;
+        }
+    }
+    out.extend(
+        prev_c
+            .iter()
+            .copied()
+            .filter(|a| s.flags.get(*a as usize) == Some(&false))
+            .take(capacity),
+    );
+    while out.len() < capacity && *next_unfetched < alternatives {
+        out.push(*next_unfetched as u32);
+        *next_unfetched += 1;
+    }
+}
+
+/// The ordered fetches: like [`fetch`], but the unused cues are taken in `order` rather than
+/// gap order. `validities` has one entry per cue of the gap (NaN for none); `memory` is the
+/// remembered cue order for [`CueOrder::Last`] (empty: gap order).
+#[allow(clippy::too_many_arguments)]
+pub fn fetch_ordered(
+    order: CueOrder,
+    reuse: bool,
+    iter_add: usize,
+    prev_w: &[u32],
+    used: &mut [bool],
+    validities: &[f64],
+    memory: &[u32],
+    rng: &mut Rng,
+    out: &mut Vec<u32>,
+    s: &mut Scratch,
+) {
+    out.clear();
+    if reuse {
+        out.extend_from_slice(prev_w);
+    }
+    // The unused cues, in the order the component takes them.
+    s.idx.clear();
+    match order {
+        CueOrder::Validity => {
+            s.idx
+                .extend((0..used.len() as u32).filter(|&j| used.get(j as usize) == Some(&false)));
+            let key = |j: &u32| {
+                let v = validities.get(*j as usize).copied().unwrap_or(f64::NAN);
+                // Cues without a validity come last.
+                if v.is_nan() { f64::NEG_INFINITY } else { v }
+            };
+            s.idx.sort_by(|a, b| cmp_real(key(b), key(a)));
+        }
+        CueOrder::Last => {
+            s.idx.extend(
+                memory
+                    .iter()
+                    .copied()
+                    .filter(|&j| used.get(j as usize) == Some(&false)),
+            );
+            // Cues the memory does not hold yet follow in gap order.
+            for j in 0..used.len() as u32 {
+                if used.get(j as usize) == Some(&false) && !memory.contains(&j) {
+                    s.idx.push(j);
+                }
+            }
+        }
+        CueOrder::Random => {
+            s.idx
+                .extend((0..used.len() as u32).filter(|&j| used.get(j as usize) == Some(&false)));
+            // Draw cue by cue, each uniformly among those left (only as many as are taken).
+            let take = iter_add.min(s.idx.len());
+            for k in 0..take {
+                let left = (s.idx.len() - k) as u64;
+                let pick = k + rng.below(left) as usize;
+                s.idx.swap(k, pick);
+            }
+        }
+    }
+    for &j in s.idx.iter().take(iter_add) {
+        if let Some(flag) = used.get_mut(j as usize) {
+            *flag = true;
+        }
+        out.push(j);
     }
 }
 
@@ -113,12 +216,14 @@ pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 }
 
 /// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
-/// number of columns. `weights` holds one weight per column of `M` (per cue of W).
+/// number of columns. `weights` and `validities` hold one value per column of `M` (per cue of
+/// W); a validity is NaN when the cue declares none.
 pub fn aggregate(
     agg: Aggregate,
     m: &[f64],
     n: usize,
     weights: &[f64],
+    validities: &[f64],
     out: &mut Vec<f64>,
     s: &mut Scratch,
 ) -> usize {
@@ -128,6 +233,31 @@ pub fn aggregate(
     }
     let cols = m.len() / n;
     match agg {
+        Aggregate::Franklin | Aggregate::LogOdds => {
+            // A weighted sum whose weights come from the validities (0.5, chance, when a cue
+            // declares none).
+            let mut derived = std::mem::take(&mut s.derived);
+            derived.clear();
+            derived.extend(validities.iter().map(|v| {
+                let v = if v.is_nan() { 0.5 } else { *v };
+                if agg == Aggregate::Franklin {
+                    v
+                } else {
+                    log_odds(v)
+                }
+            }));
+            let sum = Aggregate::Sum {
+                weighted: true,
+                normalize: false,
+            };
+            let k = aggregate(sum, m, n, &derived, validities, out, s);
+            s.derived = derived;
+            k
+        }
+        Aggregate::Topsis => {
+            topsis(m, n, weights, out);
+            1
+        }
         Aggregate::Identity => {
             out.extend_from_slice(m);
             cols
@@ -246,6 +376,73 @@ fn all_finite(values: &[f64]) -> bool {
         }
     }
     lanes.iter().sum::<f64>() + rest == 0.0
+}
+
+/// `ln(v / (1 - v))`, with `v` kept within `[1e-6, 1 - 1e-6]` so that a validity of 0 or 1
+/// gives a large finite weight rather than an infinite one.
+pub fn log_odds(v: f64) -> f64 {
+    let v = v.clamp(1e-6, 1.0 - 1e-6);
+    (v / (1.0 - v)).ln()
+}
+
+/// TOPSIS closeness (Hwang and Yoon 1981), every cue a benefit criterion: each column divided
+/// by its Euclidean norm, times the cue's weight; the ideal is each column's best, the
+/// anti-ideal its worst; an alternative's closeness is `d- / (d+ + d-)` with `d+`, `d-` its
+/// Euclidean distances to them (0 when both are 0). Closeness does not change when every
+/// weighted value is scaled by one factor, so the weights are divided by the largest
+/// magnitude among them first and the norms computed on values scaled by their largest
+/// magnitude: nothing overflows, and the result lies in `[0, 1]`.
+fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>) {
+    let w_max = weights.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+    // The squared distances to the ideal and the anti-ideal, interleaved in `out`, are
+    // accumulated column by column; the closeness then overwrites the front of `out` (row
+    // `i` is written after rows `2i` and `2i + 1` are read).
+    out.resize(2 * n, 0.0);
+    for (j, column) in m.chunks_exact(n).enumerate() {
+        let w = if w_max > 0.0 {
+            weights.get(j).copied().unwrap_or(0.0) / w_max
+        } else {
+            0.0
+        };
+        let x_max = column.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        if x_max == 0.0 || w == 0.0 {
+            continue;
+        }
+        let norm = column
+            .iter()
+            .map(|x| (x / x_max).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let value = |x: f64| w * (x / x_max) / norm;
+        let (best, worst) = column
+            .iter()
+            .fold((f64::NEG_INFINITY, f64::INFINITY), |(b, o), x| {
+                let v = value(*x);
+                (b.max(v), o.min(v))
+            });
+        for (i, x) in column.iter().enumerate() {
+            let v = value(*x);
+            if let Some(plus) = out.get_mut(2 * i) {
+                *plus += (v - best).powi(2);
+            }
+            if let Some(minus) = out.get_mut(2 * i + 1) {
+                *minus += (v - worst).powi(2);
+            }
+        }
+    }
+    for i in 0..n {
+        let plus = out.get(2 * i).copied().unwrap_or(0.0).sqrt();
+        let minus = out.get(2 * i + 1).copied().unwrap_or(0.0).sqrt();
+        let closeness = if plus + minus > 0.0 {
+            minus / (plus + minus)
+        } else {
+            0.0
+        };
+        if let Some(slot) = out.get_mut(i) {
+            *slot = closeness;
+        }
+    }
+    out.truncate(n);
 }
 
 /// `2^e` for `e` in `[-1022, 1023]`.
@@ -634,14 +831,25 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
     }
 }
 
-/// TAKE: the positions in `C` of the choice, in `C` order.
-pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mut Scratch) {
+/// TAKE: the positions in `C` of the choice, in `C` order. `m` is the `n`-row assessment
+/// matrix and `weights` the weights of its columns (read by elimination by aspects only).
+#[allow(clippy::too_many_arguments)]
+pub fn take(
+    take: Take,
+    ranks: &[u32],
+    m: &[f64],
+    weights: &[f64],
+    rng: &mut Rng,
+    out: &mut Vec<u32>,
+    s: &mut Scratch,
+) {
     out.clear();
     let n = ranks.len();
     if n == 0 {
         return;
     }
     match take {
+        Take::EliminateByAspects => eliminate_by_aspects(m, n, weights, rng, out),
         Take::TakeBest {
             n: TakeCount::AllTied,
             ..
@@ -728,6 +936,55 @@ pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mu
             }
             out.extend((0..n as u32).filter(|&p| s.flags.get(p as usize) == Some(&true)));
         }
+    }
+}
+
+/// Elimination by aspects: an aspect is a cue of W, and an alternative has it when its value
+/// is above 0. Of the aspects that discriminate (some but not all of C have them), one is
+/// drawn with probability proportional to its weight (uniformly when no weight is positive),
+/// and the alternatives that lack it are dropped. With no discriminating aspect, all of C is
+/// taken.
+fn eliminate_by_aspects(m: &[f64], n: usize, weights: &[f64], rng: &mut Rng, out: &mut Vec<u32>) {
+    let discriminates = |column: &[f64]| {
+        let having = column.iter().filter(|v| **v > 0.0).count();
+        having > 0 && having < n
+    };
+    let columns = || {
+        m.chunks_exact(n)
+            .enumerate()
+            .filter(|(_, c)| discriminates(c))
+    };
+    let weight = |j: usize| weights.get(j).copied().unwrap_or(0.0).max(0.0);
+    let total: f64 = columns().map(|(j, _)| weight(j)).sum();
+    let count = columns().count();
+    let chosen = if count == 0 {
+        None
+    } else if total > 0.0 && total.is_finite() {
+        let mut target = rng.next_f64() * total;
+        let mut last = None;
+        let mut pick = None;
+        for (j, c) in columns() {
+            if weight(j) <= 0.0 {
+                continue;
+            }
+            last = Some(c);
+            if target < weight(j) {
+                pick = Some(c);
+                break;
+            }
+            target -= weight(j);
+        }
+        // Rounding can leave the target just past the last weight.
+        pick.or(last)
+    } else {
+        let k = rng.below(count as u64) as usize;
+        columns().nth(k).map(|(_, c)| c)
+    };
+    match chosen {
+        Some(column) => {
+            out.extend((0..n as u32).filter(|&p| column.get(p as usize).is_some_and(|v| *v > 0.0)))
+        }
+        None => out.extend(0..n as u32),
     }
 }
 

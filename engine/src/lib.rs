@@ -38,6 +38,7 @@
 //!     format_version: PROGRAM_FORMAT_VERSION,
 //!     entry: SubProgramId(0),
 //!     max_depth: 4,
+//!     components: vec![],
 //!     subprograms: vec![SubProgram {
 //!         name: "decide_on_objects".into(),
 //!         gap: GapSpec {
@@ -72,6 +73,7 @@
 #[doc(hidden)]
 pub mod components;
 pub mod cue;
+pub mod host;
 pub mod machine;
 pub mod observe;
 pub mod program;
@@ -79,6 +81,7 @@ pub mod rng;
 pub mod valid;
 
 pub use cue::{Cue, CueError, TableCue, UniformCue};
+pub use host::{Component, ComponentError, Components, Inputs, Params};
 pub use machine::{Decision, Machine, Options, OwnedDecision};
 pub use observe::{Event, NoObserver, Observer, Trace, TraceEvent};
 pub use program::{Program, ProgramError, State, StateId, SubProgram, SubProgramId};
@@ -111,6 +114,21 @@ pub enum RejectReason {
     },
     /// Meta-decisions nested deeper than the program allows.
     NestingTooDeep,
+    /// A host component returned an error.
+    ComponentFailed {
+        /// The component's id.
+        component: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A host component wrote something its declared guarantees, or its slot's contract, do
+    /// not allow (a choice of the wrong size, a non-finite value, a wrong length).
+    GuaranteeBroken {
+        /// The component's id.
+        component: String,
+        /// What it did.
+        message: String,
+    },
     /// The program or the problem does not fit together (run [`Program::validate`] first).
     Malformed {
         /// What is wrong.
@@ -120,7 +138,8 @@ pub enum RejectReason {
 
 impl RejectReason {
     /// A stable code for the reason, for scripts: `no_alternatives`, `no_cues`,
-    /// `iteration_limit`, `cue_failed`, `nesting_too_deep` or `malformed`.
+    /// `iteration_limit`, `cue_failed`, `nesting_too_deep`, `component_failed`,
+    /// `guarantee_broken` or `malformed`.
     pub fn code(&self) -> &'static str {
         match self {
             RejectReason::NoAlternatives => "no_alternatives",
@@ -128,6 +147,8 @@ impl RejectReason {
             RejectReason::IterationLimit => "iteration_limit",
             RejectReason::CueFailed { .. } => "cue_failed",
             RejectReason::NestingTooDeep => "nesting_too_deep",
+            RejectReason::ComponentFailed { .. } => "component_failed",
+            RejectReason::GuaranteeBroken { .. } => "guarantee_broken",
             RejectReason::Malformed { .. } => "malformed",
         }
     }
@@ -143,6 +164,15 @@ impl std::fmt::Display for RejectReason {
             RejectReason::IterationLimit => f.write_str("iteration limit reached"),
             RejectReason::CueFailed { cue, message } => write!(f, "cue `{cue}` failed: {message}"),
             RejectReason::NestingTooDeep => f.write_str("meta-decisions nested too deep"),
+            RejectReason::ComponentFailed { component, message } => {
+                write!(f, "host component `{component}` failed: {message}")
+            }
+            RejectReason::GuaranteeBroken { component, message } => {
+                write!(
+                    f,
+                    "host component `{component}` broke its guarantee: {message}"
+                )
+            }
             RejectReason::Malformed { message } => write!(f, "malformed: {message}"),
         }
     }

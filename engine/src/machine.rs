@@ -4,16 +4,23 @@
 //! scratch), one frame per nesting depth, and reuses them across runs, so once it has run a
 //! decision of a given size it runs it again without allocating. Each iteration walks the
 //! sub-program's states, dispatching each step with a `match`; `take_the_best` runs its
-//! meta-decision in the next frame. Runs are deterministic: the same program, cues and seed
-//! give the same decision and the same trace.
+//! meta-decision in the next frame; a host component's step calls the implementation the
+//! program was validated with and checks what it wrote against the guarantees requirement
+//! reasoning trusted ([`crate::host`]). Runs are deterministic: the same program, cues, seed
+//! and remembered cue orders give the same decision and the same trace.
+//!
+//! The machine also holds the one piece of state that outlives a run: the cue order of
+//! Take-The-Last (`take_the_last`, [`crate::program::CueOrder::Last`]), remembered per
+//! validated program and decision. [`Machine::forget`] clears it.
 
 use crate::RejectReason;
 use crate::components::{self, Scratch};
 use crate::cue::{Cue, CueError};
+use crate::host::{Component, Inputs, Params};
 use crate::observe::{Event, NoObserver, Observer};
 use crate::program::{
-    AlternativesSpec, EmptyReason, KeepPolicy, MetaCueKind, Program, Step, SubProgram,
-    SubProgramId, Transition, UpdateAlternatives, UpdateCues,
+    Accept, AlternativesSpec, CueOrder, EmptyReason, HostSpec, HostStep, KeepPolicy, MetaCueKind,
+    Program, Step, SubProgram, SubProgramId, Transition, UpdateAlternatives, UpdateCues,
 };
 use crate::rng::Rng;
 use crate::valid::{Binding, ValidProgram};
@@ -89,6 +96,56 @@ pub struct Machine {
     frames: Vec<Frame>,
     reason: Option<RejectReason>,
     nested_runs: u32,
+    memory: Memory,
+}
+
+/// What Take-The-Last remembers between runs: for each validated program and decision, the
+/// cue order its next run starts from.
+#[derive(Debug, Default)]
+struct Memory {
+    orders: Vec<Remembered>,
+}
+
+#[derive(Debug)]
+struct Remembered {
+    program: u64,
+    decision: u32,
+    order: Vec<u32>,
+}
+
+impl Memory {
+    fn order(&self, program: u64, decision: SubProgramId) -> &[u32] {
+        self.orders
+            .iter()
+            .find(|r| r.program == program && r.decision == decision.0)
+            .map_or(&[], |r| r.order.as_slice())
+    }
+
+    /// Moves the cues that decided to the front of the remembered order (which starts as gap
+    /// order), keeping the rest in their order.
+    fn decided(&mut self, program: u64, decision: SubProgramId, cues: usize, deciding: &[u32]) {
+        let index = match self
+            .orders
+            .iter()
+            .position(|r| r.program == program && r.decision == decision.0)
+        {
+            Some(i) => i,
+            None => {
+                self.orders.push(Remembered {
+                    program,
+                    decision: decision.0,
+                    order: (0..cues as u32).collect(),
+                });
+                self.orders.len() - 1
+            }
+        };
+        if let Some(r) = self.orders.get_mut(index) {
+            r.order.retain(|j| !deciding.contains(j));
+            for (k, &j) in deciding.iter().enumerate() {
+                r.order.insert(k.min(r.order.len()), j);
+            }
+        }
+    }
 }
 
 /// The buffers of one decision at one nesting depth.
@@ -108,12 +165,22 @@ struct Frame {
     next_unfetched: usize,
     w: Vec<u32>,
     w_prev: Vec<u32>,
+    /// Where the cues the last UPDATE_CUES added start in W.
+    w_fresh: usize,
+    /// Whether this decision orders its cues by the last decision's (Take-The-Last).
+    remembers: bool,
     used: Vec<bool>,
     m: Vec<f64>,
     e: Vec<f64>,
     e_cols: usize,
     ranks: Vec<u32>,
     weights: Vec<f64>,
+    /// Cue validities (NaN for none), per cue of W or of the gap, as a step needs them.
+    validities: Vec<f64>,
+    /// What a host component writes, before it is checked.
+    host_u32: Vec<u32>,
+    host_f64: Vec<f64>,
+    seen: Vec<bool>,
     scratch: Scratch,
     accepted: bool,
     iterations: u32,
@@ -128,6 +195,8 @@ impl Frame {
         self.next_unfetched = 0;
         self.w.clear();
         self.w_prev.clear();
+        self.w_fresh = 0;
+        self.remembers = false;
         self.used.clear();
         self.used.resize(cues, false);
         self.m.clear();
@@ -151,6 +220,12 @@ impl Machine {
         Machine::default()
     }
 
+    /// Forgets every cue order Take-The-Last remembered, so the next run of each decision
+    /// starts from gap order again.
+    pub fn forget(&mut self) {
+        self.memory.orders.clear();
+    }
+
     /// Runs `program` with `seed`. `cues` are the host's cues in the order `binding` (from
     /// [`ValidProgram::bind`]) named them.
     pub fn run(
@@ -172,8 +247,6 @@ impl Machine {
         cues: &mut [&mut dyn Cue],
         observer: &mut O,
     ) -> Decision<'_> {
-        let mut rng = Rng::new(options.seed);
-        self.nested_runs = 0;
         let needed = (program.max_depth as usize).min(program.subprograms.len()) + 1;
         if self.frames.len() < needed {
             self.frames.resize_with(needed, Frame::default);
@@ -193,21 +266,19 @@ impl Machine {
         } else {
             self.prepare_entry(program, options)
         };
+        let mut run = Run {
+            program,
+            rng: Rng::new(options.seed),
+            observer,
+            nested_runs: 0,
+            memory: &mut self.memory,
+        };
         let mut host = Host {
             binding: Some(binding),
             cues,
         };
         let result = match prepared {
-            Ok(()) => run_decision(
-                program,
-                program.entry,
-                0,
-                &mut self.frames,
-                &mut rng,
-                &mut host,
-                observer,
-                &mut self.nested_runs,
-            ),
+            Ok(()) => run_decision(&mut run, program.entry, 0, &mut self.frames, &mut host),
             Err(reason) => {
                 if let Some(frame) = self.frames.first_mut() {
                     frame.reset(0);
@@ -215,6 +286,7 @@ impl Machine {
                 Err(reason)
             }
         };
+        self.nested_runs = run.nested_runs;
         self.reason = result.err();
         let (choice, iterations) = self
             .frames
@@ -269,6 +341,15 @@ impl Machine {
     }
 }
 
+/// What one run shares across its decisions and meta-decisions.
+struct Run<'r, O> {
+    program: &'r ValidProgram,
+    rng: Rng,
+    observer: &'r mut O,
+    nested_runs: u32,
+    memory: &'r mut Memory,
+}
+
 /// The host's cues as a run finds them: through the binding. A meta-decision has none (it
 /// reads only meta cues, which the machine computes).
 struct Host<'a, 'c> {
@@ -286,17 +367,14 @@ impl Host<'_, '_> {
 }
 
 /// Runs one decision in `frames[0]`; deeper frames serve its meta-decisions.
-#[allow(clippy::too_many_arguments)]
 fn run_decision<O: Observer>(
-    program: &Program,
+    run: &mut Run<'_, O>,
     id: SubProgramId,
     depth: u32,
     frames: &mut [Frame],
-    rng: &mut Rng,
     cues: &mut Host<'_, '_>,
-    observer: &mut O,
-    nested_runs: &mut u32,
 ) -> Result<(), RejectReason> {
+    let program = run.program;
     let Some(sub) = program.subprograms.get(id.index()) else {
         return Err(malformed("a sub-program does not exist"));
     };
@@ -304,33 +382,22 @@ fn run_decision<O: Observer>(
         return Err(RejectReason::NestingTooDeep);
     };
     frame.reset(sub.gap.cues.len());
-    observer.event(Event::Start {
+    run.observer.event(Event::Start {
         depth,
         decision: &sub.name,
     });
-    let result = iterate(
-        program,
-        id,
-        sub,
-        depth,
-        frame,
-        deeper,
-        rng,
-        cues,
-        observer,
-        nested_runs,
-    );
-    if matches!(
-        result,
-        Err(RejectReason::NoAlternatives
-            | RejectReason::NoCues
-            | RejectReason::CueFailed { .. }
-            | RejectReason::Malformed { .. }
-            | RejectReason::NestingTooDeep)
-    ) {
-        frame.taken.clear();
+    let result = iterate(run, id, sub, depth, frame, deeper, cues);
+    match &result {
+        Ok(()) if frame.remembers => {
+            let deciding = frame.w.get(frame.w_fresh..).unwrap_or(&[]);
+            run.memory
+                .decided(program.id(), id, sub.gap.cues.len(), deciding);
+        }
+        Ok(()) => {}
+        Err(reason) if reason.is_fault() || reason.leaves_no_choice() => frame.taken.clear(),
+        Err(_) => {}
     }
-    observer.event(Event::Finish {
+    run.observer.event(Event::Finish {
         depth,
         accepted: result.is_ok(),
         reason: result.as_ref().err(),
@@ -339,25 +406,44 @@ fn run_decision<O: Observer>(
     result
 }
 
-#[allow(clippy::too_many_arguments)]
+impl RejectReason {
+    /// Whether the reason is a fault of a cue, a host component or the program (rather than a
+    /// decision that found nothing acceptable).
+    fn is_fault(&self) -> bool {
+        matches!(
+            self,
+            RejectReason::CueFailed { .. }
+                | RejectReason::ComponentFailed { .. }
+                | RejectReason::GuaranteeBroken { .. }
+                | RejectReason::Malformed { .. }
+        )
+    }
+
+    /// Whether the decision stopped before it had a choice to report.
+    fn leaves_no_choice(&self) -> bool {
+        matches!(
+            self,
+            RejectReason::NoAlternatives | RejectReason::NoCues | RejectReason::NestingTooDeep
+        )
+    }
+}
+
 fn iterate<O: Observer>(
-    program: &Program,
+    run: &mut Run<'_, O>,
     id: SubProgramId,
     sub: &SubProgram,
     depth: u32,
     frame: &mut Frame,
     deeper: &mut [Frame],
-    rng: &mut Rng,
     cues: &mut Host<'_, '_>,
-    observer: &mut O,
-    nested_runs: &mut u32,
 ) -> Result<(), RejectReason> {
+    let program = run.program;
     loop {
         if frame.iterations >= sub.max_iterations {
             return Err(RejectReason::IterationLimit);
         }
         frame.iterations += 1;
-        observer.event(Event::Iteration {
+        run.observer.event(Event::Iteration {
             depth,
             iteration: frame.iterations,
         });
@@ -395,7 +481,24 @@ fn iterate<O: Observer>(
                         frame.alternatives,
                         &mut frame.c,
                     );
-                    observer.event(Event::Alternatives {
+                    run.observer.event(Event::Alternatives {
+                        depth,
+                        choice_set: &frame.c,
+                    });
+                }
+                Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { capacity }) => {
+                    frame.c_prev.clear();
+                    frame.c_prev.extend_from_slice(&frame.c);
+                    components::keep_untaken(
+                        capacity.get(),
+                        &frame.c_prev,
+                        &frame.taken,
+                        &mut frame.next_unfetched,
+                        frame.alternatives,
+                        &mut frame.c,
+                        &mut frame.scratch,
+                    );
+                    run.observer.event(Event::Alternatives {
                         depth,
                         choice_set: &frame.c,
                     });
@@ -409,91 +512,91 @@ fn iterate<O: Observer>(
                     } else {
                         &[]
                     };
+                    frame.w_fresh = prev.len();
                     components::fetch(reuse, iter_add.get(), prev, &mut frame.used, &mut frame.w);
-                    observer.event(Event::Cues {
+                    run.observer.event(Event::Cues {
+                        depth,
+                        working_set: &frame.w,
+                    });
+                }
+                Step::UpdateCues(UpdateCues::FetchOrdered {
+                    order,
+                    reuse,
+                    iter_add,
+                }) => {
+                    let prev: &[u32] = if reuse {
+                        frame.w_prev.clear();
+                        frame.w_prev.extend_from_slice(&frame.w);
+                        &frame.w_prev
+                    } else {
+                        &[]
+                    };
+                    frame.w_fresh = prev.len();
+                    frame.validities.clear();
+                    if order == CueOrder::Validity {
+                        frame
+                            .validities
+                            .extend(sub.gap.cues.iter().map(|c| c.validity.unwrap_or(f64::NAN)));
+                    }
+                    let memory = if order == CueOrder::Last {
+                        frame.remembers = true;
+                        run.memory.order(program.id(), id)
+                    } else {
+                        &[]
+                    };
+                    components::fetch_ordered(
+                        order,
+                        reuse,
+                        iter_add.get(),
+                        prev,
+                        &mut frame.used,
+                        &frame.validities,
+                        memory,
+                        &mut run.rng,
+                        &mut frame.w,
+                        &mut frame.scratch,
+                    );
+                    run.observer.event(Event::Cues {
                         depth,
                         working_set: &frame.w,
                     });
                 }
                 Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
-                    frame.w.clear();
-                    if depth >= program.max_depth {
-                        return Err(RejectReason::NestingTooDeep);
-                    }
-                    let Some(child) = deeper.first_mut() else {
-                        return Err(RejectReason::NestingTooDeep);
-                    };
-                    child.alt_map.clear();
-                    child.meta_validity.clear();
-                    for (j, used) in frame.used.iter().enumerate() {
-                        if !used {
-                            child.alt_map.push(j as u32);
-                            let validity = sub.gap.cues.get(j).and_then(|c| c.validity);
-                            child.meta_validity.push(validity.unwrap_or(f64::NAN));
-                        }
-                    }
-                    child.alternatives = child.alt_map.len();
-                    child.parent = Some(id);
-                    *nested_runs += 1;
-                    let result = run_decision(
-                        program,
-                        decision,
-                        depth + 1,
-                        deeper,
-                        rng,
-                        &mut Host {
-                            binding: None,
-                            cues: &mut [],
-                        },
-                        observer,
-                        nested_runs,
-                    );
-                    match result {
-                        Ok(()) => {
-                            if let Some(child) = deeper.first() {
-                                for &a in &child.taken {
-                                    if let Some(&cue) = child.alt_map.get(a as usize) {
-                                        frame.w.push(cue);
-                                        if let Some(flag) = frame.used.get_mut(cue as usize) {
-                                            *flag = true;
-                                        }
-                                    }
-                                }
-                            }
-                        }
-                        // A failing cue is a fault worth reporting; any other rejection of the
-                        // meta-decision just leaves no cues.
-                        Err(
-                            reason @ (RejectReason::CueFailed { .. }
-                            | RejectReason::Malformed { .. }),
-                        ) => {
-                            return Err(reason);
-                        }
-                        Err(_) => {}
-                    }
-                    observer.event(Event::Cues {
-                        depth,
-                        working_set: &frame.w,
-                    });
+                    take_the_best(run, id, sub, depth, frame, deeper, decision)?;
                 }
                 Step::Assess(_) => {
-                    assess(program, sub, frame, rng, cues)?;
-                    observer.event(Event::Assessed {
+                    assess(program, sub, frame, &mut run.rng, cues)?;
+                    run.observer.event(Event::Assessed {
                         depth,
                         rows: n,
                         matrix: &frame.m,
                     });
                 }
                 Step::Aggregate(agg) => {
+                    // Only Franklin's rule and log-odds read the validities.
+                    frame.validities.clear();
+                    if matches!(
+                        agg,
+                        crate::program::Aggregate::Franklin | crate::program::Aggregate::LogOdds
+                    ) {
+                        frame.validities.extend(frame.w.iter().map(|&j| {
+                            sub.gap
+                                .cues
+                                .get(j as usize)
+                                .and_then(|c| c.validity)
+                                .unwrap_or(f64::NAN)
+                        }));
+                    }
                     frame.e_cols = components::aggregate(
                         agg,
                         &frame.m,
                         n,
                         &frame.weights,
+                        &frame.validities,
                         &mut frame.e,
                         &mut frame.scratch,
                     );
-                    observer.event(Event::Aggregated {
+                    run.observer.event(Event::Aggregated {
                         depth,
                         rows: n,
                         matrix: &frame.e,
@@ -508,7 +611,7 @@ fn iterate<O: Observer>(
                         &mut frame.ranks,
                         &mut frame.scratch,
                     );
-                    observer.event(Event::Ordered {
+                    run.observer.event(Event::Ordered {
                         depth,
                         ranks: &frame.ranks,
                     });
@@ -517,7 +620,9 @@ fn iterate<O: Observer>(
                     components::take(
                         take,
                         &frame.ranks,
-                        rng,
+                        &frame.m,
+                        &frame.weights,
+                        &mut run.rng,
                         &mut frame.taken_pos,
                         &mut frame.scratch,
                     );
@@ -528,7 +633,7 @@ fn iterate<O: Observer>(
                             .iter()
                             .filter_map(|&p| frame.c.get(p as usize).copied()),
                     );
-                    observer.event(Event::Taken {
+                    run.observer.event(Event::Taken {
                         depth,
                         choice: &frame.taken,
                     });
@@ -542,11 +647,12 @@ fn iterate<O: Observer>(
                         &frame.w,
                         &sub.gap.quality,
                     );
-                    observer.event(Event::Accept {
+                    run.observer.event(Event::Accept {
                         depth,
                         accepted: frame.accepted,
                     });
                 }
+                Step::Host(step) => host_step(run, sub, depth, frame, step)?,
             }
             match state.next {
                 Transition::Continue(next) => at = next,
@@ -564,6 +670,287 @@ fn iterate<O: Observer>(
                 Transition::AcceptOrLoop { .. } => break,
             }
         }
+    }
+}
+
+/// UPDATE_CUES (`take_the_best`): runs the meta-decision over the unused cues in the next
+/// frame and takes its choice as W.
+fn take_the_best<O: Observer>(
+    run: &mut Run<'_, O>,
+    id: SubProgramId,
+    sub: &SubProgram,
+    depth: u32,
+    frame: &mut Frame,
+    deeper: &mut [Frame],
+    decision: SubProgramId,
+) -> Result<(), RejectReason> {
+    frame.w.clear();
+    frame.w_fresh = 0;
+    if depth >= run.program.max_depth {
+        return Err(RejectReason::NestingTooDeep);
+    }
+    let Some(child) = deeper.first_mut() else {
+        return Err(RejectReason::NestingTooDeep);
+    };
+    child.alt_map.clear();
+    child.meta_validity.clear();
+    for (j, used) in frame.used.iter().enumerate() {
+        if !used {
+            child.alt_map.push(j as u32);
+            let validity = sub.gap.cues.get(j).and_then(|c| c.validity);
+            child.meta_validity.push(validity.unwrap_or(f64::NAN));
+        }
+    }
+    child.alternatives = child.alt_map.len();
+    child.parent = Some(id);
+    run.nested_runs += 1;
+    let mut no_cues = Host {
+        binding: None,
+        cues: &mut [],
+    };
+    let result = run_decision(run, decision, depth + 1, deeper, &mut no_cues);
+    match result {
+        Ok(()) => {
+            if let Some(child) = deeper.first() {
+                for &a in &child.taken {
+                    if let Some(&cue) = child.alt_map.get(a as usize) {
+                        frame.w.push(cue);
+                        if let Some(flag) = frame.used.get_mut(cue as usize) {
+                            *flag = true;
+                        }
+                    }
+                }
+            }
+        }
+        // A fault is worth reporting; any other rejection of the meta-decision just leaves
+        // no cues.
+        Err(reason) if reason.is_fault() => return Err(reason),
+        Err(_) => {}
+    }
+    run.observer.event(Event::Cues {
+        depth,
+        working_set: &frame.w,
+    });
+    Ok(())
+}
+
+/// A host component's step: calls the implementation, checks what it wrote, and moves it
+/// where the built-in step of its slot would have put it.
+fn host_step<O: Observer>(
+    run: &mut Run<'_, O>,
+    sub: &SubProgram,
+    depth: u32,
+    frame: &mut Frame,
+    step: HostStep,
+) -> Result<(), RejectReason> {
+    let program = run.program;
+    let (Some(spec), Some(component)) = (
+        program.components.get(step.index as usize),
+        program.component(step.index),
+    ) else {
+        return Err(malformed("a host step names no registered component"));
+    };
+    let failed = |e: crate::ComponentError| RejectReason::ComponentFailed {
+        component: spec.id.clone(),
+        message: e.message,
+    };
+    let broken = |message: String| RejectReason::GuaranteeBroken {
+        component: spec.id.clone(),
+        message,
+    };
+    let n = frame.c.len();
+    let slot = step.slot.index();
+    let inputs = Inputs {
+        gap: &sub.gap,
+        params: Params(&spec.params),
+        iteration: frame.iterations,
+        alternatives: frame.alternatives,
+        choice_set: &frame.c,
+        working_set: &frame.w,
+        used: &frame.used,
+        matrix: if slot > 2 { &frame.m } else { &[] },
+        evaluation: if slot > 3 { &frame.e } else { &[] },
+        evaluation_columns: if slot > 3 { frame.e_cols } else { 0 },
+        ranks: if slot > 4 { &frame.ranks } else { &[] },
+        choice: match slot {
+            0 => &frame.taken,
+            6 => &frame.taken_pos,
+            _ => &[],
+        },
+    };
+    match component {
+        Component::UpdateAlternatives(c) => {
+            frame.host_u32.clear();
+            c.update_alternatives(&inputs, &mut run.rng, &mut frame.host_u32)
+                .map_err(failed)?;
+            distinct_below(
+                &frame.host_u32,
+                frame.alternatives,
+                "alternatives",
+                &mut frame.seen,
+            )
+            .map_err(|m| broken(format!("its choice set {m}")))?;
+            std::mem::swap(&mut frame.c, &mut frame.host_u32);
+            run.observer.event(Event::Alternatives {
+                depth,
+                choice_set: &frame.c,
+            });
+        }
+        Component::UpdateCues(c) => {
+            frame.host_u32.clear();
+            c.update_cues(&inputs, &mut run.rng, &mut frame.host_u32)
+                .map_err(failed)?;
+            distinct_below(&frame.host_u32, sub.gap.cues.len(), "cues", &mut frame.seen)
+                .map_err(|m| broken(format!("its working set {m}")))?;
+            // The cues it adds are the ones the previous working set did not hold.
+            frame.w_fresh = frame
+                .host_u32
+                .iter()
+                .take_while(|j| frame.w.contains(j))
+                .count();
+            std::mem::swap(&mut frame.w, &mut frame.host_u32);
+            for &j in &frame.w {
+                if let Some(flag) = frame.used.get_mut(j as usize) {
+                    *flag = true;
+                }
+            }
+            run.observer.event(Event::Cues {
+                depth,
+                working_set: &frame.w,
+            });
+        }
+        Component::Aggregate(c) => {
+            frame.host_f64.clear();
+            let cols = c
+                .aggregate(&inputs, &mut run.rng, &mut frame.host_f64)
+                .map_err(failed)?;
+            let expected = n.checked_mul(cols);
+            if cols == 0 && n > 0 {
+                return Err(broken("it returned an evaluation with no columns".into()));
+            }
+            if expected != Some(frame.host_f64.len()) {
+                return Err(broken(format!(
+                    "it wrote {} values for {cols} columns of {n} alternatives",
+                    frame.host_f64.len()
+                )));
+            }
+            if let Some(v) = frame.host_f64.iter().find(|v| !v.is_finite()) {
+                return Err(broken(format!("it wrote the non-finite value {v}")));
+            }
+            std::mem::swap(&mut frame.e, &mut frame.host_f64);
+            frame.e_cols = cols;
+            run.observer.event(Event::Aggregated {
+                depth,
+                rows: n,
+                matrix: &frame.e,
+            });
+        }
+        Component::Order(c) => {
+            frame.host_u32.clear();
+            c.order(&inputs, &mut run.rng, &mut frame.host_u32)
+                .map_err(failed)?;
+            if frame.host_u32.len() != n {
+                return Err(broken(format!(
+                    "it wrote {} ranks for {n} alternatives",
+                    frame.host_u32.len()
+                )));
+            }
+            if let Some(r) = frame.host_u32.iter().find(|r| **r as usize >= n) {
+                return Err(broken(format!(
+                    "it wrote rank {r}, but ranks of {n} alternatives are below {n}"
+                )));
+            }
+            std::mem::swap(&mut frame.ranks, &mut frame.host_u32);
+            run.observer.event(Event::Ordered {
+                depth,
+                ranks: &frame.ranks,
+            });
+        }
+        Component::Take(c) => {
+            frame.host_u32.clear();
+            c.take(&inputs, &mut run.rng, &mut frame.host_u32)
+                .map_err(failed)?;
+            if let Some(w) = frame.host_u32.windows(2).find(|w| w[0] >= w[1]) {
+                return Err(broken(format!(
+                    "its choice is not in choice-set order without repeats ({} then {})",
+                    w[0], w[1]
+                )));
+            }
+            if let Some(p) = frame.host_u32.iter().find(|p| **p as usize >= n) {
+                return Err(broken(format!(
+                    "it took position {p} of a choice set of {n}"
+                )));
+            }
+            check_size(spec, frame.host_u32.len()).map_err(broken)?;
+            std::mem::swap(&mut frame.taken_pos, &mut frame.host_u32);
+            frame.taken.clear();
+            frame.taken.extend(
+                frame
+                    .taken_pos
+                    .iter()
+                    .filter_map(|&p| frame.c.get(p as usize).copied()),
+            );
+            run.observer.event(Event::Taken {
+                depth,
+                choice: &frame.taken,
+            });
+        }
+        Component::Accept(c) => {
+            let accepted = c.accept(&inputs).map_err(failed)?;
+            if accepted {
+                check_size(spec, frame.taken_pos.len()).map_err(broken)?;
+                let meets = components::accept(
+                    Accept::Satisficing,
+                    &frame.taken_pos,
+                    &frame.m,
+                    n,
+                    &frame.w,
+                    &sub.gap.quality,
+                );
+                if spec.enforces_quality && !meets {
+                    return Err(broken(
+                        "it accepted a choice that does not meet the gap's quality thresholds"
+                            .into(),
+                    ));
+                }
+            }
+            frame.accepted = accepted;
+            run.observer.event(Event::Accept {
+                depth,
+                accepted: frame.accepted,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// Whether every value is below `bound` and none repeats; otherwise what is wrong, in words
+/// that follow "its choice set" (`what` names the things counted).
+fn distinct_below(
+    values: &[u32],
+    bound: usize,
+    what: &str,
+    seen: &mut Vec<bool>,
+) -> Result<(), String> {
+    seen.clear();
+    seen.resize(bound, false);
+    for &v in values {
+        match seen.get_mut(v as usize) {
+            None => return Err(format!("holds {v}, but there are only {bound} {what}")),
+            Some(true) => return Err(format!("holds {v} twice")),
+            Some(flag) => *flag = true,
+        }
+    }
+    Ok(())
+}
+
+/// Whether a choice of `size` is one the component's size guarantees allow.
+fn check_size(spec: &HostSpec, size: usize) -> Result<(), String> {
+    match spec.sizes {
+        Some(sizes) if !sizes.contains(size) => Err(format!(
+            "its choice has {size} alternatives, which its size guarantee does not allow"
+        )),
+        _ => Ok(()),
     }
 }
 

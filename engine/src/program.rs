@@ -51,6 +51,99 @@ pub struct Program {
     pub max_depth: u32,
     /// Every sub-program.
     pub subprograms: Vec<SubProgram>,
+    /// The host components its host steps run, by index ([`HostStep::index`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub components: Vec<HostSpec>,
+}
+
+/// A host component a program runs: its id (the implementation is the host's), the slot it
+/// fills, its parameter values, and what requirement reasoning trusted it to guarantee, which
+/// the machine checks after every step it takes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct HostSpec {
+    /// The component's id.
+    pub id: String,
+    /// The slot it fills.
+    pub slot: HostSlot,
+    /// Its parameter values, in the library's order.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub params: Vec<(String, Value)>,
+    /// For TAKE and ACCEPT: the sizes of choice its size guarantees allow.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sizes: Option<Sizes>,
+    /// For ACCEPT: whether it claims to enforce the gap's quality thresholds.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub enforces_quality: bool,
+}
+
+/// A parameter value of a component, as the manifest set it.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(untagged)]
+pub enum Value {
+    /// `true` or `false`.
+    Bool(bool),
+    /// A whole number.
+    Int(i64),
+    /// A symbol, such as `"unlimited"`.
+    Symbol(String),
+}
+
+/// The slots host components may fill.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum HostSlot {
+    /// UPDATE_ALTERNATIVES.
+    UpdateAlternatives,
+    /// UPDATE_CUES.
+    UpdateCues,
+    /// AGGREGATE.
+    Aggregate,
+    /// ORDER.
+    Order,
+    /// TAKE.
+    Take,
+    /// ACCEPT.
+    Accept,
+}
+
+impl HostSlot {
+    /// The slot's position in the loop (0 = update alternatives).
+    pub fn index(self) -> usize {
+        match self {
+            HostSlot::UpdateAlternatives => 0,
+            HostSlot::UpdateCues => 1,
+            HostSlot::Aggregate => 3,
+            HostSlot::Order => 4,
+            HostSlot::Take => 5,
+            HostSlot::Accept => 6,
+        }
+    }
+}
+
+/// A set of choice sizes: bit `k` of the 128 bits (`low` holds 0..64, `high` 64..128) is size
+/// `k`, and bit 127 stands for every size from 127 up.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct Sizes {
+    /// Sizes 0 to 63.
+    pub low: u64,
+    /// Sizes 64 to 126, and 127 for every size from 127 up.
+    pub high: u64,
+}
+
+impl Sizes {
+    /// Whether size `k` is in the set.
+    pub fn contains(self, k: usize) -> bool {
+        let bit = k.min(127);
+        if bit < 64 {
+            self.low & (1 << bit) != 0
+        } else {
+            self.high & (1 << (bit - 64)) != 0
+        }
+    }
 }
 
 /// One decision: its gap and its loop of states.
@@ -218,12 +311,25 @@ pub enum Step {
     Take(Take),
     /// ACCEPT.
     Accept(Accept),
+    /// A host component, run through the implementation the host registered.
+    Host(HostStep),
+}
+
+/// A step of a host component.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct HostStep {
+    /// The slot it fills.
+    pub slot: HostSlot,
+    /// The component, by index into [`Program::components`].
+    pub index: u32,
 }
 
 impl Step {
     /// The slot this step fills, as its position in the loop (0 = update alternatives).
     pub fn slot_index(&self) -> usize {
         match self {
+            Step::Host(h) => h.slot.index(),
             Step::UpdateAlternatives(_) => 0,
             Step::UpdateCues(_) => 1,
             Step::Assess(_) => 2,
@@ -269,6 +375,12 @@ pub enum UpdateAlternatives {
         /// The most alternatives the choice set may hold.
         capacity: Limit,
     },
+    /// `keep_untaken` (literature): the previous choice set minus the previous choice, refilled
+    /// in gap order up to `capacity`: a rejected choice is dropped and the rest ranked again.
+    KeepUntaken {
+        /// The most alternatives the choice set may hold.
+        capacity: Limit,
+    },
 }
 
 /// What `keep` keeps.
@@ -302,6 +414,32 @@ pub enum UpdateCues {
         /// The sub-program to run.
         decision: SubProgramId,
     },
+    /// `fetch` with the unused cues in another order than the gap's (literature components
+    /// `by_validity`, `random_order`, `take_the_last`).
+    FetchOrdered {
+        /// Which order.
+        order: CueOrder,
+        /// Whether the previous working set is kept.
+        reuse: bool,
+        /// The most new cues per iteration.
+        iter_add: Limit,
+    },
+}
+
+/// The order in which an ordered fetch takes the unused cues.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum CueOrder {
+    /// Most valid first (cues without a validity last), ties in gap order: take-the-best's
+    /// order without a meta-decision.
+    Validity,
+    /// A seeded uniform random order, drawn cue by cue (Minimalist).
+    Random,
+    /// The cue that decided the last accepted decision of this program first, then the order
+    /// before (Take-The-Last); the machine remembers it between runs.
+    Last,
 }
 
 /// ASSESS components.
@@ -333,6 +471,13 @@ pub enum Aggregate {
         /// Whether each column is min-max normalised first.
         normalize: bool,
     },
+    /// `franklin` (literature): one column, the sum weighted by the cues' validities.
+    Franklin,
+    /// `log_odds` (literature): one column, the sum weighted by `ln(v / (1 - v))` of each
+    /// cue's validity `v` (naive Bayes).
+    LogOdds,
+    /// `topsis` (literature): one column, TOPSIS closeness to the ideal alternative.
+    Topsis,
 }
 
 /// The operator of `boolean`.
@@ -435,6 +580,10 @@ pub enum Take {
         /// Seeded uniform pick among the tied for `one`.
         random_ties: bool,
     },
+    /// `eliminate_by_aspects` (literature, Tversky 1972): one discriminating aspect (cue),
+    /// drawn with probability proportional to its weight; the alternatives that lack it (value
+    /// at most 0) are dropped.
+    EliminateByAspects,
     /// `eliminate_worst`.
     EliminateWorst {
         /// All tied for worst, or the n worst.
@@ -536,6 +685,14 @@ pub enum ProgramError {
         /// What is wrong.
         message: String,
     },
+    /// A host component the program runs has no implementation among those given (or one
+    /// for another slot).
+    MissingComponent {
+        /// The component's id.
+        id: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A reference that does not fit (a quality bound on a missing cue, a bad meta-decision).
     Inconsistent {
         /// The sub-program.
@@ -579,6 +736,9 @@ impl std::fmt::Display for ProgramError {
                 message,
             } => {
                 write!(f, "`{subprogram}`: {message}")
+            }
+            ProgramError::MissingComponent { id, message } => {
+                write!(f, "host component `{id}`: {message}")
             }
         }
     }
@@ -636,7 +796,7 @@ impl Program {
         }
         let mut nested = vec![false; count];
         for sub in &self.subprograms {
-            validate_subprogram(sub, &mut nested)?;
+            validate_subprogram(sub, &self.components, &mut nested)?;
         }
         for (i, sub) in self.subprograms.iter().enumerate() {
             let is_meta = sub.gap.alternatives == AlternativesSpec::ParentCues;
@@ -706,7 +866,11 @@ impl Program {
     }
 }
 
-fn validate_subprogram(sub: &SubProgram, nested: &mut [bool]) -> Result<(), ProgramError> {
+fn validate_subprogram(
+    sub: &SubProgram,
+    components: &[HostSpec],
+    nested: &mut [bool],
+) -> Result<(), ProgramError> {
     let name = || sub.name.clone();
     if sub.max_iterations == 0 {
         return Err(ProgramError::NoIterationBound { subprogram: name() });
@@ -728,6 +892,26 @@ fn validate_subprogram(sub: &SubProgram, nested: &mut [bool]) -> Result<(), Prog
                 in_range(next)?
             }
             Transition::AcceptOrLoop { loop_to } => in_range(loop_to)?,
+        }
+        if let Step::Host(h) = state.step {
+            match components.get(h.index as usize) {
+                Some(spec) if spec.slot == h.slot => {}
+                Some(spec) => {
+                    return Err(ProgramError::Inconsistent {
+                        subprogram: name(),
+                        message: format!(
+                            "host component `{}` fills {:?}, but its step stands for {:?}",
+                            spec.id, spec.slot, h.slot
+                        ),
+                    });
+                }
+                None => {
+                    return Err(ProgramError::Inconsistent {
+                        subprogram: name(),
+                        message: format!("host step {} names no component", h.index),
+                    });
+                }
+            }
         }
         if let Step::UpdateCues(UpdateCues::TakeTheBest { decision }) = state.step {
             match nested.get_mut(decision.index()) {

@@ -9,6 +9,7 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::host::{Component, Components};
 use crate::program::{AlternativesSpec, Program, ProgramError};
 
 /// Gives every validated program an identity, so a binding is used with its own program only.
@@ -21,6 +22,8 @@ static NEXT_ID: AtomicU64 = AtomicU64::new(1);
 pub struct ValidProgram {
     program: Program,
     id: u64,
+    /// The implementations of the program's host components, by index.
+    components: Vec<Component>,
 }
 
 impl PartialEq for ValidProgram {
@@ -46,18 +49,62 @@ impl TryFrom<Program> for ValidProgram {
 }
 
 impl ValidProgram {
-    /// Validates a program.
+    /// Validates a program that runs no host components.
     pub fn new(program: Program) -> Result<ValidProgram, ProgramError> {
+        ValidProgram::with_components(program, &Components::new())
+    }
+
+    /// Validates a program and ties each of its host components to its implementation in
+    /// `components`; a host component without one (or with one for another slot) is an error.
+    pub fn with_components(
+        program: Program,
+        components: &Components,
+    ) -> Result<ValidProgram, ProgramError> {
         program.validate()?;
+        let mut tied = Vec::with_capacity(program.components.len());
+        for spec in &program.components {
+            let Some(c) = components.get(&spec.id) else {
+                return Err(ProgramError::MissingComponent {
+                    id: spec.id.clone(),
+                    message: "no implementation is registered; register one by its id".into(),
+                });
+            };
+            if c.slot() != spec.slot {
+                return Err(ProgramError::MissingComponent {
+                    id: spec.id.clone(),
+                    message: format!(
+                        "the registered implementation fills {:?}, the library declares {:?}",
+                        c.slot(),
+                        spec.slot
+                    ),
+                });
+            }
+            tied.push(c.clone());
+        }
         Ok(ValidProgram {
             program,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            components: tied,
         })
     }
 
     /// Parses a program from JSON (checking its format version first) and validates it.
     pub fn from_json(text: &str) -> Result<ValidProgram, ProgramError> {
         ValidProgram::new(Program::parse_json(text)?)
+    }
+
+    /// Parses a program that may run host components from JSON, validates it, and ties its
+    /// host components to `components`.
+    pub fn from_json_with(
+        text: &str,
+        components: &Components,
+    ) -> Result<ValidProgram, ProgramError> {
+        ValidProgram::with_components(Program::parse_json(text)?, components)
+    }
+
+    /// The implementation of host component `index`.
+    pub(crate) fn component(&self, index: u32) -> Option<&Component> {
+        self.components.get(index as usize)
     }
 
     /// The program.

@@ -99,6 +99,7 @@ fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: 1,
+        components: vec![],
         subprograms: vec![SubProgram {
             name: "large".into(),
             gap: GapSpec {

@@ -1038,6 +1038,7 @@ fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: if g.chance(10) { 0 } else { needed },
+        components: vec![],
         subprograms,
     };
     program.validate().unwrap();

@@ -1,5 +1,6 @@
 //! Property tests over random inputs: TAKE's indicator property, dense and faithful ranks,
-//! `size` acceptance, and reproducible runs.
+//! `size` acceptance, reproducible runs, and the literature components' contracts
+//! (`keep_untaken`, the ordered fetches, TOPSIS, elimination by aspects).
 
 #![allow(
     clippy::unwrap_used,
@@ -137,6 +138,9 @@ fn all_aggregates() -> Vec<Aggregate> {
         Aggregate::Boolean(BoolOp::Or),
         Aggregate::Signed(SignedPolicy::Tallying),
         Aggregate::Signed(SignedPolicy::Dawes),
+        Aggregate::Franklin,
+        Aggregate::LogOdds,
+        Aggregate::Topsis,
     ];
     for weighted in [false, true] {
         for normalize in [false, true] {
@@ -156,15 +160,19 @@ proptest! {
             proptest::collection::vec(finite(), n * k).prop_map(move |m| (n, k, m))
         }),
         weights in proptest::collection::vec(finite(), 4),
+        validities in proptest::collection::vec(prop_oneof![Just(f64::NAN), Just(0.0), Just(1.0), 0.0..=1.0f64], 4),
     ) {
         for agg in all_aggregates() {
             let mut e = Vec::new();
-            let cols = components::aggregate(agg, &m, n, &weights, &mut e, &mut Scratch::default());
+            let cols = components::aggregate(agg, &m, n, &weights, &validities, &mut e, &mut Scratch::default());
             prop_assert_eq!(e.len(), n * cols, "{:?}", agg);
             prop_assert!(e.iter().all(|v| v.is_finite()), "{:?}: {:?} from {:?}", agg, e, m);
             if let Aggregate::Sum { weighted: false, normalize: true } = agg {
                 // Each column maps into [0, 1], so the sum lies in [0, k].
                 prop_assert!(e.iter().all(|v| (0.0..=k as f64).contains(v)), "{:?}", e);
+            }
+            if agg == Aggregate::Topsis {
+                prop_assert!(e.iter().all(|v| (0.0..=1.0).contains(v)), "{:?}", e);
             }
             if k == 1 {
                 if let Aggregate::Sum { weighted: false, normalize: true } = agg {
@@ -202,7 +210,7 @@ proptest! {
         components::dense_ranks(&scores, &mut Vec::new(), &mut ranks);
         for t in all_takes() {
             let mut out = Vec::new();
-            components::take(t, &ranks, &mut Rng::new(seed), &mut out, &mut Scratch::default());
+            components::take(t, &ranks, &[], &[], &mut Rng::new(seed), &mut out, &mut Scratch::default());
             // In C order, without repeats.
             prop_assert!(out.windows(2).all(|w| w[0] < w[1]), "{t:?}: {out:?}");
             for &p in &out {
@@ -316,6 +324,7 @@ proptest! {
             format_version: PROGRAM_FORMAT_VERSION,
             entry: SubProgramId(0),
             max_depth: 2,
+            components: vec![],
             subprograms: vec![SubProgram {
                 name: "random".into(),
                 gap: GapSpec {
@@ -349,5 +358,100 @@ proptest! {
         };
         let (a, b) = (run(), run());
         prop_assert_eq!(a, b);
+    }
+}
+
+proptest! {
+    #[test]
+    fn keep_untaken_keeps_exactly_the_untaken_within_capacity(
+        alternatives in 1usize..12,
+        capacity in prop_oneof![Just(usize::MAX), 1usize..6],
+        picks in proptest::collection::vec(any::<bool>(), 12),
+        rounds in 1usize..5,
+    ) {
+        let (mut c, mut cursor, mut s) = (Vec::new(), 0, Scratch::default());
+        components::keep_untaken(capacity, &[], &[], &mut cursor, alternatives, &mut c, &mut s);
+        prop_assert_eq!(c.len(), alternatives.min(capacity));
+        for round in 0..rounds {
+            let taken: Vec<u32> = c.iter().copied().enumerate()
+                .filter(|(i, _)| picks[(i + round) % picks.len()]).map(|(_, a)| a).collect();
+            let prev = c.clone();
+            let before = cursor;
+            components::keep_untaken(capacity, &prev, &taken, &mut cursor, alternatives, &mut c, &mut s);
+            // Nothing taken comes back, nothing repeats, and the untaken are kept in order.
+            prop_assert!(c.iter().all(|a| !taken.contains(a) && (*a as usize) < alternatives));
+            let untaken: Vec<u32> = prev.iter().copied().filter(|a| !taken.contains(a)).collect();
+            let kept = untaken.len().min(capacity);
+            prop_assert_eq!(&c[..kept], &untaken[..kept]);
+            // The rest are fetched for the first time, in gap order.
+            let fetched: Vec<u32> = (before as u32..cursor as u32).collect();
+            prop_assert_eq!(&c[kept..], fetched.as_slice());
+            prop_assert!(c.len() <= capacity);
+        }
+    }
+
+    #[test]
+    fn ordered_fetches_add_unused_cues_once_in_their_order(
+        used0 in proptest::collection::vec(any::<bool>(), 1..8),
+        validities in proptest::collection::vec(prop_oneof![Just(f64::NAN), 0.0..=1.0f64], 8),
+        memory in proptest::collection::vec(0u32..8, 0..8),
+        iter_add in prop_oneof![Just(usize::MAX), 1usize..4],
+        reuse in any::<bool>(),
+        seed in any::<u64>(),
+    ) {
+        let k = used0.len();
+        let validities = &validities[..k];
+        let memory: Vec<u32> = memory.into_iter().filter(|j| (*j as usize) < k).fold(Vec::new(), |mut m, j| {
+            if !m.contains(&j) { m.push(j); }
+            m
+        });
+        let prev = [0u32];
+        for order in [CueOrder::Validity, CueOrder::Random, CueOrder::Last] {
+            let mut used = used0.clone();
+            let mut out = Vec::new();
+            components::fetch_ordered(order, reuse, iter_add, &prev, &mut used, validities, &memory,
+                &mut Rng::new(seed), &mut out, &mut Scratch::default());
+            let fresh = if reuse { &out[1..] } else { &out[..] };
+            let unused = used0.iter().filter(|u| !**u).count();
+            prop_assert_eq!(fresh.len(), unused.min(iter_add), "{:?}", order);
+            for &j in fresh {
+                prop_assert!(!used0[j as usize], "{:?} took used cue {}", order, j);
+                prop_assert!(used[j as usize]);
+            }
+            let mut sorted = fresh.to_vec();
+            sorted.sort_unstable();
+            sorted.dedup();
+            prop_assert_eq!(sorted.len(), fresh.len(), "{:?} repeats a cue", order);
+            if order == CueOrder::Validity {
+                let key = |j: u32| { let v = validities[j as usize]; if v.is_nan() { -1.0 } else { v } };
+                prop_assert!(fresh.windows(2).all(|w| key(w[0]) >= key(w[1])), "{:?}", fresh);
+            }
+        }
+    }
+
+    #[test]
+    fn elimination_by_aspects_keeps_those_with_a_discriminating_aspect(
+        (n, k, m) in matrix(),
+        weights in proptest::collection::vec(prop_oneof![Just(0.0), Just(-1.0), 0.0..5.0f64], 4),
+        seed in any::<u64>(),
+    ) {
+        let mut out = Vec::new();
+        components::take(Take::EliminateByAspects, &vec![0; n], &m, &weights, &mut Rng::new(seed), &mut out, &mut Scratch::default());
+        prop_assert!(!out.is_empty());
+        prop_assert!(out.windows(2).all(|w| w[0] < w[1]));
+        let has = |j: usize, i: usize| at(&m, n, i, j) > 0.0;
+        let discriminating: Vec<usize> = (0..k)
+            .filter(|&j| { let c = (0..n).filter(|&i| has(j, i)).count(); c > 0 && c < n })
+            .collect();
+        if discriminating.is_empty() {
+            prop_assert_eq!(out.len(), n);
+        } else {
+            // Exactly the alternatives having one of the discriminating aspects.
+            let matches = discriminating.iter().any(|&j| {
+                (0..n).filter(|&i| has(j, i)).map(|i| i as u32).collect::<Vec<_>>() == out
+            });
+            prop_assert!(matches, "{:?} from {:?}", out, m);
+            prop_assert!(out.len() < n);
+        }
     }
 }

@@ -60,6 +60,7 @@ fn program() -> Program {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: 4,
+        components: vec![],
         subprograms: vec![sub("pick", steps())],
     }
 }

@@ -133,6 +133,7 @@ fuzz_target!(|p: Problem| {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: 1,
+        components: vec![],
         subprograms: vec![SubProgram {
             name: "fuzz".into(),
             gap: GapSpec {

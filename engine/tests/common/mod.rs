@@ -31,6 +31,7 @@ pub fn objects_program() -> Program {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: 4,
+        components: vec![],
         subprograms: vec![SubProgram {
             name: "decide_on_objects".into(),
             gap: GapSpec {
@@ -112,6 +113,7 @@ pub fn room_program() -> Program {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: 4,
+        components: vec![],
         subprograms: vec![
             SubProgram {
                 name: "decide_on_room".into(),
