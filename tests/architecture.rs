@@ -131,16 +131,23 @@ fn no_crate_has_modules_that_import_each_other() {
     }
 }
 
-/// The built-in components' ids, read from the shipped library (each is in the table).
+/// The built-in components' ids, read from the shipped libraries (each is in the table).
 fn built_in_ids() -> Vec<String> {
-    let text = std::fs::read_to_string("heuristics/library/paper.toml").unwrap();
-    let doc: toml::Table = toml::from_str(&text).unwrap();
-    let ids: Vec<String> = doc["components"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["id"].as_str().unwrap().to_owned())
-        .collect();
+    let mut ids: Vec<String> = Vec::new();
+    for file in [
+        "heuristics/library/paper.toml",
+        "heuristics/library/literature.toml",
+    ] {
+        let text = std::fs::read_to_string(file).unwrap();
+        let doc: toml::Table = toml::from_str(&text).unwrap();
+        ids.extend(
+            doc["components"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c["id"].as_str().unwrap().to_owned()),
+        );
+    }
     for id in &ids {
         assert!(
             satisfice::compiler::builtins::find(id).is_some(),

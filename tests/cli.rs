@@ -192,7 +192,7 @@ fn a_file_reached_twice_is_checked_once() {
     let (_, _, once) = run(&["check", "heuristics"]);
     let (_, _, twice) = run(&["check", "heuristics", "heuristics/decisions"]);
     assert_eq!(once, twice);
-    assert!(once.contains("checked 6 files"), "{once}");
+    assert!(once.contains("checked 7 files"), "{once}");
     // A file with errors, named two ways, reports each error once.
     let (_, once, _) = run(&[
         "check",

@@ -18,18 +18,22 @@ fn enumerate_prints_the_library_and_decision_figures() {
     let (code, out, err) = run(&["enumerate"]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        out.contains("library: 15552 assemblies (3 x 3 x 1 x 9 x 8 x 3 x 8)"),
+        out.contains("library paper: 15552 assemblies (3 x 3 x 1 x 9 x 8 x 3 x 8)"),
         "{out}"
     );
-    assert!(out.contains("parameters: 18 declared, at most 13 active in one assembly"));
+    assert!(out.contains("library literature: 0 assemblies"), "{out}");
     snapshot("enumerate.out", &out);
 
     let (code, out, _) = run(&["enumerate", "--format", "json"]);
     assert_eq!(code, 0);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["library"]["assemblies"], 15552);
-    assert_eq!(v["library"]["declared_params"], 18);
-    assert_eq!(v["library"]["max_active_params"], 13);
+    let paper = &v["libraries"][0];
+    assert_eq!(paper["name"], "paper");
+    assert_eq!(paper["assemblies"], 15552);
+    assert_eq!(paper["declared_params"], 18);
+    assert_eq!(paper["max_active_params"], 13);
+    // All loaded libraries together: more than the paper's alone.
+    assert!(v["library"]["assemblies"].as_u64().unwrap() > 15552);
     let admissible: Vec<(String, u64)> = v["decisions"]
         .as_array()
         .unwrap()
@@ -37,7 +41,7 @@ fn enumerate_prints_the_library_and_decision_figures() {
         .map(|d| {
             (
                 d["id"].as_str().unwrap().to_owned(),
-                d["admissible"].as_u64().unwrap(),
+                d["admissible_by_library"][0]["count"].as_u64().unwrap(),
             )
         })
         .collect();
@@ -195,6 +199,65 @@ fn components_without_an_engine_implementation_do_not_compile() {
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::lower::no-implementation"), "{err}");
     assert!(err.contains("everything"), "{err}");
+}
+
+/// The host-component example's manifests with the shipped libraries.
+const DOCKS: [&str; 4] = [
+    "--manifests",
+    "heuristics/library",
+    "--manifests",
+    "examples/host_component/heuristics",
+];
+
+#[test]
+fn host_components_check_compile_and_explain_but_do_not_run_on_the_command_line() {
+    let with = |args: &[&'static str]| -> Vec<&'static str> {
+        args.iter().chain(DOCKS.iter()).copied().collect()
+    };
+    let (code, _, err) = run(&[
+        "check",
+        "heuristics/library",
+        "examples/host_component/heuristics",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (code, out, err) = run(&with(&["explain", "choose_dock"]));
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"minimax_regret\""), "{out}");
+    // The artifact is data: it names the host component for the embedder to supply.
+    let dir = std::env::temp_dir().join(format!("satisfice-docks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let artifact = dir.join("choose_dock.json");
+    let artifact_arg = artifact.to_str().unwrap().to_owned();
+    let mut args = with(&["compile", "choose_dock", "-o"]);
+    args.insert(3, &artifact_arg);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&artifact).unwrap()).unwrap();
+    assert_eq!(json["components"][0]["id"], "minimax_regret");
+    assert_eq!(json["components"][0]["slot"], "order");
+    std::fs::remove_dir_all(&dir).unwrap();
+    // Running needs the implementation, which only an embedding program has.
+    for command in [
+        &[
+            "run",
+            "choose_dock",
+            "--data",
+            "examples/host_component/data/docks.toml",
+        ][..],
+        &[
+            "explain",
+            "choose_dock",
+            "--data",
+            "examples/host_component/data/docks.toml",
+        ],
+    ] {
+        let (code, out, err) = run(&with(command));
+        assert_eq!(code, 1, "{out}");
+        assert!(err.contains("satisfice::cli::host-component"), "{err}");
+        assert!(err.contains("`minimax_regret`"), "{err}");
+        assert!(err.contains("Catalog::register"), "{err}");
+    }
 }
 
 #[test]

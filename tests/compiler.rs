@@ -126,19 +126,36 @@ fn allows(c: &Component, vals: &[ParamValue], k: i64) -> (bool, bool) {
 }
 
 /// Counts assemblies and admissible ones by trying every combination and every size up to
-/// 40 (every bound in these manifests is far below that).
-fn brute_force(checked: &Checked, gap: Option<&Gap>) -> (u64, u64) {
+/// 40 (every bound in these manifests is far below that), over the components of `library`
+/// (all loaded ones when `None`).
+fn brute_force(checked: &Checked, gap: Option<&Gap>, library: Option<&str>) -> (u64, u64) {
     let size_n = gap.and_then(|g| g.requirements.size.map(|s| s.n));
+    let ws = &checked.workspace;
     let slots = satisfice::compiler::manifest::Slot::ALL.map(|slot| {
-        let comps: Vec<&Component> = checked
-            .workspace
+        let comps: Vec<&Component> = ws
             .components
             .iter()
+            .filter(|c| {
+                library.is_none_or(|name| {
+                    ws.library_of(c)
+                        .is_some_and(|k| ws.libraries[k].name == name)
+                })
+            })
             .map(|c| &c.item)
             .filter(|c| c.slot == slot)
             .collect();
+        // Each variant's sizes (bit k: size k) and quality flag, computed once.
         variants(&comps, size_n)
+            .into_iter()
+            .map(|(c, v)| {
+                let mask = (0..=40i64).fold(0u64, |m, k| m | (u64::from(allows(&c, &v, k).0) << k));
+                (mask, allows(&c, &v, 0).1)
+            })
+            .collect::<Vec<(u64, bool)>>()
     });
+    if slots.iter().any(Vec::is_empty) {
+        return (0, 0);
+    }
     let required = |k: i64| match gap.and_then(|g| g.requirements.size) {
         None => true,
         Some(req) => {
@@ -153,14 +170,13 @@ fn brute_force(checked: &Checked, gap: Option<&Gap>) -> (u64, u64) {
     let needs_quality = gap.is_some_and(|g| !g.requirements.quality.is_empty());
     let (mut total, mut admissible) = (0u64, 0u64);
     let mut index = [0usize; 7];
+    let required_mask = (0..=40i64).fold(0u64, |m, k| m | (u64::from(required(k)) << k));
     'all: loop {
         total += 1;
-        let chosen: Vec<&(Component, Vec<ParamValue>)> =
-            (0..7).map(|s| &slots[s][index[s]]).collect();
-        let accepts = |k: i64| chosen.iter().all(|(c, v)| allows(c, v, k).0);
-        let sizes: Vec<i64> = (0..=40).filter(|&k| accepts(k)).collect();
-        let quality = chosen.iter().any(|(c, v)| allows(c, v, 0).1);
-        if !sizes.is_empty() && sizes.iter().all(|&k| required(k)) && (!needs_quality || quality) {
+        let chosen: Vec<&(u64, bool)> = (0..7).map(|s| &slots[s][index[s]]).collect();
+        let sizes = chosen.iter().fold(u64::MAX >> 23, |m, (mask, _)| m & mask);
+        let quality = chosen.iter().any(|(_, q)| *q);
+        if sizes != 0 && sizes & !required_mask == 0 && (!needs_quality || quality) {
             admissible += 1;
         }
         for s in (0..7).rev() {
@@ -187,8 +203,22 @@ fn enumerate_computes_the_papers_figures_and_brute_force_agrees() {
         .collect();
     let r = report::enumerate(&lib, &decisions, None, 0).unwrap();
 
-    let (total, _) = brute_force(&checked, None);
+    // All loaded libraries together, and each alone.
+    let (total, _) = brute_force(&checked, None, None);
     assert_eq!(r.library.assemblies, total);
+    let names: Vec<&str> = r
+        .libraries
+        .iter()
+        .map(|l| l.name.as_deref().unwrap())
+        .collect();
+    assert_eq!(names, ["paper", "literature"]);
+    for l in &r.libraries {
+        let (alone, _) = brute_force(&checked, None, l.name.as_deref());
+        assert_eq!(l.assemblies, alone, "{names:?}");
+    }
+    // The literature library fills no assess, order or accept slot: it only extends.
+    assert_eq!(r.libraries[1].assemblies, 0);
+    assert!(r.library.assemblies > r.libraries[0].assemblies);
     let declared: usize = checked
         .workspace
         .components
@@ -212,23 +242,30 @@ fn enumerate_computes_the_papers_figures_and_brute_force_agrees() {
     assert_eq!(r.library.max_active_params, most_per_slot);
     for d in &r.decisions {
         let gap = &decision(&checked, &d.id).gap;
-        let (_, admissible) = brute_force(&checked, Some(gap));
+        let (_, admissible) = brute_force(&checked, Some(gap), None);
         assert_eq!(d.admissible, admissible, "{}", d.id);
+        for (l, c) in names.iter().zip(&d.admissible_by_library) {
+            assert_eq!(c.library, *l);
+            let (_, alone) = brute_force(&checked, Some(gap), Some(l));
+            assert_eq!(c.count, alone, "{} with {l} only", d.id);
+        }
     }
 
-    // The paper's figures (section 4.4) and components.md's admissible counts.
+    // The paper's figures (section 4.4) and components.md's admissible counts, for the paper
+    // library alone: the second library leaves them as they were.
+    let paper = &r.libraries[0];
     assert_eq!(
         (
-            r.library.assemblies,
-            r.library.declared_params,
-            r.library.max_active_params
+            paper.assemblies,
+            paper.declared_params,
+            paper.max_active_params
         ),
         (15552, 18, 13)
     );
     let counts: Vec<(&str, u64)> = r
         .decisions
         .iter()
-        .map(|d| (d.id.as_str(), d.admissible))
+        .map(|d| (d.id.as_str(), d.admissible_by_library[0].count))
         .collect();
     assert_eq!(
         counts,

@@ -255,6 +255,7 @@ fn every_code_has_a_test() {
         Code::MetaDecision,
         Code::UnknownRoom,
         Code::StaleSchema,
+        Code::HostComponentRun,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -376,12 +376,8 @@ fn warnings_about(checked: &Checked, decisions: &[&str], io: &mut Io<'_>) {
 }
 
 /// The ids of a compiled program's decisions, the entry first.
-fn decisions_of(compiled: &Compiled) -> Vec<&str> {
-    compiled
-        .selections
-        .iter()
-        .map(|(id, _)| id.as_str())
-        .collect()
+fn decisions_of(selections: &[(String, satisfice_compiler::select::Selection)]) -> Vec<&str> {
+    selections.iter().map(|(id, _)| id.as_str()).collect()
 }
 
 /// What a data-driven run yields: the program, the alternatives' names, the outcome, the trace.
@@ -436,7 +432,11 @@ fn assemble_diagnostic(e: &AssembleError) -> Diagnostic {
     let (code, help) = match e {
         AssembleError::Lower(_) => (
             Code::NoImplementation,
-            "the engine runs the paper library's components, under their ids",
+            "the engine runs the shipped libraries' components, under their ids",
+        ),
+        AssembleError::MissingComponent { .. } => (
+            Code::HostComponentRun,
+            "the command line cannot run host code: embed the engine in your program, register the implementation with `Catalog::register` and run it there (README.md, \"Host components\"); `compile` and `explain` without `--data` work here",
         ),
         AssembleError::UnknownDecision(_) => (
             Code::UnknownDecision,
@@ -519,11 +519,12 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
         return io.fail(diag);
     }
     let catalog = Catalog::new(&checked.workspace);
-    let compiled = match catalog.compile(&args.decision) {
+    // The artifact is data: host components are tied to implementations where it is loaded.
+    let compiled = match catalog.lower(&args.decision) {
         Ok(c) => c,
         Err(e) => return io.fail(assemble_diagnostic(&e)),
     };
-    warnings_about(&checked, &decisions_of(&compiled), io);
+    warnings_about(&checked, &decisions_of(&compiled.selections), io);
     // Never overwrite a file that is not a program artifact unless told to.
     if !args.force {
         if let Ok(existing) = std::fs::read_to_string(&args.output) {
@@ -656,7 +657,7 @@ fn run_run(args: &RunArgs, io: &mut Io<'_>) -> u8 {
     };
     match run_on_data(&checked, &args.decision, &args.data, args.seed) {
         Ok((compiled, names, outcome, _)) => {
-            warnings_about(&checked, &decisions_of(&compiled), io);
+            warnings_about(&checked, &decisions_of(&compiled.selections), io);
             let r = report::RunReport::new(&args.decision, args.seed, &names, &outcome);
             io.result(|| report::render_run(&r), &r);
             run_exit(outcome.accepted)
@@ -678,11 +679,15 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
     let lib = catalog.library();
     let (compiled, run) = match &args.data {
         Some(path) => match run_on_data(&checked, &args.decision, path, args.seed) {
-            Ok((compiled, names, outcome, trace)) => (compiled, Some((names, outcome, trace))),
+            Ok((compiled, names, outcome, trace)) => {
+                let program = compiled.program.into_program();
+                (compiled.selections, Some((names, outcome, trace, program)))
+            }
             Err(diag) => return io.fail(diag),
         },
-        None => match catalog.compile(&args.decision) {
-            Ok(c) => (c, None),
+        // Without data nothing runs, so host components need no implementation.
+        None => match catalog.lower(&args.decision) {
+            Ok(l) => (l.selections, None),
             Err(e) => return io.fail(assemble_diagnostic(&e)),
         },
     };
@@ -695,11 +700,12 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         &satisfice_compiler::manifest::DecisionManifest,
         &satisfice_compiler::select::Selection,
     )> = compiled
-        .selections
         .iter()
         .filter_map(|(id, s)| catalog.decision(id).map(|m| (m, s)))
         .collect();
-    let accepted = run.as_ref().is_none_or(|(_, outcome, _)| outcome.accepted);
+    let accepted = run
+        .as_ref()
+        .is_none_or(|(_, outcome, _, _)| outcome.accepted);
     let report = report::ExplainReport {
         decision: args.decision.clone(),
         admissible,
@@ -707,7 +713,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         selections: report::selection_reports(lib, &decisions),
         run: run
             .as_ref()
-            .map(|(names, outcome, trace)| report::ExplainRun {
+            .map(|(names, outcome, trace, _)| report::ExplainRun {
                 outcome: report::RunReport::new(&args.decision, args.seed, names, outcome),
                 trace: trace.clone(),
             }),
@@ -718,9 +724,9 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
             d.item.id
         );
         text.push_str(&report::render_selection(&report.selections));
-        if let (Some((names, _, trace)), Some(r)) = (&run, &report.run) {
+        if let (Some((names, _, trace, program)), Some(r)) = (&run, &report.run) {
             text.push_str(&format!("\nrun with seed {}\n", args.seed));
-            text.push_str(&report::render_trace(&compiled, names, trace));
+            text.push_str(&report::render_trace(program, names, trace));
             text.push_str(&report::render_run(&r.outcome));
         }
         text

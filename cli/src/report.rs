@@ -8,16 +8,19 @@ use serde::Serialize;
 
 use satisfice_engine::{OwnedDecision, Trace, TraceEvent};
 
-use satisfice_compiler::catalog::Compiled;
 use satisfice_compiler::diagnostic::number;
 use satisfice_compiler::manifest::{DecisionManifest, Gap, Slot};
-use satisfice_compiler::model::{Library, SizeSet, required_sizes};
+use satisfice_compiler::model::{Choice, Library, SizeSet, required_sizes};
 use satisfice_compiler::search::{Flow, Requirement, census, full_domains, search};
 use satisfice_compiler::select::{Plan, SelectError, Selection, Why};
+use satisfice_engine::Program;
 
-/// The library's figures.
+/// The figures of a space of assemblies: one loaded library's, or all of them together.
 #[derive(Clone, Debug, Serialize)]
 pub struct LibraryReport {
+    /// The library's name; `None` for all loaded libraries together.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// Per slot: its name, how many choices it has and its components.
     pub slots: Vec<SlotReport>,
     /// Valid assemblies.
@@ -50,12 +53,25 @@ pub struct DecisionReport {
     pub admissible: u64,
     /// Admissible assemblies under its pins.
     pub admissible_with_pins: u64,
+    /// Per loaded library: the assemblies of its components alone admissible for the gap.
+    pub admissible_by_library: Vec<LibraryCount>,
+}
+
+/// A figure of one library.
+#[derive(Clone, Debug, Serialize)]
+pub struct LibraryCount {
+    /// The library's name.
+    pub library: String,
+    /// The figure.
+    pub count: u64,
 }
 
 /// The output of `satisfice enumerate`.
 #[derive(Clone, Debug, Serialize)]
 pub struct EnumerateReport {
-    /// The library.
+    /// Each loaded library on its own, in library order.
+    pub libraries: Vec<LibraryReport>,
+    /// All loaded libraries together: the space the compiler selects from.
     pub library: LibraryReport,
     /// The decisions.
     pub decisions: Vec<DecisionReport>,
@@ -106,34 +122,35 @@ pub fn enumerate(
         .options(None)
         .map_err(|e| Box::new((String::new(), SelectError::Model(e))))?;
     let domains = full_domains(&options);
-    let all = census(lib, &domains, &Requirement::NONE);
-    let slots = Slot::ALL
-        .iter()
-        .enumerate()
-        .map(|(i, slot)| SlotReport {
-            slot: slot.as_str().to_owned(),
-            choices: all.per_slot[i],
-            components: lib.by_slot[i]
-                .iter()
-                .filter_map(|&c| lib.components.get(c).map(|m| m.def.id.clone()))
-                .collect(),
-        })
+    let library = space_report(lib, &domains, None);
+    let libraries = (0..lib.libraries.len())
+        .map(|k| space_report(lib, &only(lib, &domains, k), Some(k)))
         .collect();
-    let library = LibraryReport {
-        slots,
-        assemblies: all.total,
-        declared_params: lib.declared_params(),
-        max_active_params: all.max_active_params,
-    };
     let mut reports = Vec::new();
     for d in decisions {
         let (admissible, admissible_with_pins) =
             admissible_counts(lib, d).map_err(|e| Box::new((d.id.clone(), e)))?;
+        let options = lib
+            .options(d.gap.requirements.size)
+            .map_err(|e| Box::new((d.id.clone(), SelectError::Model(e))))?;
+        let requirement = satisfice_compiler::select::requirement_of(&d.gap)
+            .map_err(|e| Box::new((d.id.clone(), e)))?;
+        let full = full_domains(&options);
+        let admissible_by_library = lib
+            .libraries
+            .iter()
+            .enumerate()
+            .map(|(k, name)| LibraryCount {
+                library: name.clone(),
+                count: census(lib, &only(lib, &full, k), &requirement).admissible,
+            })
+            .collect();
         reports.push(DecisionReport {
             id: d.id.clone(),
             requirement: requirement_text(&d.gap),
             admissible,
             admissible_with_pins,
+            admissible_by_library,
         });
     }
     let assemblies = match listing {
@@ -162,25 +179,102 @@ pub fn enumerate(
         None => None,
     };
     Ok(EnumerateReport {
+        libraries,
         library,
         decisions: reports,
         assemblies,
     })
 }
 
+/// The choices of `domains` whose component library `k` declares.
+fn only<'c>(lib: &Library, domains: &[Vec<&'c Choice>; 7], k: usize) -> [Vec<&'c Choice>; 7] {
+    std::array::from_fn(|s| {
+        domains[s]
+            .iter()
+            .copied()
+            .filter(|c| {
+                lib.components
+                    .get(c.component)
+                    .is_some_and(|m| m.library == k)
+            })
+            .collect()
+    })
+}
+
+/// The figures of a space: all loaded libraries (`library` = `None`) or library `k`'s
+/// components alone.
+fn space_report(
+    lib: &Library,
+    domains: &[Vec<&Choice>; 7],
+    library: Option<usize>,
+) -> LibraryReport {
+    let all = census(lib, domains, &Requirement::NONE);
+    let ours =
+        |c: usize| library.is_none_or(|k| lib.components.get(c).is_some_and(|m| m.library == k));
+    LibraryReport {
+        name: library.and_then(|k| lib.libraries.get(k).cloned()),
+        slots: Slot::ALL
+            .iter()
+            .enumerate()
+            .map(|(i, slot)| SlotReport {
+                slot: slot.as_str().to_owned(),
+                choices: all.per_slot[i],
+                components: lib.by_slot[i]
+                    .iter()
+                    .filter(|&&c| ours(c))
+                    .filter_map(|&c| lib.components.get(c).map(|m| m.def.id.clone()))
+                    .collect(),
+            })
+            .collect(),
+        assemblies: all.total,
+        declared_params: lib
+            .components
+            .iter()
+            .enumerate()
+            .filter(|(c, _)| ours(*c))
+            .map(|(_, m)| m.def.params.len())
+            .sum(),
+        max_active_params: all.max_active_params,
+    }
+}
+
 /// The `enumerate` report as text.
 pub fn render_enumerate(r: &EnumerateReport) -> String {
     let mut out = String::new();
-    let product: Vec<String> = r
-        .library
-        .slots
-        .iter()
-        .map(|s| s.choices.to_string())
-        .collect();
+    let product = |l: &LibraryReport| -> String {
+        let counts: Vec<String> = l.slots.iter().map(|s| s.choices.to_string()).collect();
+        counts.join(" x ")
+    };
+    let several = r.libraries.len() > 1;
+    if several {
+        for l in &r.libraries {
+            let empty: Vec<&str> = l
+                .slots
+                .iter()
+                .filter(|s| s.choices == 0)
+                .map(|s| s.slot.as_str())
+                .collect();
+            let alone = if empty.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    "; it fills no {}, so it assembles only with another library",
+                    empty.join(", ")
+                )
+            };
+            out.push_str(&format!(
+                "library {}: {} assemblies ({}){alone}\n",
+                l.name.as_deref().unwrap_or("?"),
+                l.assemblies,
+                product(l)
+            ));
+        }
+    }
     out.push_str(&format!(
-        "library: {} assemblies ({})\n",
+        "{}: {} assemblies ({})\n",
+        if several { "all libraries" } else { "library" },
         r.library.assemblies,
-        product.join(" x ")
+        product(&r.library)
     ));
     out.push_str(&format!(
         "parameters: {} declared, at most {} active in one assembly\n\n",
@@ -196,15 +290,35 @@ pub fn render_enumerate(r: &EnumerateReport) -> String {
         ));
     }
     if !r.decisions.is_empty() {
-        out.push_str(&format!(
-            "\n  {:<20} {:<24} {:>10} {:>10}\n",
+        let names: Vec<&str> = if several {
+            r.libraries
+                .iter()
+                .filter_map(|l| l.name.as_deref())
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let mut header = format!(
+            "\n  {:<20} {:<24} {:>10} {:>10}",
             "decision", "requirement", "admissible", "with pins"
-        ));
+        );
+        for n in &names {
+            header.push_str(&format!(" {:>16}", format!("{n} only")));
+        }
+        out.push_str(&header);
+        out.push('\n');
         for d in &r.decisions {
-            out.push_str(&format!(
-                "  {:<20} {:<24} {:>10} {:>10}\n",
+            let mut line = format!(
+                "  {:<20} {:<24} {:>10} {:>10}",
                 d.id, d.requirement, d.admissible, d.admissible_with_pins
-            ));
+            );
+            if several {
+                for c in &d.admissible_by_library {
+                    line.push_str(&format!(" {:>16}", c.count));
+                }
+            }
+            out.push_str(&line);
+            out.push('\n');
         }
     }
     if let Some(list) = &r.assemblies {
@@ -333,7 +447,7 @@ fn why_text(why: Why, d: &DecisionManifest) -> String {
                 .map(choice_text)
                 .unwrap_or_default()
         ),
-        Why::Default => "widest admissible, first in library order".to_owned(),
+        Why::Default => "most progress, then widest admissible, first in library order".to_owned(),
     }
 }
 
@@ -367,6 +481,8 @@ pub struct SelectionReport {
     pub requirement: String,
     /// The assembly in the paper's names, every parameter shown.
     pub assembly: Vec<String>,
+    /// What the assembly does after a rejected iteration, in words.
+    pub after_rejection: String,
     /// Per slot: the component and why.
     pub slots: Vec<SlotPick>,
     /// Preferences (1-based, as written) that matched no admissible assembly.
@@ -407,6 +523,12 @@ pub fn selection_reports(
                 .iter()
                 .map(|c| lib.describe_full(&c.choice))
                 .collect(),
+            after_rejection: satisfice_compiler::progress::of_assembly(
+                &std::array::from_fn(|s| &selection.slots[s].choice),
+                satisfice_compiler::progress::has_validities(&d.gap),
+            )
+            .describe()
+            .to_owned(),
             slots: Slot::ALL
                 .iter()
                 .zip(&selection.slots)
@@ -463,6 +585,7 @@ pub fn render_selection(reports: &[SelectionReport]) -> String {
             r.decision, r.requirement
         ));
         out.push_str(&format!("  assembly: {}\n", r.assembly.join("  ")));
+        out.push_str(&format!("  after a rejection: {}\n", r.after_rejection));
         for pick in &r.slots {
             let pairs = |m: &serde_json::Map<String, serde_json::Value>| -> Vec<String> {
                 m.iter().map(|(k, v)| format!("{k} = {v}")).collect()
@@ -536,8 +659,8 @@ pub fn admissible_counts(lib: &Library, d: &DecisionManifest) -> Result<(u64, u6
 }
 
 /// A traced run of the entry decision as tables, one per iteration.
-pub fn render_trace(compiled: &Compiled, alternatives: &[String], trace: &Trace) -> String {
-    let entry = compiled.program.subprograms.first();
+pub fn render_trace(program: &Program, alternatives: &[String], trace: &Trace) -> String {
+    let entry = program.subprograms.first();
     let cue_names: Vec<String> = entry
         .map(|s| s.gap.cues.iter().map(|c| c.name.clone()).collect())
         .unwrap_or_default();

@@ -9,7 +9,7 @@
 
 use satisfice_engine::SubProgramId;
 use satisfice_engine::program::{
-    Accept, Aggregate, Assess, BoolOp, CondorcetPolicy, DominatingPolicy, EliminateCount,
+    Accept, Aggregate, Assess, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy, EliminateCount,
     KeepPolicy, Limit, Order, SignedPolicy, SizeRel, Step, Take, TakeCount, UpdateAlternatives,
     UpdateCues,
 };
@@ -84,7 +84,18 @@ pub fn find(id: &str) -> Option<&'static Builtin> {
     BUILTINS.iter().find(|b| b.id == id)
 }
 
-/// Every built-in component, in slot order: the paper library of `components.md` section 3.
+/// An ordered fetch (`by_validity`, `random_order`, `take_the_last`).
+fn ordered(a: &Args<'_>, order: CueOrder) -> Option<Step> {
+    Some(Step::UpdateCues(UpdateCues::FetchOrdered {
+        order,
+        reuse: a.boolean("reuse")?,
+        iter_add: a.limit("iter_add")?,
+    }))
+}
+
+/// Every built-in component: the paper library of `components.md` section 3 in slot order,
+/// then the literature library (`heuristics/library/literature.toml`, documented in README.md)
+/// in slot order.
 pub const BUILTINS: &[Builtin] = &[
     Builtin {
         id: "keep",
@@ -293,5 +304,78 @@ pub const BUILTINS: &[Builtin] = &[
                 n: a.count("n")?,
             }))
         },
+    },
+    // The literature library.
+    Builtin {
+        id: "keep_untaken",
+        slot: Slot::UpdateAlternatives,
+        params: &["capacity"],
+        nested: false,
+        lower: |a| {
+            Some(Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken {
+                capacity: a.limit("capacity")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "one_at_a_time",
+        slot: Slot::UpdateCues,
+        params: &["reuse"],
+        nested: false,
+        lower: |a| {
+            Some(Step::UpdateCues(UpdateCues::Fetch {
+                reuse: a.boolean("reuse")?,
+                iter_add: Limit::AtMost(1),
+            }))
+        },
+    },
+    Builtin {
+        id: "by_validity",
+        slot: Slot::UpdateCues,
+        params: &["reuse", "iter_add"],
+        nested: false,
+        lower: |a| ordered(a, CueOrder::Validity),
+    },
+    Builtin {
+        id: "random_order",
+        slot: Slot::UpdateCues,
+        params: &["reuse", "iter_add"],
+        nested: false,
+        lower: |a| ordered(a, CueOrder::Random),
+    },
+    Builtin {
+        id: "take_the_last",
+        slot: Slot::UpdateCues,
+        params: &["reuse", "iter_add"],
+        nested: false,
+        lower: |a| ordered(a, CueOrder::Last),
+    },
+    Builtin {
+        id: "franklin",
+        slot: Slot::Aggregate,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Aggregate(Aggregate::Franklin)),
+    },
+    Builtin {
+        id: "log_odds",
+        slot: Slot::Aggregate,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Aggregate(Aggregate::LogOdds)),
+    },
+    Builtin {
+        id: "topsis",
+        slot: Slot::Aggregate,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Aggregate(Aggregate::Topsis)),
+    },
+    Builtin {
+        id: "eliminate_by_aspects",
+        slot: Slot::Take,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Take(Take::EliminateByAspects)),
     },
 ];

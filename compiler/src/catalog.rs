@@ -6,6 +6,13 @@
 //! as Rust values and lowers it, with its meta-decisions, to an engine [`ValidProgram`], without
 //! parsing any TOML: this is how a host assembles new heuristics at run time.
 //!
+//! A library may declare host components (`host = true`), which the host implements in Rust.
+//! [`Catalog::register`] gives the catalog their implementations; [`Catalog::compile`] and
+//! [`Catalog::assemble`] tie every host step of the program to its implementation and fail
+//! with [`AssembleError::MissingComponent`] when one was not registered.
+//! [`Catalog::lower`] stops before that: the program as data, as `satisfice compile` writes
+//! it.
+//!
 //! ```
 //! use satisfice_compiler::Catalog;
 //! use satisfice_compiler::manifest::{Alternatives, Heuristic};
@@ -23,7 +30,8 @@
 use std::collections::{BTreeMap, HashMap};
 use std::sync::{Arc, Mutex};
 
-use satisfice_engine::{ProgramError, ValidProgram};
+use satisfice_engine::host::{Component, Components};
+use satisfice_engine::{Program, ProgramError, ValidProgram};
 
 use crate::lower::{self, LowerError, Lowerable};
 use crate::manifest::{DecisionManifest, Gap, Heuristic, SizeRelation, SizeRequirement};
@@ -54,6 +62,14 @@ pub enum AssembleError {
     /// The lowered program does not validate. `satisfice check` rules out every cause a
     /// manifest can have, so this is a bug.
     Invalid(ProgramError),
+    /// The program runs a host component that has no registered implementation (or one for
+    /// another slot).
+    MissingComponent {
+        /// The component's id.
+        id: String,
+        /// What is wrong.
+        message: String,
+    },
 }
 
 impl std::fmt::Display for AssembleError {
@@ -73,6 +89,9 @@ impl std::fmt::Display for AssembleError {
                 "`{d}` is a meta-decision: it chooses cues for the decision that runs it, and cannot run on its own"
             ),
             AssembleError::Invalid(_) => f.write_str("the compiled program does not validate"),
+            AssembleError::MissingComponent { id, message } => {
+                write!(f, "host component `{id}`: {message}")
+            }
         }
     }
 }
@@ -98,6 +117,51 @@ pub struct Compiled {
     pub selections: Vec<(String, Selection)>,
 }
 
+/// A lowered decision: the program as data, not yet tied to host implementations, and the
+/// selection of each of its decisions.
+#[derive(Clone, Debug)]
+pub struct Lowered {
+    /// The program, which validates apart from its host components' implementations.
+    pub program: Program,
+    /// `(decision id, selection)` for the entry and each nested decision, in sub-program order.
+    pub selections: Vec<(String, Selection)>,
+}
+
+/// Why a host component's implementation cannot be registered.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RegisterError {
+    /// The library declares no component of this id.
+    Unknown(String),
+    /// The component is not declared `host = true`: the engine runs its own.
+    NotHost(String),
+    /// The implementation fills another slot than the declaration.
+    WrongSlot {
+        /// The component.
+        id: String,
+        /// The slot the library declares.
+        declared: crate::manifest::Slot,
+    },
+}
+
+impl std::fmt::Display for RegisterError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RegisterError::Unknown(id) => write!(f, "the library declares no component `{id}`"),
+            RegisterError::NotHost(id) => write!(
+                f,
+                "`{id}` is not a host component (declare it with `host = true`)"
+            ),
+            RegisterError::WrongSlot { id, declared } => write!(
+                f,
+                "the implementation of `{id}` fills another slot than `{declared}`, which the library declares"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RegisterError {}
+
 /// A gap's size requirement as a cache key (`None`: no requirement).
 type SizeKey = Option<(SizeRelation, u32)>;
 
@@ -111,6 +175,8 @@ pub struct Catalog {
     /// The library's candidates depend only on the gap's size requirement, so they are built
     /// once per requirement (run-time assembly would otherwise spend most of its time there).
     candidates: Mutex<HashMap<SizeKey, Arc<Candidates>>>,
+    /// The host components' implementations.
+    components: Components,
 }
 
 impl Catalog {
@@ -124,7 +190,40 @@ impl Catalog {
                 .map(|d| (d.item.id.clone(), d.item.clone()))
                 .collect(),
             candidates: Mutex::new(HashMap::new()),
+            components: Components::new(),
         }
+    }
+
+    /// Registers the implementation of host component `id` (replacing one registered
+    /// before). Selection does not depend on implementations, so registering never changes
+    /// which assembly a decision gets.
+    pub fn register(
+        &mut self,
+        id: &str,
+        component: Component,
+    ) -> Result<&mut Catalog, RegisterError> {
+        let def = self
+            .library
+            .find(id)
+            .and_then(|i| self.library.components.get(i))
+            .map(|c| &c.def)
+            .ok_or_else(|| RegisterError::Unknown(id.to_owned()))?;
+        if !def.host {
+            return Err(RegisterError::NotHost(id.to_owned()));
+        }
+        if crate::lower::host_slot(def.slot) != Some(component.slot()) {
+            return Err(RegisterError::WrongSlot {
+                id: id.to_owned(),
+                declared: def.slot,
+            });
+        }
+        self.components.register(id, component);
+        Ok(self)
+    }
+
+    /// The registered host components' implementations.
+    pub fn components(&self) -> &Components {
+        &self.components
     }
 
     /// The library's candidates for a size requirement, from the cache when they were built
@@ -184,6 +283,16 @@ impl Catalog {
         self.assemble_all(id, &d.gap, &d.heuristic)
     }
 
+    /// Selects and lowers a decision of the catalog without tying its host components to
+    /// implementations: the program as data (what `satisfice compile` writes).
+    pub fn lower(&self, id: &str) -> Result<Lowered, AssembleError> {
+        let d = self
+            .decisions
+            .get(id)
+            .ok_or_else(|| AssembleError::UnknownDecision(id.to_owned()))?;
+        self.lower_all(id, &d.gap, &d.heuristic)
+    }
+
     /// Compiles a decision of the catalog with its gap's alternatives replaced.
     pub fn compile_with_alternatives(
         &self,
@@ -205,6 +314,27 @@ impl Catalog {
         gap: &Gap,
         heuristic: &Heuristic,
     ) -> Result<Compiled, AssembleError> {
+        let lowered = self.lower_all(name, gap, heuristic)?;
+        let program = ValidProgram::with_components(lowered.program, &self.components).map_err(
+            |e| match e {
+                ProgramError::MissingComponent { id, message } => {
+                    AssembleError::MissingComponent { id, message }
+                }
+                other => AssembleError::Invalid(other),
+            },
+        )?;
+        Ok(Compiled {
+            program,
+            selections: lowered.selections,
+        })
+    }
+
+    fn lower_all(
+        &self,
+        name: &str,
+        gap: &Gap,
+        heuristic: &Heuristic,
+    ) -> Result<Lowered, AssembleError> {
         if matches!(&gap.alternatives, crate::manifest::Alternatives::From(s) if s.from == crate::manifest::AlternativesFrom::ParentCues)
         {
             return Err(AssembleError::MetaEntry(name.to_owned()));
@@ -268,8 +398,8 @@ impl Catalog {
             order.iter().position(|(n, _)| n == id)
         })
         .map_err(AssembleError::Lower)?;
-        let program = ValidProgram::new(program).map_err(AssembleError::Invalid)?;
-        Ok(Compiled {
+        program.validate().map_err(AssembleError::Invalid)?;
+        Ok(Lowered {
             program,
             selections: order,
         })

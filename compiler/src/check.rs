@@ -1,7 +1,7 @@
 //! `satisfice check`: load, validate, resolve and lint manifests, returning every diagnostic.
 //!
 //! This is the front end every other command starts from: it loads the given paths or texts
-//! ([`crate::syntax::load`]), adds the shipped paper library when they hold no library of
+//! ([`crate::syntax::load`]), adds the shipped libraries when they hold no library of
 //! their own and the shipped take-the-best when it is run but not declared, resolves the
 //! result ([`crate::resolve`]) and lints it ([`crate::lint`]). [`Catalog::shipped`] and
 //! [`Catalog::from_paths`] build a catalog from checked manifests in one call.
@@ -78,7 +78,7 @@ impl Checked {
 }
 
 impl Catalog {
-    /// A catalog of the shipped paper library and decisions, built into the binary.
+    /// A catalog of the shipped libraries and decisions, built into the binary.
     pub fn shipped() -> Result<Catalog, CheckError> {
         let texts: Vec<(&str, &str)> = shipped::LIBRARY
             .iter()
@@ -89,7 +89,7 @@ impl Catalog {
     }
 
     /// A catalog of manifest files and folders, checked as `satisfice check` checks them
-    /// (the built-in paper library and take-the-best fill in as there).
+    /// (the shipped libraries and take-the-best fill in as there).
     pub fn from_paths<P: AsRef<std::path::Path>>(paths: &[P]) -> Result<Catalog, CheckError> {
         let paths: Vec<PathBuf> = paths.iter().map(|p| p.as_ref().to_path_buf()).collect();
         check_paths(&paths).into_catalog()

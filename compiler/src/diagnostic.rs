@@ -88,6 +88,9 @@ codes! {
     BadGuarantee => "resolve::bad-guarantee",
     /// A component with a built-in's id but another slot, or without the parameters it reads.
     BuiltinMismatch => "resolve::builtin-mismatch",
+    /// A host component the host cannot implement: a built-in's id, `assess`, or a nested
+    /// decision.
+    HostComponent => "resolve::host-component",
     /// A cue that the gap does not declare.
     UnknownCue => "resolve::unknown-cue",
     /// An alternative that the gap does not declare.
@@ -114,6 +117,9 @@ codes! {
     NeverAccepts => "lint::never-accepts",
     /// The loop repeats the same choice set and cues, so it cannot make progress.
     NoProgress => "lint::no-progress",
+    /// The selected assembly gives up after one rejected iteration, though the gap has quality
+    /// thresholds that a later iteration might meet.
+    GivesUp => "lint::gives-up",
     /// A cue of the gap that the heuristic never uses.
     UnusedCue => "lint::unused-cue",
     /// A preference that matches no admissible assembly.
@@ -130,6 +136,8 @@ codes! {
     OutputExists => "cli::output-exists",
     /// A meta-decision named as the decision to compile or run.
     MetaDecision => "cli::meta-decision",
+    /// A command that cannot run host code asked to run a decision with host components.
+    HostComponentRun => "cli::host-component",
     /// A room the demo's world does not have.
     UnknownRoom => "cli::unknown-room",
     /// `schema --check` found schemas that differ from the types.

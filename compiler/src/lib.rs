@@ -7,15 +7,16 @@
 //!   deserialized into the [`manifest`] types;
 //! - [`resolve`]: names, slots, domains, built-ins and meta-decision cycles checked across
 //!   files, into a [`resolve::Workspace`];
-//! - [`model`], [`search`], [`select`]: the library as search variables, the branch-and-bound
-//!   search over assemblies, and the selection of one for a decision's pins, holes and
-//!   preferences (with a diagnosis when none is admissible);
+//! - [`model`], [`progress`], [`search`], [`select`]: the library as search variables, what
+//!   an assembly does after a rejected iteration, the branch-and-bound search over
+//!   assemblies, and the selection of one for a decision's pins, holes and preferences (with
+//!   a diagnosis when none is admissible);
 //! - [`lower`]: a selection to an engine [`satisfice_engine::Program`], through the table of
 //!   built-in components ([`builtins`]), the one place that names them;
 //! - [`lint`]: selection errors and lints with spans, and what compiling would report;
 //! - [`catalog`]: [`Catalog`], the run-time entry point: compile a decision, or assemble one
 //!   for a new gap;
-//! - [`check`]: all of it for a set of paths or texts, with the shipped paper library and
+//! - [`check`]: all of it for a set of paths or texts, with the shipped libraries and
 //!   take-the-best ([`shipped`]) as fallbacks; [`Catalog::from_paths`] in one call.
 //!
 //! Every problem is a [`diagnostic::Diagnostic`] with a stable code, a span and a help line;
@@ -58,6 +59,7 @@ pub mod lint;
 pub mod lower;
 pub mod manifest;
 pub mod model;
+pub mod progress;
 pub mod resolve;
 pub mod schema;
 pub mod search;
@@ -66,4 +68,4 @@ pub mod shipped;
 pub mod source;
 pub mod syntax;
 
-pub use catalog::{AssembleError, Catalog, Compiled};
+pub use catalog::{AssembleError, Catalog, Compiled, Lowered, RegisterError};

@@ -3,22 +3,27 @@
 //! `satisfice check` runs this after resolution: each decision is selected as the compiler
 //! would, a failure becomes a `select::no-admissible` error (or `lint::never-accepts` when the
 //! pins can accept nothing) that names the requirement and the pins that rule it out, and the
-//! selected assembly is linted for loops that cannot make progress, cues it never uses and
-//! preferences that matched nothing. Then what compiling would find: meta-decision cycles that
+//! selected assembly is linted for loops that cannot make progress, loops that give up after
+//! one rejection while the gap has quality thresholds, cues it never uses and preferences that
+//! matched nothing. Then what compiling would find: meta-decision cycles that
 //! the compiler's choices for holes create, nested decisions that are not meta-decisions,
 //! components the engine cannot run, and finally a compile of every decision, so that a clean
 //! check means `compile` succeeds.
 
 use crate::catalog::{AssembleError, Catalog};
 use crate::diagnostic::{Code, Diagnostic};
+use crate::manifest::QualityRelation;
 use crate::manifest::{Alternatives, AlternativesFrom, DecisionManifest, Slot};
 use crate::model::Candidate;
 use crate::model::{Library, slot_index};
+use crate::progress::{self, Motion, Progress};
 use crate::resolve::{Located, Workspace};
 use crate::select::{Infeasible, SelectError, Selection, Why};
 use crate::source::{FileId, Part, Path, Sources};
 use satisfice_engine::SubProgramId;
-use satisfice_engine::program::{Accept, KeepPolicy, Limit, Step, UpdateAlternatives, UpdateCues};
+use satisfice_engine::program::{
+    Accept, Aggregate, KeepPolicy, Limit, Step, UpdateAlternatives, UpdateCues,
+};
 
 /// Selects every decision of `ws` and appends selection errors and lints, then what
 /// compiling the selections would report.
@@ -43,7 +48,8 @@ pub fn lint_workspace(ws: &Workspace, sources: &Sources, diags: &mut Vec<Diagnos
         if cyclic.contains(&d.item.id) || is_meta(&d.item) {
             continue;
         }
-        match catalog.compile(&d.item.id) {
+        // Lowered, not compiled: check has no host implementations to tie host steps to.
+        match catalog.lower(&d.item.id) {
             Ok(_) => {}
             // Reported at the nested decision or cycle that causes them.
             Err(
@@ -197,8 +203,13 @@ fn lowerable(
     for (d, s) in selected {
         for (i, c) in s.slots.iter().enumerate() {
             // Nested decisions are lowered with their callers; any index does here.
-            let Err(e) = crate::lower::step(lib, c, |_| Some(satisfice_engine::SubProgramId(0)))
-            else {
+            let lowered = crate::lower::step(
+                lib,
+                c,
+                |_| Some(satisfice_engine::SubProgramId(0)),
+                &mut Vec::new(),
+            );
+            let Err(e) = lowered else {
                 continue;
             };
             let slot = Slot::ALL[i];
@@ -211,7 +222,7 @@ fn lowerable(
                 Diagnostic::error(Code::NoImplementation, format!("`{}`: {e}", d.item.id))
                     .at(d.file, span(sources, d.file, &slot_path(slot), Part::Value), how)
                     .help(
-                        "the engine runs the paper library's components (see `satisfice enumerate`); use one of them in this slot",
+                        "the engine runs the shipped libraries' components (see `satisfice enumerate`); use one of them in this slot, or declare the component `host = true` and register its implementation from Rust",
                     ),
             );
         }
@@ -265,6 +276,7 @@ fn lint_decision(
     // The lints reason about what the engine will run: the lowered steps.
     if let Some(steps) = lowered(lib, &selection) {
         no_progress(lib, file, dec, &selection, &steps, sources, diags);
+        gives_up(lib, file, dec, &selection, &steps, sources, diags);
         unused_cues(lib, ws, file, dec, &selection, &steps, sources, diags);
     }
     Some(selection)
@@ -442,7 +454,7 @@ fn lowered(lib: &Library, s: &Selection) -> Option<[Step; 7]> {
     let steps: Vec<Step> = s
         .slots
         .iter()
-        .map(|c| crate::lower::step(lib, c, |_| Some(SubProgramId(0))).ok())
+        .map(|c| crate::lower::step(lib, c, |_| Some(SubProgramId(0)), &mut Vec::new()).ok())
         .collect::<Option<_>>()?;
     steps.try_into().ok()
 }
@@ -498,6 +510,70 @@ fn no_progress(
             .help("every iteration repeats the first; keep `taken` alternatives, add cues one at a time (`iter_add = 1`), or accept `always`"),
         );
     }
+}
+
+/// An assembly that gives up after one rejected iteration ([`Progress::GivesUp`]) while the
+/// gap has quality thresholds: when the first choice fails one, the decision is rejected
+/// though another alternative might meet them. Not reported when the first choice is the best
+/// on the threshold's own cue: a gap whose one cue carries every threshold (`at_least` or
+/// `above`), aggregated by `identity`, as take-the-best's meta-decision is.
+#[allow(clippy::too_many_arguments)]
+fn gives_up(
+    lib: &Library,
+    file: FileId,
+    dec: &DecisionManifest,
+    s: &Selection,
+    steps: &[Step; 7],
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let quality = &dec.gap.requirements.quality;
+    let validities = progress::has_validities(&dec.gap);
+    let moves = progress::of_steps(std::array::from_fn(|i| Some(&steps[i])), validities);
+    if quality.is_empty() || moves != Progress::GivesUp {
+        return;
+    }
+    let best_is_first = dec.gap.cues.len() == 1
+        && quality
+            .iter()
+            .all(|q| matches!(q.rel, QualityRelation::AtLeast | QualityRelation::Above))
+        && matches!(steps[3], Step::Aggregate(Aggregate::Identity));
+    if best_is_first {
+        return;
+    }
+    let mut diag = Diagnostic::warning(
+        Code::GivesUp,
+        format!(
+            "`{}` gives up when its first choice fails a quality threshold",
+            dec.id
+        ),
+    )
+    .at(
+        file,
+        span(sources, file, &slot_path(Slot::Accept), Part::Value),
+        format!(
+            "`{}` rejects a choice below the thresholds",
+            id_of(lib, &s.slots[slot_index(Slot::Accept)])
+        ),
+    );
+    for (slot, what) in [
+        (
+            Slot::UpdateAlternatives,
+            "leaves no alternatives for a second iteration",
+        ),
+        (Slot::UpdateCues, "leaves no cues for a second iteration"),
+    ] {
+        if progress::motion(&steps[slot_index(slot)], validities) == Motion::Empties {
+            diag = diag.also(
+                file,
+                span(sources, file, &slot_path(slot), Part::Value),
+                format!("`{}` {what}", id_of(lib, &s.slots[slot_index(slot)])),
+            );
+        }
+    }
+    diags.push(diag.help(
+        "use `keep_untaken` for update_alternatives (it drops the rejected choice and ranks the rest again) with cues that stay (`fetch` with `reuse = true`), or leave both slots open for the compiler",
+    ));
 }
 
 /// Cues the heuristic can never use: beyond what `fetch` reaches within the iteration limit,

@@ -3,18 +3,21 @@
 //! Each decision becomes a [`SubProgram`] whose seven states run its components in loop
 //! order; a meta-decision component becomes a call of the nested decision's sub-program. The
 //! entry decision is sub-program 0; nested decisions follow, each compiled once. Components
-//! are lowered through the table of built-in components ([`crate::builtins`]); a library
-//! component that is not in it cannot be lowered.
+//! are lowered through the table of built-in components ([`crate::builtins`]); a host
+//! component (`host = true`) becomes a host step and an entry of [`Program::components`]
+//! (its id, parameter values and guarantees, which the engine checks at run time); any other
+//! component cannot be lowered.
 
 use satisfice_engine::program::{
-    AlternativesSpec, CueSpec, GapSpec, MetaCueKind, QualityBound, QualityRel, Step, SubProgram,
-    SubProgramId, UpdateCues,
+    AlternativesSpec, CueSpec, GapSpec, HostSlot, HostSpec, HostStep, MetaCueKind, QualityBound,
+    QualityRel, Sizes, Step, SubProgram, SubProgramId, UpdateCues, Value,
 };
 use satisfice_engine::{PROGRAM_FORMAT_VERSION, Program, StateId};
 
-use crate::manifest::{Alternatives, AlternativesFrom, Gap, MetaCue, ParamValue, QualityRelation};
-use crate::model::Candidate;
-use crate::model::Library;
+use crate::manifest::{
+    Alternatives, AlternativesFrom, Gap, MetaCue, ParamValue, QualityRelation, Slot,
+};
+use crate::model::{Candidate, Library, SizeSet};
 use crate::select::Selection;
 
 /// The iteration bound of a decision that sets none.
@@ -52,11 +55,13 @@ impl std::fmt::Display for LowerError {
 impl std::error::Error for LowerError {}
 
 /// The engine step for a candidate, from the table of built-in components; `nested` maps its
-/// nested decision to a sub-program.
+/// nested decision to a sub-program. A host component's step refers to its entry in `hosts`,
+/// which is added unless an equal one is there.
 pub fn step(
     lib: &Library,
     c: &Candidate,
     nested: impl FnOnce(&str) -> Option<SubProgramId>,
+    hosts: &mut Vec<HostSpec>,
 ) -> Result<Step, LowerError> {
     let component = lib.components.get(c.choice.component).map(|m| &m.def);
     let id = component.map_or("?", |d| d.id.as_str());
@@ -64,6 +69,36 @@ pub fn step(
         component: id.to_owned(),
         detail: detail.to_owned(),
     };
+    if let Some(def) = component.filter(|d| d.host) {
+        let slot =
+            host_slot(def.slot).ok_or_else(|| missing(": hosts cannot implement `assess`"))?;
+        let spec = HostSpec {
+            id: def.id.clone(),
+            slot,
+            params: def
+                .params
+                .iter()
+                .zip(&c.choice.values)
+                .map(|(p, v)| (p.name.clone(), value(v)))
+                .collect(),
+            sizes: (c.choice.sizes != SizeSet::ALL).then_some(Sizes {
+                low: c.choice.sizes.0 as u64,
+                high: (c.choice.sizes.0 >> 64) as u64,
+            }),
+            enforces_quality: c.choice.enforces_quality,
+        };
+        let index = match hosts.iter().position(|h| *h == spec) {
+            Some(i) => i,
+            None => {
+                hosts.push(spec);
+                hosts.len() - 1
+            }
+        };
+        return Ok(Step::Host(HostStep {
+            slot,
+            index: index as u32,
+        }));
+    }
     let builtin = crate::builtins::find(id).ok_or_else(|| missing(""))?;
     if builtin.slot != component.map_or(builtin.slot, |d| d.slot) {
         return Err(missing(&format!(
@@ -89,6 +124,28 @@ pub fn step(
             nested,
         })
         .ok_or_else(|| missing(" with these parameter values"))
+}
+
+/// The host slot of a manifest slot (`assess` has none).
+pub fn host_slot(slot: Slot) -> Option<HostSlot> {
+    Some(match slot {
+        Slot::UpdateAlternatives => HostSlot::UpdateAlternatives,
+        Slot::UpdateCues => HostSlot::UpdateCues,
+        Slot::Assess => return None,
+        Slot::Aggregate => HostSlot::Aggregate,
+        Slot::Order => HostSlot::Order,
+        Slot::Take => HostSlot::Take,
+        Slot::Accept => HostSlot::Accept,
+    })
+}
+
+/// A parameter value as the engine carries it.
+fn value(v: &ParamValue) -> Value {
+    match v {
+        ParamValue::Bool(b) => Value::Bool(*b),
+        ParamValue::Int(n) => Value::Int(*n),
+        ParamValue::Symbol(s) => Value::Symbol(s.clone()),
+    }
 }
 
 /// The engine's view of a gap.
@@ -157,12 +214,16 @@ pub fn program(
     index_of: impl Fn(&str) -> Option<usize>,
 ) -> Result<Program, LowerError> {
     let mut subprograms = Vec::with_capacity(decisions.len());
+    let mut hosts = Vec::new();
     for d in decisions {
         let mut steps = Vec::with_capacity(7);
         for c in &d.selection.slots {
-            steps.push(step(lib, c, |name| {
-                index_of(name).map(|i| SubProgramId(i as u32))
-            })?);
+            steps.push(step(
+                lib,
+                c,
+                |name| index_of(name).map(|i| SubProgramId(i as u32)),
+                &mut hosts,
+            )?);
         }
         let steps: [Step; 7] = steps.try_into().map_err(|_| LowerError::NoImplementation {
             component: d.name.to_owned(),
@@ -182,7 +243,7 @@ pub fn program(
         entry: SubProgramId(0),
         max_depth,
         subprograms,
-        components: Vec::new(),
+        components: hosts,
     })
 }
 

@@ -113,12 +113,20 @@ pub enum LibraryKind {
 pub struct LibraryManifest {
     /// Always `"library"`.
     pub kind: LibraryKind,
-    /// A short name for the library.
+    /// A short name for the library (reports name a library by it; the file name when unset).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
+    /// Where the library's components come among the loaded libraries' when the compiler
+    /// picks the first candidate of a slot: lower first, then in load order. Default 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub order: i32,
     /// The components this file declares.
     #[schemars(length(min = 1))]
     pub components: Vec<Component>,
+}
+
+fn is_zero(n: &i32) -> bool {
+    *n == 0
 }
 
 /// One component implementation and its annotations.
@@ -129,6 +137,11 @@ pub struct Component {
     pub id: String,
     /// The slot the component fills.
     pub slot: Slot,
+    /// Set when the host program implements the component in Rust: the compiler lowers it to a
+    /// host step, and the program runs once the host registers an implementation under this
+    /// id. Any slot but `assess` (hosts supply cues instead).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub host: bool,
     /// The names the paper gives the component or its variants: a name, or
     /// `{ name = "K_0", when = { policy = "none" } }` for the variant with those values.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]

@@ -142,6 +142,8 @@ pub fn required_sizes(gap: &Gap) -> Option<SizeSet> {
 pub struct ComponentModel {
     /// The manifest declaration.
     pub def: Component,
+    /// The library that declares it, as an index into [`Library::libraries`].
+    pub library: usize,
     /// Indices of components it cannot be assembled with (both directions).
     pub incompatible: Vec<usize>,
 }
@@ -149,7 +151,9 @@ pub struct ComponentModel {
 /// The library as search variables.
 #[derive(Clone, Debug, Default)]
 pub struct Library {
-    /// Every component, in load order.
+    /// The names of the loaded libraries, in library order.
+    pub libraries: Vec<String>,
+    /// Every component, in library order.
     pub components: Vec<ComponentModel>,
     /// Component indices per slot (in [`Slot::ALL`] order), in declaration order.
     pub by_slot: [Vec<usize>; 7],
@@ -179,6 +183,10 @@ pub struct Choice {
     pub sizes: SizeSet,
     /// Whether it enforces the gap's quality requirements.
     pub enforces_quality: bool,
+    /// The engine step it lowers to (a meta-decision's nested decision as sub-program 0), for
+    /// the progress analysis ([`crate::progress`]); `None` for a host component or one the
+    /// engine cannot run.
+    pub step: Option<satisfice_engine::program::Step>,
 }
 
 /// The options of every slot for one gap.
@@ -234,11 +242,15 @@ pub fn slot_index(slot: Slot) -> usize {
 impl Library {
     /// Builds the model from a workspace's components.
     pub fn new(ws: &Workspace) -> Library {
-        let mut lib = Library::default();
+        let mut lib = Library {
+            libraries: ws.libraries.iter().map(|l| l.name.clone()).collect(),
+            ..Library::default()
+        };
         for c in &ws.components {
             lib.by_slot[slot_index(c.item.slot)].push(lib.components.len());
             lib.components.push(ComponentModel {
                 def: c.item.clone(),
+                library: ws.library_of(c).unwrap_or(0),
                 incompatible: Vec::new(),
             });
         }
@@ -427,11 +439,29 @@ impl Library {
                 }
             }
         }
+        let step = self.components.get(ci).and_then(|c| {
+            let builtin = crate::builtins::find(&c.def.id)?;
+            if c.def.host || builtin.slot != c.def.slot {
+                return None;
+            }
+            let value = |name: &str| {
+                c.def
+                    .params
+                    .iter()
+                    .position(|p| p.name == name)
+                    .and_then(|i| values.get(i))
+            };
+            builtin.lower(&crate::builtins::Args {
+                value: &value,
+                nested: Some(satisfice_engine::SubProgramId(0)),
+            })
+        });
         Ok(Choice {
             component: ci,
             values,
             sizes,
             enforces_quality,
+            step,
         })
     }
 

@@ -10,6 +10,7 @@
 
 use crate::manifest::Gap;
 use crate::model::{Choice, Library, SizeSet, required_sizes};
+use crate::progress::{self, Progress};
 
 /// What a gap requires of an assembly, in the model's terms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -18,6 +19,9 @@ pub struct Requirement {
     pub sizes: SizeSet,
     /// Whether the gap has quality thresholds (which a component must enforce).
     pub quality: bool,
+    /// Whether the gap has a cue with a validity, which take-the-best needs to make progress
+    /// ([`crate::progress`]); it does not bear on admissibility.
+    pub validities: bool,
 }
 
 impl Requirement {
@@ -25,6 +29,7 @@ impl Requirement {
     pub const NONE: Requirement = Requirement {
         sizes: SizeSet::ALL,
         quality: false,
+        validities: true,
     };
 
     /// The requirement of a gap, or `None` when its size bound is too large for the model.
@@ -32,6 +37,7 @@ impl Requirement {
         Some(Requirement {
             sizes: required_sizes(gap)?,
             quality: !gap.requirements.quality.is_empty(),
+            validities: progress::has_validities(gap),
         })
     }
 
@@ -108,8 +114,9 @@ pub fn first<'c>(
     seek(lib, domains, requirement, Goal::First)
 }
 
-/// The admissible assembly of `domains` that accepts the most sizes (its set S, which lies
-/// within the requirement, is largest); among equals, the first in order.
+/// The admissible assembly of `domains` that makes the most progress after a rejected
+/// iteration ([`Progress`]), and of those the one that accepts the most sizes (its set S,
+/// which lies within the requirement, is largest); among equals, the first in order.
 pub fn best<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
@@ -123,13 +130,15 @@ pub fn best<'c>(
 enum Goal {
     /// The first admissible assembly.
     First,
-    /// The admissible assembly with the largest S, the first of those.
+    /// The admissible assembly with the most progress and then the largest S, the first of
+    /// those.
     Widest,
 }
 
 /// Depth-first search in slot order for an admissible assembly. A branch is cut when the sizes
 /// it can still accept within the requirement are none (sizes only shrink down a branch), or,
-/// for [`Goal::Widest`], no more than the best found so far.
+/// for [`Goal::Widest`], when the best found so far moves on and the branch cannot accept
+/// more sizes than it does.
 fn seek<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
@@ -149,7 +158,7 @@ fn seek<'c>(
         goal,
         &mut found,
     );
-    found.map(|(assembly, _)| assembly)
+    found.map(|(assembly, _, _)| assembly)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -161,22 +170,28 @@ fn seek_from<'c>(
     current: &mut [&'c Choice; 7],
     requirement: &Requirement,
     goal: Goal,
-    found: &mut Option<([&'c Choice; 7], u32)>,
+    found: &mut Option<([&'c Choice; 7], Progress, u32)>,
 ) {
     let Some(domain) = domains.get(slot) else {
         if requirement.admits(current) {
             let count = sizes.count();
-            if found.is_none_or(|(_, best)| count > best) {
-                *found = Some((*current, count));
+            let moves = if goal == Goal::Widest {
+                progress::of_assembly(current, requirement.validities)
+            } else {
+                Progress::Repeats
+            };
+            if found.is_none_or(|(_, p, best)| (moves, count) > (p, best)) {
+                *found = Some((*current, moves, count));
             }
         }
         return;
     };
     for &choice in domain {
         let narrowed = sizes.and(choice.sizes);
-        // The final S lies within both, so this bounds its size.
+        // The final S lies within both, so this bounds its size; no progress beats MovesOn.
         let bound = narrowed.and(requirement.sizes).count();
-        let beaten = goal == Goal::Widest && found.is_some_and(|(_, best)| bound <= best);
+        let beaten = goal == Goal::Widest
+            && found.is_some_and(|(_, p, best)| p == Progress::MovesOn && bound <= best);
         if bound == 0 || beaten || !fits(lib, current, slot, choice) {
             continue;
         }

@@ -8,10 +8,13 @@
 //! 2. Preferences apply in the order written, strongest first. Each narrows its slot to the
 //!    candidates it matches, but only if some admissible assembly remains; otherwise it is
 //!    skipped (and linted as unmatched).
-//! 3. Of what is left, the admissible assemblies whose set of acceptable sizes S is largest
-//!    win (S always lies within the requirement, so this picks the least strict: `size` under
-//!    `leq 3` accepts 1 to 3, not only 3); among those, the first in slot order, so every slot
-//!    gets the earliest candidate that still lets the later slots meet the requirements.
+//! 3. Of what is left, the admissible assemblies that make the most progress after a rejected
+//!    iteration win ([`crate::progress::Progress`]: moving on to the next-best choice beats
+//!    changing in ways the data decide, which beats repeating, which beats giving up).
+//! 4. Of those, the ones whose set of acceptable sizes S is largest win (S always lies within
+//!    the requirement, so this picks the least strict: `size` under `leq 3` accepts 1 to 3,
+//!    not only 3); among those, the first in slot order, so every slot gets the earliest
+//!    candidate that still lets the later slots meet the requirements.
 //!
 //! When nothing is admissible, [`Infeasible`] says why: whether the library can meet the gap at
 //! all, what the pinned components guarantee, and which pins, left open, would make it work.

@@ -1,20 +1,29 @@
 //! The shipped manifests, built into the binary.
 //!
-//! They are copies, inside this package, of `heuristics/library/paper.toml` and the three
-//! decisions in `heuristics/decisions/` (so the crate packages on its own);
+//! They are copies, inside this package, of the two libraries in `heuristics/library/`
+//! (`paper.toml` and `literature.toml`) and the three decisions in `heuristics/decisions/`
+//! (so the crate packages on its own);
 //! `tests/shipped.rs` fails when a copy differs from its original. Their display names are the
 //! originals' paths.
 //!
-//! The paper library is the default library: a check or compile that is given no library of
-//! its own resolves components against it, so `satisfice check my_decision.toml` works alone.
+//! The two shipped libraries are the default library: a check or compile that is given no
+//! library of its own resolves components against both, so `satisfice check my_decision.toml`
+//! works alone.
 //! Likewise the paper's take-the-best decision fills in when a heuristic runs it (the
 //! `take_the_best` component does by default) and no manifest declares it.
 
-/// The shipped component library, as `(display name, text)` pairs.
-pub const LIBRARY: &[(&str, &str)] = &[(
-    "heuristics/library/paper.toml",
-    include_str!("../shipped/paper.toml"),
-)];
+/// The shipped component libraries, as `(display name, text)` pairs: the paper's, then the
+/// literature's.
+pub const LIBRARY: &[(&str, &str)] = &[
+    (
+        "heuristics/library/paper.toml",
+        include_str!("../shipped/paper.toml"),
+    ),
+    (
+        "heuristics/library/literature.toml",
+        include_str!("../shipped/literature.toml"),
+    ),
+];
 
 /// The built-in decisions that fill in when a heuristic runs one and no manifest declares it:
 /// the paper's take-the-best, which the `take_the_best` component runs by default.

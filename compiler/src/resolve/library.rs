@@ -67,6 +67,10 @@ impl Cx<'_> {
     /// A component with the id of a built-in runs on the engine's implementation: it must fill
     /// that implementation's slot and declare the parameters it reads.
     pub(super) fn check_builtin(&mut self, file: FileId, path: &Path, c: &Component) {
+        if c.host {
+            self.check_host(file, path, c);
+            return;
+        }
         let Some(builtin) = crate::builtins::find(&c.id) else {
             return;
         };
@@ -111,6 +115,40 @@ impl Cx<'_> {
                 "the engine reads them",
             )
             .help("declare them (see `heuristics/library/paper.toml`), or give a component of your own another id");
+            self.push(diag);
+        }
+    }
+
+    /// A host component needs an id of its own, a slot a host can fill, and no nested
+    /// decision (the engine runs those only for its own meta-decision components).
+    fn check_host(&mut self, file: FileId, path: &Path, c: &Component) {
+        let host_span = self.value_span(file, &path.key("host"));
+        if crate::builtins::find(&c.id).is_some() {
+            let diag = Diagnostic::error(
+                Code::HostComponent,
+                format!("`{}` is a built-in component and cannot be a host component", c.id),
+            )
+            .at(file, self.value_span(file, &path.key("id")), "the engine implements this id")
+            .also(file, host_span.clone(), "declared as implemented by the host")
+            .help("give your implementation an id of its own, or drop `host = true` to use the engine's");
+            self.push(diag);
+        }
+        if c.slot == Slot::Assess {
+            let diag = Diagnostic::error(
+                Code::HostComponent,
+                format!("host component `{}` fills `assess`, which hosts cannot implement", c.id),
+            )
+            .at(file, self.value_span(file, &path.key("slot")), "a host slot must be another")
+            .help("hosts take part in ASSESS through their cues (the `Cue` trait); implement a cue instead");
+            self.push(diag);
+        }
+        if c.nested.is_some() {
+            let diag = Diagnostic::error(
+                Code::HostComponent,
+                format!("host component `{}` declares a nested decision", c.id),
+            )
+            .at(file, self.value_span(file, &path.key("nested")), "the engine runs nested decisions only for its own components")
+            .help("drop `nested`; a host component can run any decision of its own inside its implementation");
             self.push(diag);
         }
     }

@@ -39,7 +39,10 @@ pub struct Located<T> {
 /// so later stages can rely on names resolving.
 #[derive(Clone, Debug, Default)]
 pub struct Workspace {
-    /// The library's components, in load order.
+    /// The loaded libraries, in the order their components come (by `order`, then load
+    /// order).
+    pub libraries: Vec<LibraryInfo>,
+    /// The library's components, in library order, each library's in declaration order.
     pub components: Vec<Located<Component>>,
     /// The decisions, in load order.
     pub decisions: Vec<Located<DecisionManifest>>,
@@ -47,7 +50,21 @@ pub struct Workspace {
     pub data: Vec<Located<DataManifest>>,
 }
 
+/// A loaded library: its file and the name reports give it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LibraryInfo {
+    /// The file that declares it.
+    pub file: FileId,
+    /// Its `name`, or its file's name without folders and extension.
+    pub name: String,
+}
+
 impl Workspace {
+    /// The index in [`Workspace::libraries`] of the library that declares a component.
+    pub fn library_of(&self, component: &Located<Component>) -> Option<usize> {
+        self.libraries.iter().position(|l| l.file == component.file)
+    }
+
     /// The component with this id.
     pub fn component(&self, id: &str) -> Option<&Located<Component>> {
         self.components.iter().find(|c| c.item.id == id)
@@ -64,7 +81,7 @@ impl Workspace {
 pub struct Input<'a> {
     /// The manifests that loaded.
     pub manifests: &'a [Manifest],
-    /// The library used when `manifests` holds none (the built-in paper library).
+    /// The library used when `manifests` holds none (the shipped paper and literature libraries).
     pub fallback_library: &'a [(FileId, LibraryManifest)],
     /// Built-in decisions (the paper's take-the-best), used when some component or pin runs a
     /// decision of that id and no manifest declares one.
@@ -93,8 +110,19 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
             .map(|(f, l)| (*f, l))
             .collect();
     }
+    // Stable: equal orders keep load order.
+    libraries.sort_by_key(|(_, l)| l.order);
     let mut declared: HashMap<String, (FileId, Path)> = HashMap::new();
     for (file, lib) in libraries {
+        let name = lib.name.clone().unwrap_or_else(|| {
+            let display = sources.get(file).map_or("library", |f| f.name());
+            std::path::Path::new(display)
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or(display)
+                .to_owned()
+        });
+        ws.libraries.push(LibraryInfo { file, name });
         for (i, component) in lib.components.iter().enumerate() {
             let path = Path::root().key("components").index(i);
             if let Some((first_file, first)) = declared.get(&component.id) {
