@@ -139,17 +139,7 @@ fn linear(c: &mut Criterion) {
             ),
         ] {
             g.bench_function(id(name, n, k), |b| {
-                b.iter(|| {
-                    black_box(components::aggregate(
-                        agg,
-                        &m,
-                        n,
-                        &weights,
-                        &[],
-                        &mut e,
-                        &mut s,
-                    ))
-                })
+                b.iter(|| black_box(components::aggregate(agg, &m, n, &weights, &mut e, &mut s)))
             });
         }
 
@@ -202,7 +192,7 @@ fn linear(c: &mut Criterion) {
             g.throughput(Throughput::Elements(n as u64));
             g.bench_function(id(name, n, 1), |b| {
                 b.iter(|| {
-                    components::take(take, &ranks, &[], &[], &mut rng, &mut taken, &mut s);
+                    components::take(take, &ranks, &mut rng, &mut taken, &mut s);
                     black_box(taken.len())
                 })
             });
@@ -236,7 +226,7 @@ fn sorting(c: &mut Criterion) {
         g.throughput(Throughput::Elements(n as u64));
         g.bench_function(id("take_eliminate_worst_half", n, 1), |b| {
             b.iter(|| {
-                components::take(take, &ranks, &[], &[], &mut rng, &mut taken, &mut s);
+                components::take(take, &ranks, &mut rng, &mut taken, &mut s);
                 black_box(taken.len())
             })
         });

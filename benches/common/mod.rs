@@ -354,7 +354,6 @@ impl Board {
                     &self.m,
                     n,
                     &self.weights,
-                    &[],
                     &mut self.e,
                     &mut self.scratch,
                 );
@@ -375,8 +374,6 @@ impl Board {
                 components::take(
                     t,
                     &self.ranks,
-                    &self.m,
-                    &self.weights,
                     &mut self.rng,
                     &mut self.taken_pos,
                     &mut self.scratch,

@@ -216,14 +216,14 @@ pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 }
 
 /// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
-/// number of columns. `weights` and `validities` hold one value per column of `M` (per cue of
-/// W); a validity is NaN when the cue declares none.
+/// number of columns. `weights` holds one value per column of `M` (per cue of W): the cues'
+/// weights, except for Franklin's rule and log-odds, which weigh by validity and take the
+/// cues' validities here instead (NaN for a cue that declares none).
 pub fn aggregate(
     agg: Aggregate,
     m: &[f64],
     n: usize,
     weights: &[f64],
-    validities: &[f64],
     out: &mut Vec<f64>,
     s: &mut Scratch,
 ) -> usize {
@@ -233,31 +233,6 @@ pub fn aggregate(
     }
     let cols = m.len() / n;
     match agg {
-        Aggregate::Franklin | Aggregate::LogOdds => {
-            // A weighted sum whose weights come from the validities (0.5, chance, when a cue
-            // declares none).
-            let mut derived = std::mem::take(&mut s.derived);
-            derived.clear();
-            derived.extend(validities.iter().map(|v| {
-                let v = if v.is_nan() { 0.5 } else { *v };
-                if agg == Aggregate::Franklin {
-                    v
-                } else {
-                    log_odds(v)
-                }
-            }));
-            let sum = Aggregate::Sum {
-                weighted: true,
-                normalize: false,
-            };
-            let k = aggregate(sum, m, n, &derived, validities, out, s);
-            s.derived = derived;
-            k
-        }
-        Aggregate::Topsis => {
-            topsis(m, n, weights, out);
-            1
-        }
         Aggregate::Identity => {
             out.extend_from_slice(m);
             cols
@@ -360,7 +335,40 @@ pub fn aggregate(
             }
             1
         }
+        Aggregate::Franklin => by_validity(false, m, n, weights, out, s),
+        Aggregate::LogOdds => by_validity(true, m, n, weights, out, s),
+        Aggregate::Topsis => {
+            topsis(m, n, weights, out);
+            1
+        }
     }
+}
+
+/// Franklin's rule (`log_odds` false) or log-odds weights: a weighted sum whose weights come
+/// from the validities (0.5, chance, when a cue declares none). Out of line, like TOPSIS, so
+/// that the paper's aggregates compile as they did before.
+#[inline(never)]
+fn by_validity(
+    log_odds_weights: bool,
+    m: &[f64],
+    n: usize,
+    validities: &[f64],
+    out: &mut Vec<f64>,
+    s: &mut Scratch,
+) -> usize {
+    let mut derived = std::mem::take(&mut s.derived);
+    derived.clear();
+    derived.extend(validities.iter().map(|v| {
+        let v = if v.is_nan() { 0.5 } else { *v };
+        if log_odds_weights { log_odds(v) } else { v }
+    }));
+    let sum = Aggregate::Sum {
+        weighted: true,
+        normalize: false,
+    };
+    let k = aggregate(sum, m, n, &derived, out, s);
+    s.derived = derived;
+    k
 }
 
 /// Whether every value is finite, in one vectorised pass: `v * 0.0` is zero for a finite `v`
@@ -392,6 +400,7 @@ pub fn log_odds(v: f64) -> f64 {
 /// weighted value is scaled by one factor, so the weights are divided by the largest
 /// magnitude among them first and the norms computed on values scaled by their largest
 /// magnitude: nothing overflows, and the result lies in `[0, 1]`.
+#[inline(never)]
 fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>) {
     let w_max = weights.iter().fold(0.0f64, |a, w| a.max(w.abs()));
     // The squared distances to the ideal and the anti-ideal, interleaved in `out`, are
@@ -831,25 +840,16 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
     }
 }
 
-/// TAKE: the positions in `C` of the choice, in `C` order. `m` is the `n`-row assessment
-/// matrix and `weights` the weights of its columns (read by elimination by aspects only).
-#[allow(clippy::too_many_arguments)]
-pub fn take(
-    take: Take,
-    ranks: &[u32],
-    m: &[f64],
-    weights: &[f64],
-    rng: &mut Rng,
-    out: &mut Vec<u32>,
-    s: &mut Scratch,
-) {
+/// TAKE: the positions in `C` of the choice, in `C` order. Elimination by aspects reads the
+/// assessment matrix rather than the ranks: the machine runs it with
+/// [`eliminate_by_aspects`], and here, without the matrix, it takes all of C.
+pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mut Scratch) {
     out.clear();
     let n = ranks.len();
     if n == 0 {
         return;
     }
     match take {
-        Take::EliminateByAspects => eliminate_by_aspects(m, n, weights, rng, out),
         Take::TakeBest {
             n: TakeCount::AllTied,
             ..
@@ -936,15 +936,34 @@ pub fn take(
             }
             out.extend((0..n as u32).filter(|&p| s.flags.get(p as usize) == Some(&true)));
         }
+        Take::EliminateByAspects => take_all(n, out),
     }
+}
+
+/// All of C, out of line: only a direct call of [`take`] for elimination by aspects gets here.
+#[cold]
+#[inline(never)]
+fn take_all(n: usize, out: &mut Vec<u32>) {
+    out.extend(0..n as u32);
 }
 
 /// Elimination by aspects: an aspect is a cue of W, and an alternative has it when its value
 /// is above 0. Of the aspects that discriminate (some but not all of C have them), one is
 /// drawn with probability proportional to its weight (uniformly when no weight is positive),
 /// and the alternatives that lack it are dropped. With no discriminating aspect, all of C is
-/// taken.
-fn eliminate_by_aspects(m: &[f64], n: usize, weights: &[f64], rng: &mut Rng, out: &mut Vec<u32>) {
+/// taken. `m` is the `n`-row assessment matrix and `weights` its columns' weights; the
+/// positions taken are written to `out` (cleared), in C order.
+pub fn eliminate_by_aspects(
+    m: &[f64],
+    n: usize,
+    weights: &[f64],
+    rng: &mut Rng,
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    if n == 0 {
+        return;
+    }
     let discriminates = |column: &[f64]| {
         let having = column.iter().filter(|v| **v > 0.0).count();
         having > 0 && having < n

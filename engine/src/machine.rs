@@ -19,8 +19,9 @@ use crate::cue::{Cue, CueError};
 use crate::host::{Component, Inputs, Params};
 use crate::observe::{Event, NoObserver, Observer};
 use crate::program::{
-    Accept, AlternativesSpec, CueOrder, EmptyReason, HostSpec, HostStep, KeepPolicy, MetaCueKind,
-    Program, Step, SubProgram, SubProgramId, Transition, UpdateAlternatives, UpdateCues,
+    Accept, Aggregate, AlternativesSpec, CueOrder, EmptyReason, HostSpec, HostStep, KeepPolicy,
+    MetaCueKind, Program, Step, SubProgram, SubProgramId, Take, Transition, UpdateAlternatives,
+    UpdateCues,
 };
 use crate::rng::Rng;
 use crate::valid::{Binding, ValidProgram};
@@ -461,6 +462,13 @@ fn iterate<O: Observer>(
             };
             let n = frame.c.len();
             match state.step {
+                // The literature library's steps and host steps run out of line, so that the
+                // paper's steps compile to the loop they had before.
+                step @ (Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { .. })
+                | Step::UpdateCues(UpdateCues::FetchOrdered { .. })
+                | Step::Aggregate(Aggregate::Franklin | Aggregate::LogOdds)
+                | Step::Take(Take::EliminateByAspects)
+                | Step::Host(_)) => extended_step(run, id, sub, depth, frame, step)?,
                 Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) => {
                     // Only `keep all` reads the previous choice set. It is copied rather than
                     // swapped: swapping would leave one buffer without capacity after an odd
@@ -486,23 +494,6 @@ fn iterate<O: Observer>(
                         choice_set: &frame.c,
                     });
                 }
-                Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { capacity }) => {
-                    frame.c_prev.clear();
-                    frame.c_prev.extend_from_slice(&frame.c);
-                    components::keep_untaken(
-                        capacity.get(),
-                        &frame.c_prev,
-                        &frame.taken,
-                        &mut frame.next_unfetched,
-                        frame.alternatives,
-                        &mut frame.c,
-                        &mut frame.scratch,
-                    );
-                    run.observer.event(Event::Alternatives {
-                        depth,
-                        choice_set: &frame.c,
-                    });
-                }
                 Step::UpdateCues(UpdateCues::Fetch { reuse, iter_add }) => {
                     // Only reuse reads the previous working set.
                     let prev: &[u32] = if reuse {
@@ -514,48 +505,6 @@ fn iterate<O: Observer>(
                     };
                     frame.w_fresh = prev.len();
                     components::fetch(reuse, iter_add.get(), prev, &mut frame.used, &mut frame.w);
-                    run.observer.event(Event::Cues {
-                        depth,
-                        working_set: &frame.w,
-                    });
-                }
-                Step::UpdateCues(UpdateCues::FetchOrdered {
-                    order,
-                    reuse,
-                    iter_add,
-                }) => {
-                    let prev: &[u32] = if reuse {
-                        frame.w_prev.clear();
-                        frame.w_prev.extend_from_slice(&frame.w);
-                        &frame.w_prev
-                    } else {
-                        &[]
-                    };
-                    frame.w_fresh = prev.len();
-                    frame.validities.clear();
-                    if order == CueOrder::Validity {
-                        frame
-                            .validities
-                            .extend(sub.gap.cues.iter().map(|c| c.validity.unwrap_or(f64::NAN)));
-                    }
-                    let memory = if order == CueOrder::Last {
-                        frame.remembers = true;
-                        run.memory.order(program.id(), id)
-                    } else {
-                        &[]
-                    };
-                    components::fetch_ordered(
-                        order,
-                        reuse,
-                        iter_add.get(),
-                        prev,
-                        &mut frame.used,
-                        &frame.validities,
-                        memory,
-                        &mut run.rng,
-                        &mut frame.w,
-                        &mut frame.scratch,
-                    );
                     run.observer.event(Event::Cues {
                         depth,
                         working_set: &frame.w,
@@ -573,26 +522,11 @@ fn iterate<O: Observer>(
                     });
                 }
                 Step::Aggregate(agg) => {
-                    // Only Franklin's rule and log-odds read the validities.
-                    frame.validities.clear();
-                    if matches!(
-                        agg,
-                        crate::program::Aggregate::Franklin | crate::program::Aggregate::LogOdds
-                    ) {
-                        frame.validities.extend(frame.w.iter().map(|&j| {
-                            sub.gap
-                                .cues
-                                .get(j as usize)
-                                .and_then(|c| c.validity)
-                                .unwrap_or(f64::NAN)
-                        }));
-                    }
                     frame.e_cols = components::aggregate(
                         agg,
                         &frame.m,
                         n,
                         &frame.weights,
-                        &frame.validities,
                         &mut frame.e,
                         &mut frame.scratch,
                     );
@@ -620,8 +554,6 @@ fn iterate<O: Observer>(
                     components::take(
                         take,
                         &frame.ranks,
-                        &frame.m,
-                        &frame.weights,
                         &mut run.rng,
                         &mut frame.taken_pos,
                         &mut frame.scratch,
@@ -652,7 +584,6 @@ fn iterate<O: Observer>(
                         accepted: frame.accepted,
                     });
                 }
-                Step::Host(step) => host_step(run, sub, depth, frame, step)?,
             }
             match state.next {
                 Transition::Continue(next) => at = next,
@@ -671,6 +602,130 @@ fn iterate<O: Observer>(
             }
         }
     }
+}
+
+/// The steps of the literature library and host steps, out of line (see `iterate`).
+#[inline(never)]
+fn extended_step<O: Observer>(
+    run: &mut Run<'_, O>,
+    id: SubProgramId,
+    sub: &SubProgram,
+    depth: u32,
+    frame: &mut Frame,
+    step: Step,
+) -> Result<(), RejectReason> {
+    let program = run.program;
+    let n = frame.c.len();
+    match step {
+        Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { capacity }) => {
+            frame.c_prev.clear();
+            frame.c_prev.extend_from_slice(&frame.c);
+            components::keep_untaken(
+                capacity.get(),
+                &frame.c_prev,
+                &frame.taken,
+                &mut frame.next_unfetched,
+                frame.alternatives,
+                &mut frame.c,
+                &mut frame.scratch,
+            );
+            run.observer.event(Event::Alternatives {
+                depth,
+                choice_set: &frame.c,
+            });
+        }
+        Step::UpdateCues(UpdateCues::FetchOrdered {
+            order,
+            reuse,
+            iter_add,
+        }) => {
+            let prev: &[u32] = if reuse {
+                frame.w_prev.clear();
+                frame.w_prev.extend_from_slice(&frame.w);
+                &frame.w_prev
+            } else {
+                &[]
+            };
+            frame.w_fresh = prev.len();
+            frame.validities.clear();
+            if order == CueOrder::Validity {
+                frame
+                    .validities
+                    .extend(sub.gap.cues.iter().map(|c| c.validity.unwrap_or(f64::NAN)));
+            }
+            let memory = if order == CueOrder::Last {
+                frame.remembers = true;
+                run.memory.order(program.id(), id)
+            } else {
+                &[]
+            };
+            components::fetch_ordered(
+                order,
+                reuse,
+                iter_add.get(),
+                prev,
+                &mut frame.used,
+                &frame.validities,
+                memory,
+                &mut run.rng,
+                &mut frame.w,
+                &mut frame.scratch,
+            );
+            run.observer.event(Event::Cues {
+                depth,
+                working_set: &frame.w,
+            });
+        }
+        // Franklin's rule and log-odds weigh by the cues' validities.
+        Step::Aggregate(agg @ (Aggregate::Franklin | Aggregate::LogOdds)) => {
+            frame.validities.clear();
+            frame.validities.extend(frame.w.iter().map(|&j| {
+                sub.gap
+                    .cues
+                    .get(j as usize)
+                    .and_then(|c| c.validity)
+                    .unwrap_or(f64::NAN)
+            }));
+            frame.e_cols = components::aggregate(
+                agg,
+                &frame.m,
+                n,
+                &frame.validities,
+                &mut frame.e,
+                &mut frame.scratch,
+            );
+            run.observer.event(Event::Aggregated {
+                depth,
+                rows: n,
+                matrix: &frame.e,
+            });
+        }
+        Step::Take(Take::EliminateByAspects) => {
+            // Elimination by aspects reads M rather than the ranks.
+            components::eliminate_by_aspects(
+                &frame.m,
+                n,
+                &frame.weights,
+                &mut run.rng,
+                &mut frame.taken_pos,
+            );
+            frame.taken.clear();
+            frame.taken.extend(
+                frame
+                    .taken_pos
+                    .iter()
+                    .filter_map(|&p| frame.c.get(p as usize).copied()),
+            );
+            run.observer.event(Event::Taken {
+                depth,
+                choice: &frame.taken,
+            });
+        }
+        Step::Host(step) => host_step(run, sub, depth, frame, step)?,
+        // The paper's steps run in `iterate`.
+        _ => return Err(malformed("a step ran out of line that runs in line")),
+    }
+    Ok(())
 }
 
 /// UPDATE_CUES (`take_the_best`): runs the meta-decision over the unused cues in the next

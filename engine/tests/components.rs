@@ -32,8 +32,6 @@ fn take(t: Take, ranks: &[u32], seed: u64) -> Vec<u32> {
     components::take(
         t,
         ranks,
-        &[],
-        &[],
         &mut Rng::new(seed),
         &mut out,
         &mut Scratch::default(),
@@ -49,7 +47,6 @@ fn aggregate(a: Aggregate, rows: &[&[f64]], weights: &[f64]) -> (Vec<f64>, usize
         &m,
         rows.len(),
         weights,
-        &[],
         &mut out,
         &mut Scratch::default(),
     );

@@ -24,14 +24,20 @@ fn cols(rows: &[&[f64]]) -> Vec<f64> {
         .collect()
 }
 
+/// Aggregates rows; Franklin's rule and log-odds take the cues' validities, the others their
+/// weights.
 fn aggregate(a: Aggregate, rows: &[&[f64]], weights: &[f64], validities: &[f64]) -> Vec<f64> {
     let mut out = Vec::new();
+    let per_column = if matches!(a, Aggregate::Franklin | Aggregate::LogOdds) {
+        validities
+    } else {
+        weights
+    };
     let k = components::aggregate(
         a,
         &cols(rows),
         rows.len(),
-        weights,
-        validities,
+        per_column,
         &mut out,
         &mut Scratch::default(),
     );
@@ -270,15 +276,7 @@ fn topsis_is_finite_and_within_zero_and_one_at_the_edges_of_the_range() {
 fn eba(rows: &[&[f64]], weights: &[f64], seed: u64) -> Vec<u32> {
     let m = cols(rows);
     let mut out = Vec::new();
-    components::take(
-        Take::EliminateByAspects,
-        &vec![0; rows.len()],
-        &m,
-        weights,
-        &mut Rng::new(seed),
-        &mut out,
-        &mut Scratch::default(),
-    );
+    components::eliminate_by_aspects(&m, rows.len(), weights, &mut Rng::new(seed), &mut out);
     out
 }
 

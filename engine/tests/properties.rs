@@ -164,7 +164,7 @@ proptest! {
     ) {
         for agg in all_aggregates() {
             let mut e = Vec::new();
-            let cols = components::aggregate(agg, &m, n, &weights, &validities, &mut e, &mut Scratch::default());
+            let cols = components::aggregate(agg, &m, n, if matches!(agg, Aggregate::Franklin | Aggregate::LogOdds) { &validities } else { &weights }, &mut e, &mut Scratch::default());
             prop_assert_eq!(e.len(), n * cols, "{:?}", agg);
             prop_assert!(e.iter().all(|v| v.is_finite()), "{:?}: {:?} from {:?}", agg, e, m);
             if let Aggregate::Sum { weighted: false, normalize: true } = agg {
@@ -210,7 +210,7 @@ proptest! {
         components::dense_ranks(&scores, &mut Vec::new(), &mut ranks);
         for t in all_takes() {
             let mut out = Vec::new();
-            components::take(t, &ranks, &[], &[], &mut Rng::new(seed), &mut out, &mut Scratch::default());
+            components::take(t, &ranks, &mut Rng::new(seed), &mut out, &mut Scratch::default());
             // In C order, without repeats.
             prop_assert!(out.windows(2).all(|w| w[0] < w[1]), "{t:?}: {out:?}");
             for &p in &out {
@@ -436,7 +436,7 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let mut out = Vec::new();
-        components::take(Take::EliminateByAspects, &vec![0; n], &m, &weights, &mut Rng::new(seed), &mut out, &mut Scratch::default());
+        components::eliminate_by_aspects(&m, n, &weights, &mut Rng::new(seed), &mut out);
         prop_assert!(!out.is_empty());
         prop_assert!(out.windows(2).all(|w| w[0] < w[1]));
         let has = |j: usize, i: usize| at(&m, n, i, j) > 0.0;
