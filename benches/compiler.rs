@@ -27,12 +27,23 @@ fn compiler(c: &mut Criterion) {
     let checked = check_texts(&texts());
     assert!(checked.diagnostics.is_empty());
     let lib = Library::new(&checked.workspace);
+    let paper = check_texts(&[LIBRARY[0]]);
+    let paper = Library::new(&paper.workspace);
 
     c.bench_function("enumerate_library_15552", |b| {
         b.iter(|| {
+            let options = paper.options(None).unwrap();
+            let all = census(&paper, &full_domains(&options), &Requirement::NONE);
+            assert_eq!(all.total, 15552);
+            black_box(all.max_active_params)
+        })
+    });
+
+    c.bench_function("enumerate_both_shipped_libraries", |b| {
+        b.iter(|| {
             let options = lib.options(None).unwrap();
             let all = census(&lib, &full_domains(&options), &Requirement::NONE);
-            assert_eq!(all.total, 15552);
+            assert!(all.total > 15552);
             black_box(all.max_active_params)
         })
     });
@@ -44,6 +55,29 @@ fn compiler(c: &mut Criterion) {
             black_box(
                 catalog
                     .assemble("decide_on_room", &room.gap, &room.heuristic)
+                    .unwrap(),
+            )
+        })
+    });
+
+    // Every slot but assess open over both libraries, with a quality threshold: the search
+    // ranks by progress before it can prune.
+    let open = check_texts(&[
+        LIBRARY[0],
+        LIBRARY[1],
+        (
+            "charging_station.toml",
+            include_str!("../tests/data/charging/charging_station.toml"),
+        ),
+    ]);
+    assert!(open.diagnostics.is_empty());
+    let open_catalog = Catalog::new(&open.workspace);
+    let station = open_catalog.decision("charging_station").unwrap().clone();
+    c.bench_function("assemble_open_charging_station", |b| {
+        b.iter(|| {
+            black_box(
+                open_catalog
+                    .assemble("charging_station", &station.gap, &station.heuristic)
                     .unwrap(),
             )
         })

@@ -44,6 +44,25 @@ fn decide_on_objects(c: &mut Criterion) {
             )
         })
     });
+    let host = common::objects_with_host_order();
+    g.bench_function("engine_host_order", |b| {
+        let (mut d, mut v, mut w, mut k) = (
+            Distance,
+            Table(&OBJ_VISITED),
+            Table(&OBJ_DOORWAY),
+            Table(&OBJ_BOOK),
+        );
+        let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(
+                machine
+                    .run(&host.program, &host.cues, &mut cues, seed)
+                    .choice
+                    .len(),
+            )
+        })
+    });
     let mut hand = Hand::default();
     g.bench_function("hand_written", |b| {
         b.iter(|| {

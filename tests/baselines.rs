@@ -1,6 +1,7 @@
 //! The benchmarks' baselines decide what the engine decides: on the benches' own inputs
 //! (`benches/common`), the hand-written decisions and the bonsai-bt trees reach the same
-//! choice as the compiled programs, seed by seed, so the timings compare like with like.
+//! choice as the compiled programs, seed by seed, so the timings compare like with like; so
+//! does Decide-On-Objects with its ORDER run as a host component.
 
 #![allow(
     clippy::unwrap_used,
@@ -33,7 +34,9 @@ fn room_cues() -> (Table, Table, Table, Distance) {
 #[test]
 fn decide_on_objects_baselines_agree_with_the_engine() {
     let (objects, _, _) = common::programs();
+    let host = common::objects_with_host_order();
     let mut machine = Machine::new();
+    let mut host_machine = Machine::new();
     let mut hand = Hand::default();
     let mut tree = common::objects_tree();
     let (mut d, mut v, mut w, mut k) = (
@@ -54,6 +57,8 @@ fn decide_on_objects_baselines_agree_with_the_engine() {
         );
         assert!(tree.run(seed, 10).is_some(), "tree, seed {seed}");
         assert_eq!(tree.choice(), engine, "bonsai-bt, seed {seed}");
+        let with_host = host_machine.run(&host.program, &host.cues, &mut cues, seed);
+        assert_eq!(with_host.choice, engine, "host ORDER, seed {seed}");
     }
 }
 

@@ -1,5 +1,5 @@
-//! The manifest examples in README.md must be valid: the library example checks clean alone,
-//! and the decision and data examples check clean against the built-in library.
+//! README.md's command-line examples: every `$ satisfice ...` line of a `console` block runs,
+//! in-process, and prints exactly the lines under it. (Its Rust examples are doc tests.)
 
 #![allow(
     clippy::unwrap_used,
@@ -8,60 +8,49 @@
     reason = "tests fail by panicking"
 )]
 
-use satisfice::compiler::check::check_texts;
-use satisfice_cli::render::render_human;
+mod common;
 
-fn toml_blocks(markdown: &str) -> Vec<String> {
-    let mut blocks = Vec::new();
-    let mut current: Option<String> = None;
-    for line in markdown.lines() {
-        match (&mut current, line.trim_end()) {
-            (None, "```toml") => current = Some(String::new()),
-            (Some(block), "```") => {
-                blocks.push(std::mem::take(block));
-                current = None;
-            }
-            (Some(block), text) => {
-                block.push_str(text);
-                block.push('\n');
-            }
-            (None, _) => {}
+use common::run;
+
+/// `(command line, expected output)` for each command of each console block.
+fn examples(readme: &str) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut in_block = false;
+    let mut current: Option<(String, String)> = None;
+    for line in readme.lines() {
+        if line.starts_with("```console") {
+            in_block = true;
+            continue;
+        }
+        if in_block && line.starts_with("```") {
+            in_block = false;
+            out.extend(current.take());
+            continue;
+        }
+        if !in_block {
+            continue;
+        }
+        if let Some(command) = line.strip_prefix("$ ") {
+            out.extend(current.take());
+            current = Some((command.to_owned(), String::new()));
+        } else if let Some((_, expected)) = current.as_mut() {
+            expected.push_str(line);
+            expected.push('\n');
         }
     }
-    blocks
+    out
 }
 
 #[test]
-fn readme_examples_check_clean() {
-    let readme = std::fs::read_to_string("README.md").expect("README.md");
-    let blocks = toml_blocks(&readme);
-    let of_kind = |kind: &str| -> Vec<&String> {
-        blocks
-            .iter()
-            .filter(|b| b.contains(&format!("kind = \"{kind}\"")))
-            .collect()
-    };
-    let library = of_kind("library");
-    let decision = of_kind("decision");
-    let data = of_kind("data");
-    assert_eq!((library.len(), decision.len(), data.len()), (1, 1, 1));
-
-    let checked = check_texts(&[("README library", library[0])]);
-    assert!(
-        checked.diagnostics.is_empty(),
-        "{}",
-        render_human(&checked.diagnostics, &checked.sources, false)
-    );
-
-    let ttb = std::fs::read_to_string("heuristics/decisions/take_the_best.toml").expect("ttb");
-    let checked = check_texts(&[
-        ("README decision", decision[0]),
-        ("README data", data[0]),
-        ("take_the_best.toml", &ttb),
-    ]);
-    assert!(
-        checked.diagnostics.is_empty(),
-        "{}",
-        render_human(&checked.diagnostics, &checked.sources, false)
-    );
+fn every_console_example_prints_what_the_readme_shows() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    let examples = examples(&readme);
+    assert!(examples.len() >= 8, "{} examples", examples.len());
+    for (command, expected) in examples {
+        let words: Vec<&str> = command.split_whitespace().collect();
+        assert_eq!(words[0], "satisfice", "{command}");
+        let (code, out, err) = run(&words[1..]);
+        assert_eq!(code, 0, "{command}\n{err}");
+        assert_eq!(out, expected, "{command}");
+    }
 }

@@ -103,6 +103,64 @@ pub fn programs() -> (Ready, Ready, Ready) {
     )
 }
 
+/// Copeland ranking as a host component: the engine's own `condorcet` through the host path
+/// (one dynamic call, the machine's checks), to measure what a host step costs.
+pub struct HostCopeland;
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+impl satisfice::engine::host::Order for HostCopeland {
+    fn order(
+        &self,
+        inputs: &satisfice::engine::Inputs<'_>,
+        _rng: &mut Rng,
+        out: &mut Vec<u32>,
+    ) -> Result<(), satisfice::engine::ComponentError> {
+        SCRATCH.with(|s| {
+            components::order(
+                Order::Condorcet(CondorcetPolicy::Copeland),
+                inputs.evaluation,
+                inputs.choice_set.len(),
+                inputs.evaluation_columns,
+                out,
+                &mut s.borrow_mut(),
+            );
+        });
+        Ok(())
+    }
+}
+
+/// Decide-On-Objects with its ORDER step (Copeland) run as a host component.
+pub fn objects_with_host_order() -> Ready {
+    use satisfice::engine::program::{HostSlot, HostSpec, HostStep};
+    let catalog = Catalog::shipped().unwrap();
+    let mut program = catalog
+        .compile("decide_on_objects")
+        .unwrap()
+        .program
+        .into_program();
+    program.components.push(HostSpec {
+        id: "host_copeland".into(),
+        slot: HostSlot::Order,
+        params: vec![],
+        sizes: None,
+        enforces_quality: false,
+    });
+    program.subprograms[0].states[4].step = Step::Host(HostStep {
+        slot: HostSlot::Order,
+        index: 0,
+    });
+    let mut registry = satisfice::engine::Components::new();
+    registry.register(
+        "host_copeland",
+        satisfice::engine::Component::order(HostCopeland),
+    );
+    let program = ValidProgram::with_components(program, &registry).unwrap();
+    Ready::new(program, OBJECT_CUES)
+}
+
 // ---- hand-written -----------------------------------------------------------------------------
 
 /// Reusable buffers of the hand-written decisions.
