@@ -130,6 +130,26 @@ pub fn of_steps(steps: [Option<&Step>; 7], validities: bool) -> Progress {
     )
 }
 
+/// The most progress an assembly can make once its UPDATE_ALTERNATIVES and UPDATE_CUES
+/// choices are fixed, whatever TAKE and ACCEPT turn out to be; `always` says whether an ACCEPT
+/// that never rejects is still possible.
+pub fn upper_bound(
+    alternatives: &crate::model::Choice,
+    cues: &crate::model::Choice,
+    validities: bool,
+    always: bool,
+) -> Progress {
+    if always {
+        return Progress::MovesOn;
+    }
+    let motion_of = |c: &crate::model::Choice| {
+        c.step
+            .as_ref()
+            .map_or(Motion::Unknown, |s| motion(s, validities))
+    };
+    progress(motion_of(alternatives), motion_of(cues), true, false)
+}
+
 /// The progress of an assembly of choices (see [`of_steps`] for `validities`).
 pub fn of_assembly(assembly: &[&crate::model::Choice; 7], validities: bool) -> Progress {
     of_steps(

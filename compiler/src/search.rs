@@ -122,7 +122,17 @@ pub fn best<'c>(
     domains: &[Vec<&'c Choice>; 7],
     requirement: &Requirement,
 ) -> Option<[&'c Choice; 7]> {
-    seek(lib, domains, requirement, Goal::Widest)
+    // One search per level of progress, the highest first; each cuts every branch whose
+    // first two slots cannot reach its level, so the levels above the best achievable cost
+    // little.
+    [
+        Progress::MovesOn,
+        Progress::Changes,
+        Progress::GivesUp,
+        Progress::Repeats,
+    ]
+    .into_iter()
+    .find_map(|level| seek(lib, domains, requirement, Goal::Widest(level)))
 }
 
 /// What a pruned search looks for.
@@ -130,15 +140,15 @@ pub fn best<'c>(
 enum Goal {
     /// The first admissible assembly.
     First,
-    /// The admissible assembly with the most progress and then the largest S, the first of
-    /// those.
-    Widest,
+    /// Of the admissible assemblies with this progress, the one with the largest S, the first
+    /// of those.
+    Widest(Progress),
 }
 
 /// Depth-first search in slot order for an admissible assembly. A branch is cut when the sizes
 /// it can still accept within the requirement are none (sizes only shrink down a branch), or,
-/// for [`Goal::Widest`], when the best found so far moves on and the branch cannot accept
-/// more sizes than it does.
+/// for [`Goal::Widest`], when it cannot accept more sizes than the best found so far, or when
+/// its first two slots cannot make the progress sought.
 fn seek<'c>(
     lib: &Library,
     domains: &[Vec<&'c Choice>; 7],
@@ -148,68 +158,85 @@ fn seek<'c>(
     let first: Vec<&Choice> = domains.iter().filter_map(|d| d.first().copied()).collect();
     let mut current = <[&Choice; 7]>::try_from(first).ok()?;
     let mut found = None;
-    seek_from(
+    // Whether an ACCEPT that never rejects can be part of an admissible assembly: one is a
+    // candidate, and any quality threshold could be enforced by another slot.
+    let always = domains[6].iter().any(|c| {
+        matches!(
+            c.step,
+            Some(satisfice_engine::program::Step::Accept(
+                satisfice_engine::program::Accept::Always
+            ))
+        )
+    }) && (!requirement.quality
+        || domains[..6].iter().flatten().any(|c| c.enforces_quality));
+    let search = Search {
         lib,
         domains,
-        0,
-        SizeSet::ALL,
-        &mut current,
         requirement,
         goal,
-        &mut found,
-    );
-    found.map(|(assembly, _, _)| assembly)
+        always,
+    };
+    search.from(0, SizeSet::ALL, &mut current, &mut found);
+    found.map(|(assembly, _)| assembly)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn seek_from<'c>(
-    lib: &Library,
-    domains: &[Vec<&'c Choice>; 7],
-    slot: usize,
-    sizes: SizeSet,
-    current: &mut [&'c Choice; 7],
-    requirement: &Requirement,
+/// One pruned search's fixed parts.
+struct Search<'s, 'c> {
+    lib: &'s Library,
+    domains: &'s [Vec<&'c Choice>; 7],
+    requirement: &'s Requirement,
     goal: Goal,
-    found: &mut Option<([&'c Choice; 7], Progress, u32)>,
-) {
-    let Some(domain) = domains.get(slot) else {
-        if requirement.admits(current) {
-            let count = sizes.count();
-            let moves = if goal == Goal::Widest {
-                progress::of_assembly(current, requirement.validities)
-            } else {
-                Progress::Repeats
-            };
-            if found.is_none_or(|(_, p, best)| (moves, count) > (p, best)) {
-                *found = Some((*current, moves, count));
+    /// Whether an ACCEPT that never rejects is still possible (see [`seek`]).
+    always: bool,
+}
+
+impl<'c> Search<'_, 'c> {
+    fn from(
+        &self,
+        slot: usize,
+        sizes: SizeSet,
+        current: &mut [&'c Choice; 7],
+        found: &mut Option<([&'c Choice; 7], u32)>,
+    ) {
+        let requirement = self.requirement;
+        if let (Goal::Widest(level), 2) = (self.goal, slot) {
+            let reachable =
+                progress::upper_bound(current[0], current[1], requirement.validities, self.always);
+            if reachable < level {
+                return;
             }
         }
-        return;
-    };
-    for &choice in domain {
-        let narrowed = sizes.and(choice.sizes);
-        // The final S lies within both, so this bounds its size; no progress beats MovesOn.
-        let bound = narrowed.and(requirement.sizes).count();
-        let beaten = goal == Goal::Widest
-            && found.is_some_and(|(_, p, best)| p == Progress::MovesOn && bound <= best);
-        if bound == 0 || beaten || !fits(lib, current, slot, choice) {
-            continue;
-        }
-        if let Some(slot_value) = current.get_mut(slot) {
-            *slot_value = choice;
-        }
-        seek_from(
-            lib,
-            domains,
-            slot + 1,
-            narrowed,
-            current,
-            requirement,
-            goal,
-            found,
-        );
-        if goal == Goal::First && found.is_some() {
+        let Some(domain) = self.domains.get(slot) else {
+            let wanted = match self.goal {
+                Goal::First => true,
+                Goal::Widest(level) => {
+                    progress::of_assembly(current, requirement.validities) == level
+                }
+            };
+            if wanted && requirement.admits(current) {
+                let count = sizes.count();
+                if found.is_none_or(|(_, best)| count > best) {
+                    *found = Some((*current, count));
+                }
+            }
             return;
+        };
+        for &choice in domain {
+            let narrowed = sizes.and(choice.sizes);
+            // The final S lies within both, so this bounds its size.
+            let bound = narrowed.and(requirement.sizes).count();
+            let beaten = matches!(self.goal, Goal::Widest(_))
+                && found.is_some_and(|(_, best)| bound <= best);
+            if bound == 0 || beaten || !fits(self.lib, current, slot, choice) {
+                continue;
+            }
+            if let Some(slot_value) = current.get_mut(slot) {
+                *slot_value = choice;
+            }
+            self.from(slot + 1, narrowed, current, found);
+            if self.goal == Goal::First && found.is_some() {
+                return;
+            }
         }
     }
 }

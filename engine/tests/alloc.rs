@@ -187,3 +187,100 @@ fn a_hundred_thousand_alternatives_by_sixty_four_cues_runs_in_bounded_memory() {
         .accepted;
     assert_eq!(BYTES.with(Cell::get) - before, 0);
 }
+
+/// A program of literature steps: `keep_untaken`, an ordered fetch, an aggregate and a take
+/// of the literature library, with satisficing, so runs take several iterations.
+fn literature(fetch: CueOrder, aggregate: Aggregate, take: Take) -> Program {
+    Program {
+        format_version: PROGRAM_FORMAT_VERSION,
+        entry: SubProgramId(0),
+        max_depth: 0,
+        components: vec![],
+        subprograms: vec![SubProgram {
+            name: "stations".into(),
+            gap: GapSpec {
+                alternatives: AlternativesSpec::Named(common::names("st", 5)),
+                cues: vec![
+                    common::cue("/nearness", Some(0.7)),
+                    common::cue("/free", Some(0.6)),
+                    common::cue("/rate", Some(0.9)),
+                ],
+                quality: vec![QualityBound {
+                    cue: 2,
+                    rel: QualityRel::AtLeast,
+                    value: 3.0,
+                }],
+            },
+            states: SubProgram::loop_of([
+                Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken {
+                    capacity: Limit::Unlimited,
+                }),
+                Step::UpdateCues(UpdateCues::FetchOrdered {
+                    order: fetch,
+                    reuse: true,
+                    iter_add: Limit::Unlimited,
+                }),
+                Step::Assess(Assess::AllCues),
+                Step::Aggregate(aggregate),
+                Step::Order(Order::Lexicographic),
+                Step::Take(take),
+                Step::Accept(Accept::Satisficing),
+            ]),
+            start: StateId(0),
+            max_iterations: 10,
+        }],
+    }
+}
+
+#[test]
+fn the_literature_steps_allocate_nothing_on_a_second_run() {
+    let cases = [
+        (
+            CueOrder::Validity,
+            Aggregate::Franklin,
+            Take::TakeBest {
+                n: TakeCount::One,
+                random_ties: false,
+            },
+        ),
+        (
+            CueOrder::Random,
+            Aggregate::LogOdds,
+            Take::TakeBest {
+                n: TakeCount::One,
+                random_ties: true,
+            },
+        ),
+        (CueOrder::Last, Aggregate::Topsis, Take::EliminateByAspects),
+    ];
+    for (fetch, aggregate, take) in cases {
+        let (program, binding) = common::ready(literature(fetch, aggregate, take));
+        let mut nearness = TableCue::new(vec![9.0, 8.0, 7.0, 2.0, 1.0]);
+        let mut free = TableCue::new(vec![3.0, 2.0, 0.0, 1.0, 0.0]);
+        let mut rate = TableCue::new(vec![1.0, 2.0, 3.5, 4.0, 5.0]);
+        let mut cues: [&mut dyn Cue; 3] = [&mut nearness, &mut free, &mut rate];
+        let mut machine = Machine::new();
+        for seed in 0..8 {
+            machine.run(&program, &binding, &mut cues, seed);
+        }
+        for seed in 0..32 {
+            let before = allocations();
+            let d = machine.run(&program, &binding, &mut cues, seed);
+            let after = allocations();
+            assert!(
+                d.accepted,
+                "{fetch:?} {aggregate:?} {take:?}: {:?}",
+                d.reason
+            );
+            if fetch == CueOrder::Validity {
+                // Stations 1 and 2 rank first and charge too slowly: dropped, then 3 taken.
+                assert_eq!((d.choice, d.iterations), (&[2u32][..], 3));
+            }
+            assert_eq!(
+                after - before,
+                0,
+                "{fetch:?} {aggregate:?} {take:?}, seed {seed}"
+            );
+        }
+    }
+}
