@@ -1,6 +1,6 @@
-//! Random problems → run: any assembly of the paper library on any alternatives and cue
-//! values (NaN and infinities included, huge and empty sets) ends, never panics, and keeps
-//! its choice inside the choice set.
+//! Random problems → run: any assembly of the built-in components (the paper and literature
+//! libraries) on any alternatives and cue values (NaN and infinities included, huge and empty
+//! sets) ends, never panics, and keeps its choice inside the choice set.
 #![no_main]
 
 use arbitrary::Arbitrary;
@@ -18,6 +18,7 @@ struct Problem {
     capacity: u8,
     reuse: bool,
     iter_add: u8,
+    cue_order: u8,
     aggregate: u8,
     order: u8,
     take: u8,
@@ -43,17 +44,30 @@ fuzz_target!(|p: Problem| {
     let n = usize::from(p.alternatives % 2000);
     let k = usize::from(p.cues % 9);
     let steps = [
-        Step::UpdateAlternatives(UpdateAlternatives::Keep {
-            policy: pick(
-                &[KeepPolicy::All, KeepPolicy::Taken, KeepPolicy::None],
-                p.keep,
-            ),
-            capacity: limit(p.capacity),
-        }),
-        Step::UpdateCues(UpdateCues::Fetch {
-            reuse: p.reuse,
-            iter_add: limit(p.iter_add),
-        }),
+        if p.keep % 4 == 3 {
+            Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken {
+                capacity: limit(p.capacity),
+            })
+        } else {
+            Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                policy: pick(
+                    &[KeepPolicy::All, KeepPolicy::Taken, KeepPolicy::None],
+                    p.keep % 4,
+                ),
+                capacity: limit(p.capacity),
+            })
+        },
+        match p.cue_order % 4 {
+            0 => Step::UpdateCues(UpdateCues::Fetch {
+                reuse: p.reuse,
+                iter_add: limit(p.iter_add),
+            }),
+            o => Step::UpdateCues(UpdateCues::FetchOrdered {
+                order: pick(&[CueOrder::Validity, CueOrder::Random, CueOrder::Last], o - 1),
+                reuse: p.reuse,
+                iter_add: limit(p.iter_add),
+            }),
+        },
         Step::Assess(Assess::AllCues),
         Step::Aggregate(pick(
             &[
@@ -70,6 +84,9 @@ fuzz_target!(|p: Problem| {
                     weighted: false,
                     normalize: false,
                 },
+                Aggregate::Franklin,
+                Aggregate::LogOdds,
+                Aggregate::Topsis,
             ],
             p.aggregate,
         )),
@@ -110,6 +127,7 @@ fuzz_target!(|p: Problem| {
                     random_ties: true,
                     force_take: true,
                 },
+                Take::EliminateByAspects,
             ],
             p.take,
         )),
@@ -141,7 +159,9 @@ fuzz_target!(|p: Problem| {
                 cues: (0..k)
                     .map(|j| CueSpec {
                         name: format!("/c{j}"),
-                        validity: None,
+                        // Every other cue has a validity (0 and 1 included), for the
+                        // orders and aggregates that read them.
+                        validity: (j % 2 == 0).then_some(j as f64 / 8.0),
                         weight: 1.0,
                         meta: None,
                     })
