@@ -362,8 +362,8 @@ pub struct RunReport {
 /// Why a run was rejected: a stable code and the message.
 #[derive(Clone, Debug, Serialize)]
 pub struct Reason {
-    /// `no_alternatives`, `no_cues`, `iteration_limit`, `cue_failed`, `nesting_too_deep` or
-    /// `malformed`.
+    /// `no_alternatives`, `no_cues`, `iteration_limit`, `cue_failed`, `nesting_too_deep`,
+    /// `component_failed`, `guarantee_broken` or `malformed`.
     pub code: String,
     /// What happened, in words.
     pub message: String,
