@@ -126,7 +126,7 @@ fn schema_writes_byte_identical_files() {
     let dir_s = dir.display().to_string();
     let (code, _, err) = run(&["schema", "--dir", &dir_s]);
     assert_eq!(code, 0, "{err}");
-    for f in satisfice::compiler::schema::all() {
+    for f in satisfice_cli::schema_files() {
         let written = std::fs::read(dir.join(f.file_name)).expect("written schema");
         let committed = std::fs::read(std::path::Path::new("schemas").join(f.file_name))
             .expect("committed schema");

@@ -259,6 +259,24 @@ fn every_code_has_a_test() {
     ] {
         covered.push(code.as_str().to_owned());
     }
+    // Exercised by tests/tournament.rs: CSV environments and the tournament's command line.
+    for code in [
+        Code::CsvSyntax,
+        Code::CsvEmpty,
+        Code::UnknownColumn,
+        Code::DuplicateColumn,
+        Code::NotANumber,
+        Code::TooFewObjects,
+        Code::ConstantCriterion,
+        Code::NoCues,
+        Code::MissingCriterion,
+        Code::BadShard,
+        Code::MergeMismatch,
+        Code::EmptyField,
+        Code::SortedRows,
+    ] {
+        covered.push(code.as_str().to_owned());
+    }
     // Bugs, not input: no manifest can produce them (a test would have to break satisfice).
     for code in [Code::InvalidProgram, Code::Internal] {
         covered.push(code.as_str().to_owned());

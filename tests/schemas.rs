@@ -10,11 +10,9 @@
 
 use std::path::{Path, PathBuf};
 
-use satisfice::compiler::schema;
-
 #[test]
 fn committed_schemas_are_fresh() {
-    for file in schema::all() {
+    for file in satisfice_cli::schema_files() {
         let path = Path::new("schemas").join(file.file_name);
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(

@@ -27,6 +27,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 
 pub mod render;
 pub mod report;
+pub mod tournament;
 
 use render::render_human;
 use satisfice_compiler::catalog::{AssembleError, Catalog, Compiled};
@@ -66,6 +67,9 @@ pub enum Command {
     Explain(ExplainArgs),
     /// The paper's book-search robot: its experiment (Table 2), then one search mission.
     Demo(DemoArgs),
+    /// Score the named heuristics and every assembly on paired comparisons of a CSV
+    /// environment, fitted or cross-validated (or merge the outputs of shards).
+    Tournament(tournament::TournamentArgs),
 }
 
 /// Arguments of `satisfice demo`.
@@ -278,6 +282,7 @@ where
         Command::Compile(a) => a.format,
         Command::Run(a) => a.format,
         Command::Explain(a) => a.format,
+        Command::Tournament(a) => tournament::diagnostics_format(a),
         Command::Schema(_) | Command::Demo(_) => Format::Human,
     };
     let mut io = Io {
@@ -294,11 +299,12 @@ where
         Command::Run(args) => run_run(&args, &mut io),
         Command::Explain(args) => run_explain(&args, &mut io),
         Command::Demo(args) => run_demo(&args, &mut io),
+        Command::Tournament(args) => tournament::run(&args, &mut io),
     }
 }
 
 /// The output streams of one command, and how diagnostics are shown.
-struct Io<'a> {
+pub(crate) struct Io<'a> {
     out: &'a mut dyn Write,
     err: &'a mut dyn Write,
     colour: bool,
@@ -768,7 +774,7 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
 }
 
 /// An error and its sources, joined by `: `.
-fn error_chain(e: &dyn std::error::Error) -> String {
+pub(crate) fn error_chain(e: &dyn std::error::Error) -> String {
     let mut text = e.to_string();
     let mut source = e.source();
     while let Some(s) = source {
@@ -782,8 +788,18 @@ fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
 }
 
+/// Every schema `satisfice schema` writes: the compiler's and the tournament report's.
+pub fn schema_files() -> Vec<schema::SchemaFile> {
+    let mut files = schema::all();
+    files.push(schema::SchemaFile {
+        file_name: "tournament.schema.json",
+        text: satisfice_tournament::report::schema(),
+    });
+    files
+}
+
 fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
-    let files = schema::all();
+    let files = schema_files();
     if args.check {
         let mut stale = Vec::new();
         for f in &files {

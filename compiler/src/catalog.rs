@@ -329,6 +329,26 @@ impl Catalog {
         })
     }
 
+    /// Assembles a program for a gap from an assembly chosen by the caller (every slot's
+    /// candidate given, nothing selected), with its meta-decisions selected as usual: how the
+    /// tournament runs every assembly of a library. `max_iterations` bounds the entry
+    /// decision's loop (the default when `None`).
+    pub fn assemble_selection(
+        &self,
+        name: &str,
+        gap: &Gap,
+        selection: Selection,
+        max_iterations: Option<u32>,
+    ) -> Result<ValidProgram, AssembleError> {
+        let lowered = self.lower_from(name, gap, max_iterations, selection)?;
+        ValidProgram::with_components(lowered.program, &self.components).map_err(|e| match e {
+            ProgramError::MissingComponent { id, message } => {
+                AssembleError::MissingComponent { id, message }
+            }
+            other => AssembleError::Invalid(other),
+        })
+    }
+
     fn lower_all(
         &self,
         name: &str,
@@ -345,6 +365,21 @@ impl Catalog {
                 decision: name.to_owned(),
                 error,
             })?;
+        self.lower_from(name, gap, heuristic.max_iterations, entry)
+    }
+
+    /// Lowers an entry selection and the meta-decisions it runs.
+    fn lower_from(
+        &self,
+        name: &str,
+        gap: &Gap,
+        max_iterations: Option<u32>,
+        entry: Selection,
+    ) -> Result<Lowered, AssembleError> {
+        if matches!(&gap.alternatives, crate::manifest::Alternatives::From(s) if s.from == crate::manifest::AlternativesFrom::ParentCues)
+        {
+            return Err(AssembleError::MetaEntry(name.to_owned()));
+        }
         // Breadth-first over nested decisions, each compiled once.
         let mut order: Vec<(String, Selection)> = vec![(name.to_owned(), entry)];
         let mut next = 0;
@@ -376,7 +411,7 @@ impl Catalog {
         if let Some(cycle) = cycle_in(&order) {
             return Err(AssembleError::Cycle(cycle));
         }
-        let mut gaps: Vec<(&Gap, Option<u32>)> = vec![(gap, heuristic.max_iterations)];
+        let mut gaps: Vec<(&Gap, Option<u32>)> = vec![(gap, max_iterations)];
         for (id, _) in order.iter().skip(1) {
             let d = self
                 .decisions

@@ -107,6 +107,32 @@ codes! {
     MisplacedHole => "resolve::misplaced-hole",
     /// Cue data that does not give the cue's values.
     BadCueData => "resolve::bad-cue-data",
+    /// A CSV file that cannot be read as CSV (rows of unequal length, bad quoting, not UTF-8).
+    CsvSyntax => "csv::syntax",
+    /// A CSV file with no header or no rows.
+    CsvEmpty => "csv::empty",
+    /// A column named on the command line that the CSV's header lacks.
+    UnknownColumn => "csv::unknown-column",
+    /// A CSV header that names a column twice.
+    DuplicateColumn => "csv::duplicate-column",
+    /// A criterion or cue cell that is not a number.
+    NotANumber => "csv::not-a-number",
+    /// Fewer than two objects with a criterion value.
+    TooFewObjects => "csv::too-few-objects",
+    /// A criterion column whose every value is the same.
+    ConstantCriterion => "csv::constant-criterion",
+    /// A CSV with no column left to be a cue.
+    NoCues => "csv::no-cues",
+    /// A row without a criterion value (left out).
+    MissingCriterion => "csv::missing-criterion",
+    /// A `--shard` that is not `I/N` with 1 ≤ I ≤ N.
+    BadShard => "tournament::shard",
+    /// Shard outputs that do not come from one run, or do not cover the field exactly once.
+    MergeMismatch => "tournament::merge",
+    /// Libraries that assemble no heuristic at all.
+    EmptyField => "tournament::empty-field",
+    /// Rows in criterion order, which rewards always taking the first alternative.
+    SortedRows => "tournament::sorted-rows",
     /// No assembly meets the decision's requirements under its pins.
     NoAdmissible => "select::no-admissible",
     /// A size bound too large for requirement reasoning.

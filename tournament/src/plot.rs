@@ -1,0 +1,123 @@
+//! Accuracy against frugality as an SVG: one dot per assembly of the field, the named
+//! heuristics marked and labelled, and regression's accuracy drawn as a horizontal reference
+//! line (it looks up every cue, so it is the bar a frugal heuristic is measured against).
+
+use plotters::prelude::*;
+
+use crate::named::REGRESSION;
+use crate::report::{FieldResult, Report};
+
+/// Why a plot could not be drawn.
+#[derive(Debug)]
+pub struct PlotError(pub String);
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot draw the plot: {}", self.0)
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+fn err<E: std::fmt::Debug>(e: E) -> PlotError {
+    PlotError(format!("{e:?}"))
+}
+
+/// The SVG document for `report` and its whole ranked `field`.
+pub fn svg(report: &Report, field: &[FieldResult]) -> Result<String, PlotError> {
+    let cues = report.environment.cues.len().max(1) as f64;
+    let named: Vec<_> = report
+        .named
+        .iter()
+        .filter(|n| n.name != REGRESSION)
+        .collect();
+    let regression = report.named.iter().find(|n| n.name == REGRESSION);
+    let accuracies = field
+        .iter()
+        .map(|f| f.accuracy)
+        .chain(report.named.iter().map(|n| n.accuracy));
+    let (lo, hi) = accuracies.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), a| {
+        (lo.min(a), hi.max(a))
+    });
+    let (lo, hi) = if lo.is_finite() {
+        ((lo - 2.0).max(0.0).floor(), (hi + 2.0).min(100.0).ceil())
+    } else {
+        (0.0, 100.0)
+    };
+    let x_max = field
+        .iter()
+        .map(|f| f.frugality)
+        .chain(report.named.iter().map(|n| n.frugality))
+        .fold(cues, f64::max)
+        * 1.05;
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, (900, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(err)?;
+        let mode = match report.mode {
+            crate::Mode::Fit => "fitted".to_owned(),
+            crate::Mode::Cv => format!("cross-validated, {} repeats", report.repeats),
+        };
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "{}: {} assemblies, {}",
+                    report.environment.name, report.assemblies, mode
+                ),
+                ("sans-serif", 20),
+            )
+            .margin(16)
+            .x_label_area_size(44)
+            .y_label_area_size(56)
+            .build_cartesian_2d(0.0..x_max, lo..hi)
+            .map_err(err)?;
+        chart
+            .configure_mesh()
+            .x_desc("frugality: cues looked up per pair")
+            .y_desc("accuracy (%)")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()
+            .map_err(err)?;
+        chart
+            .draw_series(
+                field
+                    .iter()
+                    .map(|f| Circle::new((f.frugality, f.accuracy), 2, BLUE.mix(0.25).filled())),
+            )
+            .map_err(err)?
+            .label("an assembly of the field")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.mix(0.5).filled()));
+        if let Some(r) = regression {
+            chart
+                .draw_series(LineSeries::new(
+                    [(0.0, r.accuracy), (x_max, r.accuracy)],
+                    RED.stroke_width(2),
+                ))
+                .map_err(err)?
+                .label(format!("regression ({:.1}%)", r.accuracy))
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
+        }
+        chart
+            .draw_series(named.iter().map(|n| {
+                EmptyElement::at((n.frugality, n.accuracy))
+                    + Circle::new((0, 0), 5, BLACK.filled())
+                    + Text::new(
+                        format!("{} {:.1}%", n.name, n.accuracy),
+                        (8, -14),
+                        ("sans-serif", 14),
+                    )
+            }))
+            .map_err(err)?
+            .label("a named heuristic")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()
+            .map_err(err)?;
+        root.present().map_err(err)?;
+    }
+    Ok(text)
+}
