@@ -1,8 +1,9 @@
 //! satisfice: value-based decision heuristics, compiled from TOML and run in-process.
 //!
-//! This facade re-exports the two crates a program that embeds satisfice needs: [`compiler`]
-//! (manifests, checks, selection, lowering, the run-time [`compiler::Catalog`]) and [`engine`]
-//! (the flat state machine that runs decisions, with no dependency on the compiler). The
+//! This facade re-exports the crates a program that embeds satisfice needs: [`compiler`]
+//! (manifests, checks, selection, lowering, the run-time [`compiler::Catalog`]), [`engine`]
+//! (the flat state machine that runs decisions, with no dependency on the compiler) and
+//! [`tournament`] (every assembly scored on paired comparisons of an environment). The
 //! `satisfice` command is the `satisfice-cli` crate.
 //!
 //! ```
@@ -25,6 +26,7 @@
 
 pub use satisfice_compiler as compiler;
 pub use satisfice_engine as engine;
+pub use satisfice_tournament as tournament;
 
 // README.md's Rust examples run as doc tests.
 #[doc = include_str!("../README.md")]

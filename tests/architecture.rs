@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 const CRATES: &[&str] = &[
     "engine/src",
     "compiler/src",
+    "tournament/src",
     "cli/src",
     "examples/book_search/src",
     "src",

@@ -328,6 +328,21 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         }
         let _ = writeln!(io.err, "wrote {}", path.display());
     }
+    if format == TournamentFormat::Text {
+        let r = &outcome.report;
+        let fits = match r.mode {
+            Mode::Fit => 1,
+            Mode::Cv => u64::from(r.repeats),
+        };
+        let _ = writeln!(
+            io.err,
+            "ran {} assemblies x {} fit{} in {:.2} s",
+            r.assemblies,
+            fits,
+            if fits == 1 { "" } else { "s" },
+            r.seconds
+        );
+    }
     print(&outcome.report, &outcome.field, format, io);
     0
 }

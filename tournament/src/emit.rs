@@ -148,12 +148,12 @@ mod tests {
     #[test]
     fn nested_decisions_are_named() {
         assert_eq!(
-            with_decision("\"take_the_best\"", "take_the_best"),
-            "{ component = \"take_the_best\", decision = \"take_the_best\" }"
+            with_decision("\"ttb\"", "ttb"),
+            "{ component = \"ttb\", decision = \"ttb\" }"
         );
         assert_eq!(
-            with_decision("{ component = \"fetch\", reuse = true }", "d"),
-            "{ component = \"fetch\", reuse = true, decision = \"d\" }"
+            with_decision("{ component = \"f\", reuse = true }", "d"),
+            "{ component = \"f\", reuse = true, decision = \"d\" }"
         );
     }
 }

@@ -160,6 +160,43 @@ impl Environment {
         })
     }
 
+    /// The environment as CSV: a header `object,criterion,<cues>`, then one row per object,
+    /// numbers in their shortest exact form, missing values as empty cells. Reading it back
+    /// with `--object object --criterion criterion` gives the same environment.
+    pub fn to_csv(&self) -> String {
+        let quote = |s: &str| {
+            if s.contains([',', '"', '\n', '\r']) {
+                format!("\"{}\"", s.replace('"', "\"\""))
+            } else {
+                s.to_owned()
+            }
+        };
+        let mut out = String::from("object,criterion");
+        for c in &self.cues {
+            out.push(',');
+            out.push_str(&quote(&c.name));
+        }
+        out.push('\n');
+        for (i, name) in self.objects.iter().enumerate() {
+            out.push_str(&quote(name));
+            out.push(',');
+            out.push_str(
+                &self
+                    .criterion
+                    .get(i)
+                    .map_or_else(String::new, |v| v.to_string()),
+            );
+            for c in &self.cues {
+                out.push(',');
+                if let Some(Some(v)) = c.values.get(i) {
+                    out.push_str(&v.to_string());
+                }
+            }
+            out.push('\n');
+        }
+        out
+    }
+
     /// The environment with its objects in a seeded random order (the same for the same
     /// seed), so that "alternatives in data order" carries no information about the criterion.
     pub fn shuffled(&self, seed: u64) -> Environment {

@@ -78,15 +78,25 @@ pub fn svg(report: &Report, field: &[FieldResult]) -> Result<String, PlotError> 
             .light_line_style(WHITE.mix(0.0))
             .draw()
             .map_err(err)?;
+        // Many assemblies score alike: one dot per distinct (frugality, accuracy), its area
+        // growing with the number of assemblies on it.
+        let mut spots: Vec<((f64, f64), usize)> = Vec::new();
+        let mut sorted: Vec<(f64, f64)> = field.iter().map(|f| (f.frugality, f.accuracy)).collect();
+        sorted.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        for p in sorted {
+            match spots.last_mut() {
+                Some((q, n)) if *q == p => *n += 1,
+                _ => spots.push((p, 1)),
+            }
+        }
         chart
-            .draw_series(
-                field
-                    .iter()
-                    .map(|f| Circle::new((f.frugality, f.accuracy), 2, BLUE.mix(0.25).filled())),
-            )
+            .draw_series(spots.iter().map(|&((x, y), n)| {
+                let radius = 2.0 + 1.5 * (n as f64).log2();
+                Circle::new((x, y), radius.round() as i32, BLUE.mix(0.3).filled())
+            }))
             .map_err(err)?
-            .label("an assembly of the field")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, BLUE.mix(0.5).filled()));
+            .label("assemblies of the field (area: how many score alike)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 4, BLUE.mix(0.5).filled()));
         if let Some(r) = regression {
             chart
                 .draw_series(LineSeries::new(
@@ -98,14 +108,19 @@ pub fn svg(report: &Report, field: &[FieldResult]) -> Result<String, PlotError> 
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
         }
         chart
-            .draw_series(named.iter().map(|n| {
+            .draw_series(named.iter().enumerate().map(|(i, n)| {
+                // Near the right edge the label goes to the left of its dot; labels of dots
+                // at the same frugality are staggered.
+                let label = format!("{} {:.1}%", n.name, n.accuracy);
+                let dx = if n.frugality > 0.75 * x_max {
+                    -(8 + 8 * label.len() as i32)
+                } else {
+                    8
+                };
+                let dy = if i % 2 == 0 { -16 } else { 4 };
                 EmptyElement::at((n.frugality, n.accuracy))
                     + Circle::new((0, 0), 5, BLACK.filled())
-                    + Text::new(
-                        format!("{} {:.1}%", n.name, n.accuracy),
-                        (8, -14),
-                        ("sans-serif", 14),
-                    )
+                    + Text::new(label, (dx, dy), ("sans-serif", 14))
             }))
             .map_err(err)?
             .label("a named heuristic")

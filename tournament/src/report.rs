@@ -315,12 +315,13 @@ pub fn render_text(r: &Report) -> String {
             r.repeats
         ),
     };
+    // The run's seconds are left out, so that the text is the same on every run (the
+    // command prints them on stderr; the JSON report has them).
     out.push_str(&format!(
-        "\n{mode}, seed {}; field: {} assemblies of {} in {:.2} s\n\n",
+        "\n{mode}, seed {}; field: {} assemblies of {}\n\n",
         r.seed,
         r.assemblies,
         r.libraries.join(" + "),
-        r.seconds
     ));
     let sd = |v: Option<f64>| v.map_or_else(|| "-".to_owned(), |s| format!("{s:.2}"));
     out.push_str(&format!(
