@@ -35,7 +35,6 @@ use satisfice_compiler::check::{Checked, check_paths};
 use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, render_json, unknown_name_help};
 use satisfice_compiler::model::Library;
 use satisfice_compiler::schema;
-use satisfice_compiler::select::SelectError;
 use satisfice_compiler::source::Sources;
 
 /// The exit code of a run that completed with a rejected decision.
@@ -420,56 +419,31 @@ fn find_decision<'w>(
     })
 }
 
-/// The code a selection error goes by.
-fn select_code(e: &SelectError) -> Code {
-    match e {
-        SelectError::Model(_) => Code::SizeBound,
-        SelectError::Unknown(_) => Code::UnknownComponent,
-        SelectError::BoundParameter { .. } => Code::BoundParameter,
-        SelectError::Infeasible(i) if i.never_accepts() => Code::NeverAccepts,
-        SelectError::Infeasible(_) => Code::NoAdmissible,
-        _ => Code::Internal,
-    }
-}
-
 /// An assembly error as a diagnostic. `check` reports each of these with spans; here, after a
 /// clean check, only the command line itself can cause them.
 fn assemble_diagnostic(e: &AssembleError) -> Diagnostic {
-    let (code, help) = match e {
-        AssembleError::Lower(_) => (
-            Code::NoImplementation,
-            "the engine runs the shipped libraries' components, under their ids",
-        ),
-        AssembleError::MissingComponent { .. } => (
-            Code::HostComponentRun,
-            "the command line cannot run host code: embed the engine in your program, register the implementation with `Catalog::register` and run it there (README.md, \"Host components\"); `compile` and `explain` without `--data` work here",
-        ),
-        AssembleError::UnknownDecision(_) => (
-            Code::UnknownDecision,
-            "load the manifest that declares it with `--manifests`",
-        ),
-        AssembleError::Select { error, .. } => (
-            select_code(error),
-            "run `satisfice check` on the manifests for the spans",
-        ),
-        AssembleError::Cycle(_) => (
-            Code::HoleCycle,
-            "run `satisfice check` on the manifests for the spans",
-        ),
-        AssembleError::MetaEntry(_) => (
-            Code::MetaDecision,
-            "compile or run the decision that runs it (take-the-best is run by `decide_on_room`, say)",
-        ),
-        AssembleError::Invalid(_) => (
-            Code::InvalidProgram,
-            "this is a bug in satisfice; please report it with the manifests",
-        ),
-        _ => (
-            Code::Internal,
-            "this is a bug in satisfice; please report it",
-        ),
+    let help = match e {
+        AssembleError::Lower(_) => {
+            "the engine runs the shipped libraries' components, under their ids"
+        }
+        AssembleError::MissingComponent { .. } => {
+            "the command line cannot run host code: embed the engine in your program, register the implementation with `Catalog::register` and run it there (README.md, \"Host components\"); `compile` and `explain` without `--data` work here"
+        }
+        AssembleError::UnknownDecision(_) => {
+            "load the manifest that declares it with `--manifests`"
+        }
+        AssembleError::Select { .. } | AssembleError::Cycle(_) => {
+            "run `satisfice check` on the manifests for the spans"
+        }
+        AssembleError::MetaEntry(_) => {
+            "compile or run the decision that runs it (take-the-best is run by `decide_on_room`, say)"
+        }
+        AssembleError::Invalid(_) => {
+            "this is a bug in satisfice; please report it with the manifests"
+        }
+        _ => "this is a bug in satisfice; please report it",
     };
-    Diagnostic::error(code, error_chain(e)).help(help)
+    Diagnostic::error(e.code(), error_chain(e)).help(help)
 }
 
 fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
@@ -509,7 +483,7 @@ fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
                 format!("`{decision}`")
             };
             io.fail(
-                Diagnostic::error(select_code(&e), format!("{about}: {e}"))
+                Diagnostic::error(e.code(), format!("{about}: {e}"))
                     .help("run `satisfice check` on the manifests for the spans"),
             )
         }
@@ -700,7 +674,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
     warnings_about(&checked, &decisions_of(&compiled), io);
     let (admissible, admissible_with_pins) = match report::admissible_counts(lib, &d.item) {
         Ok(counts) => counts,
-        Err(e) => return io.fail(Diagnostic::error(select_code(&e), e.to_string())),
+        Err(e) => return io.fail(Diagnostic::error(e.code(), e.to_string())),
     };
     let decisions: Vec<(
         &satisfice_compiler::manifest::DecisionManifest,

@@ -72,6 +72,23 @@ pub enum AssembleError {
     },
 }
 
+impl AssembleError {
+    /// The diagnostic code an assembly error goes by, for front ends that report it (the
+    /// command line, the C API, the Python bindings).
+    pub fn code(&self) -> crate::diagnostic::Code {
+        use crate::diagnostic::Code;
+        match self {
+            AssembleError::Lower(_) => Code::NoImplementation,
+            AssembleError::MissingComponent { .. } => Code::HostComponentRun,
+            AssembleError::UnknownDecision(_) => Code::UnknownDecision,
+            AssembleError::Select { error, .. } => error.code(),
+            AssembleError::Cycle(_) => Code::HoleCycle,
+            AssembleError::MetaEntry(_) => Code::MetaDecision,
+            AssembleError::Invalid(_) => Code::InvalidProgram,
+        }
+    }
+}
+
 impl std::fmt::Display for AssembleError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

@@ -133,6 +133,9 @@ codes! {
     EmptyField => "tournament::empty-field",
     /// Rows in criterion order, which rewards always taking the first alternative.
     SortedRows => "tournament::sorted-rows",
+    /// A C API call with a null pointer, a handle that is freed or of another kind, a machine
+    /// in use on another thread, or counts that do not match.
+    InvalidArgument => "capi::invalid-argument",
     /// No assembly meets the decision's requirements under its pins.
     NoAdmissible => "select::no-admissible",
     /// A size bound too large for requirement reasoning.

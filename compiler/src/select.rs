@@ -131,6 +131,20 @@ pub enum SelectError {
     Infeasible(Infeasible),
 }
 
+impl SelectError {
+    /// The diagnostic code a selection error goes by.
+    pub fn code(&self) -> crate::diagnostic::Code {
+        use crate::diagnostic::Code;
+        match self {
+            SelectError::Model(_) => Code::SizeBound,
+            SelectError::Unknown(_) => Code::UnknownComponent,
+            SelectError::BoundParameter { .. } => Code::BoundParameter,
+            SelectError::Infeasible(i) if i.never_accepts() => Code::NeverAccepts,
+            SelectError::Infeasible(_) => Code::NoAdmissible,
+        }
+    }
+}
+
 impl std::fmt::Display for SelectError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

@@ -1,0 +1,491 @@
+//! The C ABI from Rust: the whole path from manifests to a named choice, every misuse an
+//! embedder can hit (null pointers, freed and foreign handles, bad UTF-8, mismatched counts,
+//! a machine shared by two threads) and failing cues, with the status and code each gives.
+
+#![allow(unsafe_code, reason = "the test calls the C ABI")]
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::ptr::{null, null_mut};
+
+use satisfice_c::*;
+
+fn cstr(s: &str) -> CString {
+    CString::new(s).unwrap()
+}
+
+/// The codes of an error handle (and frees it).
+fn codes(error: *mut SatisficeError) -> Vec<String> {
+    let mut out = Vec::new();
+    unsafe {
+        for i in 0..satisfice_error_count(error) {
+            let mut d = std::mem::MaybeUninit::<SatisficeDiagnostic>::uninit();
+            assert_eq!(
+                satisfice_error_get(error, i, d.as_mut_ptr()),
+                SatisficeStatus::Ok
+            );
+            let d = d.assume_init();
+            out.push(CStr::from_ptr(d.code).to_str().unwrap().to_owned());
+        }
+        satisfice_error_free(error);
+    }
+    out
+}
+
+unsafe extern "C" fn table(
+    user: *mut c_void,
+    choice: *const u32,
+    n: usize,
+    _rng: *mut SatisficeRng,
+    values: *mut f64,
+    _message: *mut c_char,
+    _capacity: usize,
+) -> i32 {
+    let table = unsafe { &*(user as *const Vec<f64>) };
+    for i in 0..n {
+        unsafe { *values.add(i) = table[*choice.add(i) as usize] };
+    }
+    0
+}
+
+unsafe extern "C" fn failing(
+    _user: *mut c_void,
+    _choice: *const u32,
+    _n: usize,
+    _rng: *mut SatisficeRng,
+    _values: *mut f64,
+    message: *mut c_char,
+    capacity: usize,
+) -> i32 {
+    let text = b"sensor offline\0";
+    assert!(capacity >= text.len());
+    unsafe { std::ptr::copy_nonoverlapping(text.as_ptr().cast::<c_char>(), message, text.len()) };
+    7
+}
+
+struct Objects {
+    catalog: *mut SatisficeCatalog,
+    program: *mut SatisficeProgram,
+    binding: *mut SatisficeBinding,
+}
+
+fn objects() -> Objects {
+    let mut catalog = null_mut();
+    let mut program = null_mut();
+    let mut binding = null_mut();
+    unsafe {
+        assert_eq!(
+            satisfice_catalog_shipped(&mut catalog, null_mut()),
+            SatisficeStatus::Ok
+        );
+        let id = cstr("decide_on_objects");
+        assert_eq!(
+            satisfice_catalog_compile(catalog, id.as_ptr(), &mut program, null_mut()),
+            SatisficeStatus::Ok
+        );
+        let names: Vec<CString> = ["/distance", "/visited", "/in_doorway", "/is_book"]
+            .map(cstr)
+            .into();
+        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        assert_eq!(
+            satisfice_program_bind(program, ptrs.as_ptr(), 4, &mut binding, null_mut()),
+            SatisficeStatus::Ok
+        );
+    }
+    Objects {
+        catalog,
+        program,
+        binding,
+    }
+}
+
+#[test]
+fn manifests_to_a_named_choice() {
+    let o = objects();
+    let tables: Vec<Vec<f64>> = vec![
+        vec![-1.0, -2.0, -3.0, -4.0, -5.0, -6.0],
+        vec![1.0, 1.0, 0.0, 0.0, 1.0, 1.0],
+        vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0],
+        vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6],
+    ];
+    let cues: Vec<SatisficeCue> = tables
+        .iter()
+        .map(|t| SatisficeCue {
+            evaluate: Some(table),
+            user: (t as *const Vec<f64>).cast_mut().cast(),
+        })
+        .collect();
+    unsafe {
+        assert_eq!(satisfice_program_alternative_count(o.program), 6);
+        assert_eq!(satisfice_program_cue_count(o.program), 4);
+        let mut machine = null_mut();
+        assert_eq!(satisfice_machine_new(&mut machine), SatisficeStatus::Ok);
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let status = satisfice_machine_run(
+            machine,
+            o.program,
+            o.binding,
+            cues.as_ptr(),
+            4,
+            0,
+            0,
+            d.as_mut_ptr(),
+            null_mut(),
+        );
+        assert_eq!(status, SatisficeStatus::Ok);
+        let d = d.assume_init();
+        assert!(d.accepted);
+        let chosen: Vec<&str> = std::slice::from_raw_parts(d.choice, d.choice_len)
+            .iter()
+            .map(|&i| {
+                CStr::from_ptr(satisfice_program_alternative_name(o.program, i as usize))
+                    .to_str()
+                    .unwrap()
+            })
+            .collect();
+        assert_eq!(chosen, ["object_5", "object_6"]);
+        // Save and load the artifact.
+        let path = std::env::temp_dir().join(format!("satisfice-capi-{}.json", std::process::id()));
+        let p = cstr(path.to_str().unwrap());
+        assert_eq!(
+            satisfice_program_save(o.program, p.as_ptr(), null_mut()),
+            SatisficeStatus::Ok
+        );
+        let mut loaded = null_mut();
+        assert_eq!(
+            satisfice_program_load(p.as_ptr(), &mut loaded, null_mut()),
+            SatisficeStatus::Ok
+        );
+        let mut json = null_mut();
+        assert_eq!(
+            satisfice_program_to_json(loaded, &mut json, null_mut()),
+            SatisficeStatus::Ok
+        );
+        assert!(
+            CStr::from_ptr(json)
+                .to_str()
+                .unwrap()
+                .contains("format_version")
+        );
+        satisfice_string_free(json);
+        satisfice_program_free(loaded);
+        let _ = std::fs::remove_file(path);
+        // A cue that fails rejects the decision, naming the cue and keeping its message.
+        let mut bad = cues.clone();
+        bad[3] = SatisficeCue {
+            evaluate: Some(failing),
+            user: null_mut(),
+        };
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let status = satisfice_machine_run(
+            machine,
+            o.program,
+            o.binding,
+            bad.as_ptr(),
+            4,
+            0,
+            0,
+            d.as_mut_ptr(),
+            null_mut(),
+        );
+        assert_eq!(status, SatisficeStatus::Ok);
+        let d = d.assume_init();
+        assert!(!d.accepted);
+        assert_eq!(
+            CStr::from_ptr(d.reason_code).to_str().unwrap(),
+            "cue_failed"
+        );
+        let message = CStr::from_ptr(d.reason_message).to_str().unwrap();
+        assert!(
+            message.contains("/is_book") && message.contains("sensor offline"),
+            "{message}"
+        );
+        // A null function is a failing cue too.
+        bad[3] = SatisficeCue {
+            evaluate: None,
+            user: null_mut(),
+        };
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        satisfice_machine_run(
+            machine,
+            o.program,
+            o.binding,
+            bad.as_ptr(),
+            4,
+            0,
+            0,
+            d.as_mut_ptr(),
+            null_mut(),
+        );
+        assert_eq!(
+            CStr::from_ptr(d.assume_init().reason_code)
+                .to_str()
+                .unwrap(),
+            "cue_failed"
+        );
+        satisfice_machine_free(machine);
+    }
+}
+
+#[test]
+fn misuse_is_reported_not_undefined() {
+    let o = objects();
+    unsafe {
+        let mut error = null_mut();
+        let mut program = null_mut();
+        // Null arguments.
+        assert_eq!(
+            satisfice_catalog_compile(null(), null(), &mut program, &mut error),
+            SatisficeStatus::NullArgument
+        );
+        assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+        assert_eq!(
+            satisfice_catalog_open(null(), 1, null_mut(), null_mut()),
+            SatisficeStatus::NullArgument
+        );
+        // A decision that is not there.
+        let id = cstr("decide_on_kitchen");
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_compile(o.catalog, id.as_ptr(), &mut program, &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::cli::no-such-decision"]);
+        // Text that is not UTF-8.
+        let bad = [0x66u8, 0xff, 0];
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_compile(o.catalog, bad.as_ptr().cast(), &mut program, &mut error),
+            SatisficeStatus::InvalidArgument
+        );
+        assert_eq!(codes(error), ["satisfice::io::not-utf8"]);
+        // A handle of another kind.
+        let mut error = null_mut();
+        let wrong = o.program.cast::<SatisficeCatalog>();
+        assert_eq!(
+            satisfice_catalog_compile(wrong, id.as_ptr(), &mut program, &mut error),
+            SatisficeStatus::InvalidHandle
+        );
+        assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+        // Unknown cue names.
+        let names = [cstr("/smell")];
+        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        let mut binding = null_mut();
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_program_bind(o.program, ptrs.as_ptr(), 1, &mut binding, &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::resolve::unknown-cue"]);
+        // Counts that do not match.
+        let mut machine = null_mut();
+        satisfice_machine_new(&mut machine);
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_machine_run(
+                machine,
+                o.program,
+                o.binding,
+                null(),
+                0,
+                0,
+                0,
+                d.as_mut_ptr(),
+                &mut error
+            ),
+            SatisficeStatus::InvalidArgument
+        );
+        assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+        // Use after free, and double free.
+        assert_eq!(satisfice_machine_free(machine), SatisficeStatus::Ok);
+        assert_eq!(
+            satisfice_machine_run(
+                machine,
+                o.program,
+                o.binding,
+                null(),
+                0,
+                0,
+                0,
+                d.as_mut_ptr(),
+                null_mut()
+            ),
+            SatisficeStatus::InvalidHandle
+        );
+        assert_eq!(
+            satisfice_machine_free(machine),
+            SatisficeStatus::InvalidHandle
+        );
+        assert_eq!(satisfice_program_free(o.program), SatisficeStatus::Ok);
+        assert_eq!(satisfice_program_cue_count(o.program), 0);
+        assert!(satisfice_program_cue_name(o.program, 0).is_null());
+        // Freeing null is fine.
+        assert_eq!(satisfice_catalog_free(null_mut()), SatisficeStatus::Ok);
+        satisfice_binding_free(o.binding);
+        satisfice_catalog_free(o.catalog);
+    }
+}
+
+#[test]
+fn bad_manifests_give_every_diagnostic_with_its_place() {
+    let names = [cstr("broken.toml")];
+    let texts = [cstr("kind = \"decision\"\nid = 3\n")];
+    let (n, t): (Vec<_>, Vec<_>) = (
+        names.iter().map(|s| s.as_ptr()).collect(),
+        texts.iter().map(|s| s.as_ptr()).collect(),
+    );
+    unsafe {
+        let mut catalog = null_mut();
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_from_texts(n.as_ptr(), t.as_ptr(), 1, &mut catalog, &mut error),
+            SatisficeStatus::Error
+        );
+        let mut d = std::mem::MaybeUninit::<SatisficeDiagnostic>::uninit();
+        assert_eq!(
+            satisfice_error_get(error, 2, d.as_mut_ptr()),
+            SatisficeStatus::Ok
+        );
+        let d = d.assume_init();
+        assert_eq!(
+            CStr::from_ptr(d.code).to_str().unwrap(),
+            "satisfice::schema::wrong-type"
+        );
+        assert_eq!(CStr::from_ptr(d.file).to_str().unwrap(), "broken.toml");
+        assert_eq!((d.line, d.column), (2, 6));
+        let summary = CStr::from_ptr(satisfice_error_message(error))
+            .to_str()
+            .unwrap();
+        assert!(
+            summary.contains(
+                "broken.toml:2:6: `id` has the wrong type [satisfice::schema::wrong-type]"
+            ),
+            "{summary}"
+        );
+        assert_eq!(
+            satisfice_error_get(
+                error,
+                3,
+                std::mem::MaybeUninit::<SatisficeDiagnostic>::uninit().as_mut_ptr()
+            ),
+            SatisficeStatus::InvalidArgument
+        );
+        satisfice_error_free(error);
+        // A decision assembled at run time from TOML, and one with a syntax error.
+        let mut shipped = null_mut();
+        satisfice_catalog_shipped(&mut shipped, null_mut());
+        let text = cstr(include_str!(
+            "../../heuristics/decisions/decide_on_room.toml"
+        ));
+        let mut program = null_mut();
+        assert_eq!(
+            satisfice_catalog_assemble(shipped, text.as_ptr(), &mut program, null_mut()),
+            SatisficeStatus::Ok
+        );
+        assert_eq!(satisfice_program_alternative_count(program), 4);
+        satisfice_program_free(program);
+        let text = cstr("kind = \"decision\"\nid = [");
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_assemble(shipped, text.as_ptr(), &mut program, &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::syntax::toml"]);
+        satisfice_catalog_free(shipped);
+    }
+}
+
+#[test]
+fn a_machine_in_use_on_another_thread_is_busy() {
+    // A cue that waits until the main thread has tried the same machine.
+    struct Gate {
+        entered: std::sync::Barrier,
+        tried: std::sync::Barrier,
+    }
+    unsafe extern "C" fn waiting(
+        user: *mut c_void,
+        _choice: *const u32,
+        n: usize,
+        _rng: *mut SatisficeRng,
+        values: *mut f64,
+        _message: *mut c_char,
+        _capacity: usize,
+    ) -> i32 {
+        let gate = unsafe { &*(user as *const Gate) };
+        gate.entered.wait();
+        gate.tried.wait();
+        for i in 0..n {
+            unsafe { *values.add(i) = 0.0 };
+        }
+        0
+    }
+    let o = objects();
+    let gate = Gate {
+        entered: std::sync::Barrier::new(2),
+        tried: std::sync::Barrier::new(2),
+    };
+    let mut machine = null_mut();
+    unsafe { satisfice_machine_new(&mut machine) };
+    struct Send<T>(T);
+    unsafe impl<T> std::marker::Send for Send<T> {}
+    let cue = SatisficeCue {
+        evaluate: Some(waiting),
+        user: (&gate as *const Gate).cast_mut().cast(),
+    };
+    let args = Send((machine, o.program, o.binding, [cue; 4]));
+    std::thread::scope(|s| {
+        let worker = s.spawn(move || {
+            let args = args;
+            let (machine, program, binding, cues) = args.0;
+            let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+            unsafe {
+                satisfice_machine_run(
+                    machine,
+                    program,
+                    binding,
+                    cues.as_ptr(),
+                    4,
+                    0,
+                    0,
+                    d.as_mut_ptr(),
+                    null_mut(),
+                )
+            }
+        });
+        gate.entered.wait();
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let status = unsafe {
+            satisfice_machine_run(
+                machine,
+                o.program,
+                o.binding,
+                [cue; 4].as_ptr(),
+                4,
+                0,
+                0,
+                d.as_mut_ptr(),
+                null_mut(),
+            )
+        };
+        assert_eq!(status, SatisficeStatus::Busy);
+        gate.tried.wait();
+        // The other cues of the worker's run pass the gates too.
+        for _ in 0..3 {
+            gate.entered.wait();
+            gate.tried.wait();
+        }
+        assert_eq!(worker.join().unwrap(), SatisficeStatus::Ok);
+    });
+    unsafe {
+        satisfice_machine_free(machine);
+        satisfice_binding_free(o.binding);
+        satisfice_program_free(o.program);
+        satisfice_catalog_free(o.catalog);
+    }
+}

@@ -1,0 +1,194 @@
+//! The C and C++ examples, built with the system's compilers against this build's static
+//! library and run: their decisions equal the Rust robot's on the same seeds, the C example
+//! runs clean under AddressSanitizer and UndefinedBehaviorSanitizer, and under valgrind when it
+//! is installed. Without `cc`/`c++` the test says so on stderr (and fails under `CI`).
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use satisfice_book_search::{Robot, World};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// This build's `libsatisfice_c.a`: cargo puts it beside the test binary.
+fn static_lib() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    exe.parent().unwrap().join("libsatisfice_c.a")
+}
+
+fn have(tool: &str) -> bool {
+    let found = Command::new(tool)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !found {
+        eprintln!("`{tool}` is not installed: its part of this test is skipped");
+        assert!(
+            std::env::var_os("CI").is_none() || tool == "valgrind",
+            "CI must have {tool}"
+        );
+    }
+    found
+}
+
+/// What the Rust robot decides on the paper's world for seeds 0..5, in the examples' format.
+fn expected() -> Vec<String> {
+    let mut robot = Robot::new().unwrap();
+    let world = World::paper(Some("bedroom"));
+    (0..5)
+        .map(|seed| {
+            let room = robot.decide_room(&world, seed);
+            let room = match room.room {
+                Some(r) => format!("{r} ({} iterations)", room.iterations),
+                None => format!("rejected: {}", room.reason.unwrap_or_default()),
+            };
+            let objects = robot.decide_objects(&world.rooms[0], seed);
+            format!(
+                "seed {seed}: decide_on_room -> {room}; decide_on_objects -> {}",
+                objects.objects.join(" ")
+            )
+        })
+        .collect()
+}
+
+fn build(compiler: &str, source: &str, std: &str, extra: &[&str], name: &str) -> PathBuf {
+    let out = std::env::temp_dir().join(format!("satisfice-{name}-{}", std::process::id()));
+    let status = Command::new(compiler)
+        .args([std, "-O1", "-g", "-Wall", "-Wextra", "-Werror"])
+        .args(extra)
+        .arg("-I")
+        .arg(root().join("capi/include"))
+        .arg(root().join(source))
+        .arg("-o")
+        .arg(&out)
+        .arg(static_lib())
+        .args(["-lpthread", "-ldl", "-lm"])
+        .status()
+        .unwrap();
+    assert!(status.success(), "{compiler} {source} failed");
+    out
+}
+
+fn run(binary: &Path, wrapper: &[&str]) -> (String, String) {
+    let mut command = match wrapper.split_first() {
+        Some((tool, args)) => {
+            let mut c = Command::new(tool);
+            c.args(args).arg(binary);
+            c
+        }
+        None => Command::new(binary),
+    };
+    let output = command.arg(root().join("heuristics")).output().unwrap();
+    let (out, err) = (
+        String::from_utf8(output.stdout).unwrap(),
+        String::from_utf8(output.stderr).unwrap(),
+    );
+    assert!(
+        output.status.success(),
+        "{} exited with {:?}\n{out}\n{err}",
+        binary.display(),
+        output.status
+    );
+    (out, err)
+}
+
+#[test]
+fn the_c_example_decides_as_the_rust_robot_and_runs_clean() {
+    if !have("cc") {
+        return;
+    }
+    let expected = expected();
+    let binary = build("cc", "examples/c/book_search.c", "-std=c11", &[], "c");
+    let (out, _) = run(&binary, &[]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[..5],
+        expected.iter().map(String::as_str).collect::<Vec<_>>()[..],
+        "{out}"
+    );
+    assert!(
+        lines.contains(&"broken.toml: satisfice::resolve::unknown-component at broken.toml:15:9: unknown component `lexicographc`"),
+        "{out}"
+    );
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("a run on a freed machine: status 3")),
+        "{out}"
+    );
+    // Sanitizers: no invalid access, no undefined behaviour, no leak.
+    let sanitized = build(
+        "cc",
+        "examples/c/book_search.c",
+        "-std=c11",
+        &["-fsanitize=address,undefined", "-fno-omit-frame-pointer"],
+        "c-asan",
+    );
+    let (out, err) = run(&sanitized, &[]);
+    assert!(out.starts_with(&expected[0]), "{out}");
+    assert!(
+        !err.contains("ERROR: AddressSanitizer") && !err.contains("runtime error"),
+        "{err}"
+    );
+    if have("valgrind") {
+        let (_, err) = run(
+            &binary,
+            &[
+                "valgrind",
+                "--error-exitcode=9",
+                "--leak-check=full",
+                "--errors-for-leak-kinds=definite,indirect",
+                "--quiet",
+            ],
+        );
+        assert!(
+            !err.contains("Invalid read") && !err.contains("definitely lost"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn the_cpp_example_decides_as_the_rust_robot() {
+    if !have("c++") {
+        return;
+    }
+    let expected = expected();
+    let binary = build(
+        "c++",
+        "examples/cpp/book_search.cpp",
+        "-std=c++17",
+        &["-fsanitize=address,undefined"],
+        "cpp",
+    );
+    let (out, err) = run(&binary, &[]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(
+        lines[..5],
+        expected.iter().map(String::as_str).collect::<Vec<_>>()[..],
+        "{out}"
+    );
+    assert!(
+        lines.contains(
+            &"a failing cue: cue_failed: cue `/is_book` failed: the book detector is offline"
+        ),
+        "{out}"
+    );
+    assert!(
+        lines.contains(&"broken.toml: satisfice::schema::missing-field at broken.toml:1:1"),
+        "{out}"
+    );
+    assert!(
+        !err.contains("ERROR: AddressSanitizer") && !err.contains("runtime error"),
+        "{err}"
+    );
+}
