@@ -1,0 +1,39 @@
+"""Per-decision cost of a call from Python: Decide-On-Objects on the paper's facts with cues as
+lists, as float64 NumPy arrays (read in place) and as callables, in one reused Machine.
+Prints microseconds per decision (the median of 7 timings of 20,000 runs each).
+
+    python python/benches/overhead.py
+"""
+
+import statistics
+import timeit
+
+import satisfice
+
+program = satisfice.Catalog.shipped().compile("decide_on_objects")
+machine = satisfice.Machine()
+lists = {
+    "/distance": [-1.0, -2.0, -3.0, -4.0, -5.0, -6.0],
+    "/visited": [1.0, 1.0, 0.0, 0.0, 1.0, 1.0],
+    "/in_doorway": [-1.0, -1.0, 1.0, 1.0, 1.0, 1.0],
+    "/is_book": [0.8, -0.8, -2.0, 0.6, 0.6, 0.6],
+}
+cases = {"lists": lists}
+try:
+    import numpy as np
+
+    cases["numpy arrays"] = {k: np.asarray(v, dtype=np.float64) for k, v in lists.items()}
+except ImportError:
+    pass
+
+
+def as_callable(values):
+    return lambda choice, stream: [values[i] for i in choice]
+
+
+cases["callables"] = {k: as_callable(v) for k, v in lists.items()}
+N = 20_000
+for name, cues in cases.items():
+    assert machine.run(program, cues).choice == ["object_5", "object_6"]
+    times = timeit.repeat(lambda: machine.run(program, cues), number=N, repeat=7)
+    print(f"decide_on_objects, cues as {name}: {statistics.median(times) / N * 1e6:.2f} µs per decision")

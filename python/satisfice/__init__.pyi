@@ -1,0 +1,93 @@
+"""Type stubs for satisfice."""
+
+from os import PathLike
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
+
+__version__: str
+
+class SatisficeError(Exception):
+    """Diagnostics: the first one's fields, and all of them as dicts."""
+
+    code: str
+    message: str
+    file: str
+    line: int
+    column: int
+    diagnostics: list[dict[str, Any]]
+
+class Program:
+    """A compiled decision."""
+
+    @staticmethod
+    def load(path: str) -> Program: ...
+    @staticmethod
+    def from_json(json: str) -> Program: ...
+    def to_json(self) -> str: ...
+    def save(self, path: str) -> None: ...
+    @property
+    def alternatives(self) -> list[str]: ...
+    @property
+    def cues(self) -> list[str]: ...
+
+class Catalog:
+    """Manifests ready to compile and assemble decisions."""
+
+    @staticmethod
+    def open(paths: Sequence[str]) -> Catalog: ...
+    @staticmethod
+    def from_texts(texts: Mapping[str, str]) -> Catalog: ...
+    @staticmethod
+    def shipped() -> Catalog: ...
+    def compile(self, id: str) -> Program: ...
+    def assemble(self, decision_toml: str) -> Program: ...
+
+class Decision:
+    """What a run decided."""
+
+    accepted: bool
+    choice: list[str]
+    indices: list[int]
+    iterations: int
+    nested_runs: int
+    reason: Optional[str]
+    reason_message: Optional[str]
+
+CueFn = Callable[[list[int], float], Sequence[float]]
+CueValue = Union[CueFn, Sequence[float], Any]
+
+class Machine:
+    """The reusable state of runs; one thread at a time."""
+
+    def __init__(self) -> None: ...
+    def run(
+        self,
+        program: Program,
+        cues: Mapping[str, CueValue],
+        seed: int = 0,
+        alternatives: Optional[int] = None,
+    ) -> Decision: ...
+    def explain(
+        self,
+        program: Program,
+        cues: Mapping[str, CueValue],
+        seed: int = 0,
+        alternatives: Optional[int] = None,
+    ) -> tuple[Decision, dict[str, Any]]: ...
+
+def last_cue_error() -> Optional[BaseException]: ...
+def tournament(
+    data: Union[str, PathLike[str], Any],
+    criterion: str,
+    object: Optional[str] = None,
+    exclude: Iterable[str] = (),
+    *,
+    binarize: str = "none",
+    cv: bool = False,
+    repeats: int = 10,
+    seed: int = 0,
+    top: int = 10,
+    jobs: Optional[int] = None,
+    named_only: bool = False,
+    shuffle: bool = False,
+    name: Optional[str] = None,
+) -> dict[str, Any]: ...

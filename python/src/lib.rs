@@ -1,0 +1,787 @@
+//! The Python extension module `satisfice._satisfice`, which the package `satisfice`
+//! re-exports: catalogs, programs, machines, explain traces and the tournament, over the same
+//! engine and compiler as the Rust API. Diagnostics become `satisfice.SatisficeError`.
+
+use std::collections::HashMap;
+
+use pyo3::buffer::PyBuffer;
+use pyo3::create_exception;
+use pyo3::exceptions::{PyException, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+use satisfice_compiler::Catalog as RustCatalog;
+use satisfice_compiler::check::{Checked, check_paths, check_texts};
+use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity};
+use satisfice_compiler::manifest::DecisionManifest;
+use satisfice_compiler::source::{SourceFile, Sources};
+use satisfice_engine::{
+    Binding, Cue, CueError, Machine as RustMachine, Options, Rng, Trace, ValidProgram,
+};
+
+create_exception!(
+    _satisfice,
+    SatisficeError,
+    PyException,
+    "A failure with diagnostics: `code`, `message`, `file`, `line` and `column` of the first, and `diagnostics`, a list of dicts with those keys (and `severity`, `help`)."
+);
+
+/// The exception for diagnostics (with their places in `sources`).
+fn error(py: Python<'_>, diagnostics: &[Diagnostic], sources: &Sources) -> PyErr {
+    let list: Vec<HashMap<&'static str, Py<PyAny>>> = diagnostics
+        .iter()
+        .map(|d| {
+            let (file, line, column) = d
+                .primary
+                .as_ref()
+                .and_then(|l| {
+                    let f = sources.get(l.file)?;
+                    let (line, column) = f.line_col(l.span.start);
+                    Some((f.name().to_owned(), line, column))
+                })
+                .unwrap_or_default();
+            let mut m: HashMap<&'static str, Py<PyAny>> = HashMap::new();
+            let put = |m: &mut HashMap<&'static str, Py<PyAny>>, k, v: Py<PyAny>| {
+                m.insert(k, v);
+            };
+            put(
+                &mut m,
+                "code",
+                d.code
+                    .as_str()
+                    .into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "severity",
+                match d.severity {
+                    Severity::Error => "error",
+                    Severity::Warning => "warning",
+                }
+                .into_pyobject(py)
+                .map(|o| o.into_any().unbind())
+                .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "message",
+                d.message
+                    .clone()
+                    .into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "help",
+                d.help
+                    .clone()
+                    .unwrap_or_default()
+                    .into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "file",
+                file.into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "line",
+                line.into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            put(
+                &mut m,
+                "column",
+                column
+                    .into_pyobject(py)
+                    .map(|o| o.into_any().unbind())
+                    .unwrap_or_else(|_| py.None()),
+            );
+            m
+        })
+        .collect();
+    let summary: Vec<String> = diagnostics
+        .iter()
+        .zip(&list)
+        .map(|(d, m)| {
+            let place = m
+                .get("file")
+                .and_then(|f| f.extract::<String>(py).ok())
+                .filter(|f| !f.is_empty())
+                .map(|f| {
+                    let line = m
+                        .get("line")
+                        .and_then(|l| l.extract::<usize>(py).ok())
+                        .unwrap_or(0);
+                    let col = m
+                        .get("column")
+                        .and_then(|l| l.extract::<usize>(py).ok())
+                        .unwrap_or(0);
+                    format!("{f}:{line}:{col}: ")
+                })
+                .unwrap_or_default();
+            format!("{place}{} [{}]", d.message, d.code.as_str())
+        })
+        .collect();
+    let err = SatisficeError::new_err(summary.join("\n"));
+    let value = err.value(py);
+    let first = list.first();
+    for key in ["code", "message", "file", "line", "column"] {
+        let v = first
+            .and_then(|m| m.get(key))
+            .map_or_else(|| py.None(), |v| v.clone_ref(py));
+        let _ = value.setattr(key, v);
+    }
+    let dicts: Vec<Bound<'_, PyDict>> = list
+        .iter()
+        .map(|m| {
+            let d = PyDict::new(py);
+            for (k, v) in m {
+                let _ = d.set_item(*k, v.clone_ref(py));
+            }
+            d
+        })
+        .collect();
+    let _ = value.setattr(
+        "diagnostics",
+        PyList::new(py, dicts)
+            .map(|l| l.into_any().unbind())
+            .unwrap_or_else(|_| py.None()),
+    );
+    err
+}
+
+fn one(py: Python<'_>, d: Diagnostic) -> PyErr {
+    error(py, &[d], &Sources::default())
+}
+
+fn checked_error(py: Python<'_>, checked: &Checked) -> PyErr {
+    error(py, &checked.diagnostics, &checked.sources)
+}
+
+/// Manifests (libraries and decisions), ready to compile and assemble decisions. Shareable
+/// between threads.
+#[pyclass(frozen, module = "satisfice")]
+struct Catalog {
+    inner: RustCatalog,
+}
+
+#[pymethods]
+impl Catalog {
+    /// Opens manifest files or folders. Raises SatisficeError with every diagnostic.
+    #[staticmethod]
+    fn open(py: Python<'_>, paths: Vec<String>) -> PyResult<Catalog> {
+        let paths: Vec<std::path::PathBuf> = paths.iter().map(std::path::PathBuf::from).collect();
+        let checked = py.detach(|| check_paths(&paths));
+        if checked.failed(false) {
+            return Err(checked_error(py, &checked));
+        }
+        Ok(Catalog {
+            inner: RustCatalog::new(&checked.workspace),
+        })
+    }
+
+    /// Opens manifests given as text: a dict from a name (used in diagnostics) to TOML. With
+    /// no library among them, the shipped libraries are used.
+    #[staticmethod]
+    fn from_texts(py: Python<'_>, texts: HashMap<String, String>) -> PyResult<Catalog> {
+        let mut items: Vec<(&str, &str)> = texts
+            .iter()
+            .map(|(k, v)| (k.as_str(), v.as_str()))
+            .collect();
+        items.sort();
+        let checked = check_texts(&items);
+        if checked.failed(false) {
+            return Err(checked_error(py, &checked));
+        }
+        Ok(Catalog {
+            inner: RustCatalog::new(&checked.workspace),
+        })
+    }
+
+    /// The shipped libraries and the paper's decisions.
+    #[staticmethod]
+    fn shipped(py: Python<'_>) -> PyResult<Catalog> {
+        RustCatalog::shipped()
+            .map(|inner| Catalog { inner })
+            .map_err(|e| one(py, Diagnostic::error(Code::Internal, e.to_string())))
+    }
+
+    /// Compiles decision `id` (and its meta-decisions) into a Program.
+    fn compile(&self, py: Python<'_>, id: &str) -> PyResult<Program> {
+        if self.inner.decision(id).is_none() {
+            return Err(one(
+                py,
+                Diagnostic::error(
+                    Code::NoSuchDecision,
+                    format!("no decision `{id}` is loaded"),
+                )
+                .help("open the catalog with the manifest that declares it"),
+            ));
+        }
+        self.inner
+            .compile(id)
+            .map(|c| Program::new(c.program))
+            .map_err(|e| assemble_error(py, &e))
+    }
+
+    /// Assembles a decision manifest's TOML text at run time against the catalog.
+    fn assemble(&self, py: Python<'_>, decision_toml: &str) -> PyResult<Program> {
+        let decision: DecisionManifest = toml::from_str(decision_toml).map_err(|e| {
+            let mut sources = Sources::default();
+            let file = sources.add(SourceFile::new("decision", decision_toml));
+            error(
+                py,
+                &[Diagnostic::error(Code::Syntax, e.message().to_owned()).at(
+                    file,
+                    e.span().unwrap_or(0..0),
+                    "here",
+                )],
+                &sources,
+            )
+        })?;
+        self.inner
+            .assemble(&decision.id, &decision.gap, &decision.heuristic)
+            .map(Program::new)
+            .map_err(|e| assemble_error(py, &e))
+    }
+}
+
+fn assemble_error(py: Python<'_>, e: &satisfice_compiler::AssembleError) -> PyErr {
+    let mut message = e.to_string();
+    let mut source = std::error::Error::source(e);
+    while let Some(s) = source {
+        message.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    one(py, Diagnostic::error(e.code(), message))
+}
+
+/// A compiled decision: its alternatives and cues, saved and loaded as a JSON artifact.
+#[pyclass(frozen, module = "satisfice")]
+struct Program {
+    inner: ValidProgram,
+}
+
+impl Program {
+    fn new(inner: ValidProgram) -> Program {
+        Program { inner }
+    }
+}
+
+#[pymethods]
+impl Program {
+    /// Loads a program artifact (the JSON `satisfice compile` writes) from a file.
+    #[staticmethod]
+    fn load(py: Python<'_>, path: &str) -> PyResult<Program> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            let code = if e.kind() == std::io::ErrorKind::NotFound {
+                Code::NotFound
+            } else {
+                Code::ReadFailed
+            };
+            one(
+                py,
+                Diagnostic::error(code, format!("cannot read `{path}`: {e}")),
+            )
+        })?;
+        Program::from_json(py, &text)
+    }
+
+    /// Loads a program artifact from its JSON text.
+    #[staticmethod]
+    fn from_json(py: Python<'_>, json: &str) -> PyResult<Program> {
+        ValidProgram::from_json(json)
+            .map(Program::new)
+            .map_err(|e| {
+                one(
+                    py,
+                    Diagnostic::error(Code::InvalidProgram, format!("not a valid program: {e}")),
+                )
+            })
+    }
+
+    /// The artifact as JSON text.
+    fn to_json(&self) -> String {
+        self.inner.program().to_json()
+    }
+
+    /// Saves the artifact, through a temporary file and a rename.
+    fn save(&self, py: Python<'_>, path: &str) -> PyResult<()> {
+        let target = std::path::Path::new(path);
+        let name = target
+            .file_name()
+            .map_or_else(|| "program".into(), |n| n.to_string_lossy().into_owned());
+        let tmp = target.with_file_name(format!(".{name}.tmp-satisfice"));
+        std::fs::write(&tmp, self.to_json() + "\n")
+            .and_then(|()| std::fs::rename(&tmp, target))
+            .map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                one(
+                    py,
+                    Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}")),
+                )
+            })
+    }
+
+    /// The named alternatives of the entry decision (empty when the host supplies them).
+    #[getter]
+    fn alternatives(&self) -> Vec<String> {
+        self.inner
+            .alternative_names()
+            .map(<[String]>::to_vec)
+            .unwrap_or_default()
+    }
+
+    /// The cues the host supplies, by name.
+    #[getter]
+    fn cues(&self) -> Vec<String> {
+        self.inner.cue_names().map(str::to_owned).collect()
+    }
+}
+
+/// What a run decided.
+#[pyclass(frozen, get_all, module = "satisfice")]
+struct Decision {
+    /// Whether the choice was accepted.
+    accepted: bool,
+    /// The chosen alternatives' names (their indices for host-supplied alternatives).
+    choice: Vec<String>,
+    /// The chosen alternatives' indices.
+    indices: Vec<u32>,
+    /// Iterations of the entry decision.
+    iterations: u32,
+    /// How many nested decisions ran.
+    nested_runs: u32,
+    /// Why the decision was rejected (`cue_failed`, `iteration_limit`, ...), or None.
+    reason: Option<String>,
+    /// The reason in words, or None.
+    reason_message: Option<String>,
+}
+
+#[pymethods]
+impl Decision {
+    fn __repr__(&self) -> String {
+        format!(
+            "Decision(accepted={}, choice={:?}, iterations={}, reason={:?})",
+            if self.accepted { "True" } else { "False" },
+            self.choice,
+            self.iterations,
+            self.reason
+        )
+    }
+}
+
+/// The run's seeded random stream, lent to a cue callable: `stream()` or `stream.random()`
+/// is the next number in [0, 1).
+#[pyclass(frozen, module = "satisfice")]
+struct Stream {
+    rng: std::sync::Mutex<Rng>,
+}
+
+#[pymethods]
+impl Stream {
+    /// The next number in [0, 1).
+    fn random(&self) -> f64 {
+        self.rng.lock().map_or(0.0, |mut r| r.next_f64())
+    }
+
+    fn __call__(&self) -> f64 {
+        self.random()
+    }
+}
+
+/// A cue given from Python: a callable, or values (a buffer such as a NumPy array, read in
+/// place, or a list).
+enum PyCue<'py> {
+    Callable(Bound<'py, PyAny>, Option<PyErr>),
+    Buffer(PyBuffer<f64>, Python<'py>),
+    Values(Vec<f64>),
+}
+
+impl PyCue<'_> {
+    fn value(values: &[f64], a: u32) -> Result<f64, CueError> {
+        values
+            .get(a as usize)
+            .copied()
+            .ok_or_else(|| CueError::new(format!("no value for alternative {a}")))
+    }
+}
+
+impl Cue for PyCue<'_> {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        match self {
+            PyCue::Values(values) => {
+                for &a in choice {
+                    out.push(PyCue::value(values, a)?);
+                }
+                Ok(())
+            }
+            PyCue::Buffer(buffer, py) => {
+                let Some(cells) = buffer.as_slice(*py) else {
+                    return Err(CueError::new("the array is not contiguous"));
+                };
+                for &a in choice {
+                    let v = cells
+                        .get(a as usize)
+                        .map(pyo3::buffer::ReadOnlyCell::get)
+                        .ok_or_else(|| CueError::new(format!("no value for alternative {a}")))?;
+                    out.push(v);
+                }
+                Ok(())
+            }
+            PyCue::Callable(f, pending) => {
+                let py = f.py();
+                // The callable draws from a copy of the run's stream, which then replaces it:
+                // the draws are the run's, in order, as many as the cue makes.
+                let stream = match Py::new(
+                    py,
+                    Stream {
+                        rng: std::sync::Mutex::new(rng.clone()),
+                    },
+                ) {
+                    Ok(s) => s,
+                    Err(e) => return Err(CueError::new(e.to_string())),
+                };
+                let result = f
+                    .call1((choice.to_vec(), stream.clone_ref(py)))
+                    .and_then(|r| r.extract::<Vec<f64>>());
+                if let Ok(state) = stream.get().rng.lock() {
+                    *rng = state.clone();
+                }
+                match result {
+                    Ok(values) if values.len() == choice.len() => {
+                        out.extend(values);
+                        Ok(())
+                    }
+                    Ok(values) => Err(CueError::new(format!(
+                        "returned {} values for {} alternatives",
+                        values.len(),
+                        choice.len()
+                    ))),
+                    Err(e) => {
+                        let message = e.to_string();
+                        *pending = Some(e);
+                        Err(CueError::new(message))
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The reusable state of runs: reuse one Machine for every decision (it allocates no engine
+/// state per run once warm). One thread at a time.
+#[pyclass(module = "satisfice")]
+struct Machine {
+    inner: RustMachine,
+    // Bindings by program identity and cue names, so repeated runs bind once.
+    bindings: HashMap<(usize, Vec<String>), Binding>,
+}
+
+impl Machine {
+    fn cues<'py>(cues: &Bound<'py, PyDict>) -> PyResult<(Vec<String>, Vec<PyCue<'py>>)> {
+        let mut names = Vec::new();
+        let mut given = Vec::new();
+        for (k, v) in cues.iter() {
+            names.push(k.extract::<String>()?);
+            let cue = if v.is_callable() {
+                PyCue::Callable(v, None)
+            } else if let Ok(buffer) = PyBuffer::<f64>::get(&v) {
+                PyCue::Buffer(buffer, cues.py())
+            } else if let Ok(values) = v.extract::<Vec<f64>>() {
+                PyCue::Values(values)
+            } else {
+                return Err(PyTypeError::new_err(format!(
+                    "cue `{}`: give a callable, a list of numbers or a float64 array",
+                    names.last().map_or("", String::as_str)
+                )));
+            };
+            given.push(cue);
+        }
+        Ok((names, given))
+    }
+
+    fn binding(
+        &mut self,
+        py: Python<'_>,
+        program: &Program,
+        names: Vec<String>,
+    ) -> PyResult<Binding> {
+        let key = (std::ptr::from_ref(&program.inner) as usize, names);
+        if let Some(b) = self.bindings.get(&key) {
+            return Ok(b.clone());
+        }
+        let binding = program
+            .inner
+            .bind(key.1.iter().map(String::as_str))
+            .map_err(|e| {
+                one(
+                    py,
+                    Diagnostic::error(Code::UnknownCue, e.to_string())
+                        .help("give every cue of the program once (Program.cues lists them)"),
+                )
+            })?;
+        if self.bindings.len() > 64 {
+            self.bindings.clear();
+        }
+        self.bindings.insert(key, binding.clone());
+        Ok(binding)
+    }
+
+    #[allow(clippy::too_many_arguments, reason = "the run's inputs")]
+    fn go(
+        &mut self,
+        py: Python<'_>,
+        program: &Program,
+        cues: &Bound<'_, PyDict>,
+        seed: u64,
+        alternatives: Option<usize>,
+        trace: Option<&mut Trace>,
+    ) -> PyResult<Decision> {
+        let (names, mut given) = Machine::cues(cues)?;
+        let binding = self.binding(py, program, names)?;
+        let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
+        let options = Options { seed, alternatives };
+        let d = match trace {
+            Some(t) => self
+                .inner
+                .run_with(&program.inner, &binding, options, &mut dyn_cues, t),
+            None => self.inner.run_with(
+                &program.inner,
+                &binding,
+                options,
+                &mut dyn_cues,
+                &mut satisfice_engine::NoObserver,
+            ),
+        };
+        let names = program.inner.alternative_names();
+        let decision = Decision {
+            accepted: d.accepted,
+            choice: d
+                .choice
+                .iter()
+                .map(|&i| {
+                    names
+                        .and_then(|n| n.get(i as usize))
+                        .cloned()
+                        .unwrap_or_else(|| i.to_string())
+                })
+                .collect(),
+            indices: d.choice.to_vec(),
+            iterations: d.iterations,
+            nested_runs: d.nested_runs,
+            reason: d.reason.map(|r| r.code().to_owned()),
+            reason_message: d.reason.map(ToString::to_string),
+        };
+        drop(dyn_cues);
+        // A cue's exception is not lost: it becomes the cause of the decision's rejection,
+        // kept on the decision's reason message and re-raised if asked (see `run`).
+        for cue in &mut given {
+            if let PyCue::Callable(_, Some(e)) = cue {
+                let pending = e.clone_ref(py);
+                PENDING.with(|p| *p.borrow_mut() = Some(pending));
+                break;
+            }
+        }
+        Ok(decision)
+    }
+}
+
+thread_local! {
+    static PENDING: std::cell::RefCell<Option<PyErr>> = const { std::cell::RefCell::new(None) };
+}
+
+#[pymethods]
+impl Machine {
+    #[new]
+    fn new() -> Machine {
+        Machine {
+            inner: RustMachine::new(),
+            bindings: HashMap::new(),
+        }
+    }
+
+    /// Runs `program`. `cues` maps each cue name to a callable `f(choice, stream) -> values`
+    /// (the chosen alternatives' indices, and the run's seeded random stream: `stream()` is
+    /// the next number in [0, 1), so stochastic cues replay with the seed), a list
+    /// of numbers or a float64 array with one value per alternative. `alternatives` is the
+    /// number of alternatives for a program whose alternatives the host supplies. A cue that
+    /// raises rejects the decision (reason `cue_failed`, naming the cue); the exception is
+    /// kept: `satisfice.last_cue_error()` returns it.
+    #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
+    fn run(
+        &mut self,
+        py: Python<'_>,
+        program: &Program,
+        cues: &Bound<'_, PyDict>,
+        seed: u64,
+        alternatives: Option<usize>,
+    ) -> PyResult<Decision> {
+        PENDING.with(|p| *p.borrow_mut() = None);
+        self.go(py, program, cues, seed, alternatives, None)
+    }
+
+    /// As `run`, and returns `(decision, trace)`: the trace as a dict (every step of every
+    /// iteration, the JSON of `satisfice explain --format json`'s `trace`).
+    #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
+    fn explain<'py>(
+        &mut self,
+        py: Python<'py>,
+        program: &Program,
+        cues: &Bound<'py, PyDict>,
+        seed: u64,
+        alternatives: Option<usize>,
+    ) -> PyResult<(Decision, Bound<'py, PyAny>)> {
+        PENDING.with(|p| *p.borrow_mut() = None);
+        let mut trace = Trace::new();
+        let decision = self.go(py, program, cues, seed, alternatives, Some(&mut trace))?;
+        let json = py.import("json")?;
+        let dict = json.call_method1("loads", (trace.to_json(),))?;
+        Ok((decision, dict))
+    }
+}
+
+/// The exception the last failing cue callable raised on this thread, or None.
+#[pyfunction]
+fn last_cue_error(py: Python<'_>) -> Option<Py<PyAny>> {
+    PENDING.with(|p| {
+        p.borrow()
+            .as_ref()
+            .map(|e| e.value(py).clone().into_any().unbind())
+    })
+}
+
+/// Runs the tournament on an environment given as columns and returns the report as JSON
+/// text (the package's `tournament` wraps it for data frames and CSV paths).
+#[pyfunction]
+#[pyo3(signature = (name, objects, criterion, cues, options))]
+fn tournament_columns(
+    py: Python<'_>,
+    name: String,
+    objects: Vec<String>,
+    criterion: Vec<f64>,
+    cues: Vec<(String, Vec<Option<f64>>)>,
+    options: &Bound<'_, PyDict>,
+) -> PyResult<String> {
+    let columns = cues
+        .into_iter()
+        .map(|(name, values)| satisfice_tournament::CueColumn { name, values })
+        .collect();
+    let env = satisfice_tournament::Environment::new(name, objects, criterion, columns)
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    run_tournament(py, &env, options)
+}
+
+/// Runs the tournament on a CSV file; raises SatisficeError with the cell for bad input.
+#[pyfunction]
+#[pyo3(signature = (path, criterion, object, exclude, options))]
+fn tournament_csv(
+    py: Python<'_>,
+    path: &str,
+    criterion: String,
+    object: Option<String>,
+    exclude: Vec<String>,
+    options: &Bound<'_, PyDict>,
+) -> PyResult<String> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        one(
+            py,
+            Diagnostic::error(Code::NotFound, format!("cannot read `{path}`: {e}")),
+        )
+    })?;
+    let mut sources = Sources::default();
+    let file = sources.add(SourceFile::new(path, text.clone()));
+    let name = std::path::Path::new(path).file_stem().map_or_else(
+        || "environment".to_owned(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let columns = satisfice_tournament::CsvColumns {
+        criterion,
+        object,
+        exclude,
+    };
+    let (env, _) = satisfice_tournament::Environment::from_csv(name, &text, file, &columns)
+        .map_err(|d| error(py, &d, &sources))?;
+    run_tournament(py, &env, options)
+}
+
+fn run_tournament(
+    py: Python<'_>,
+    env: &satisfice_tournament::Environment,
+    options: &Bound<'_, PyDict>,
+) -> PyResult<String> {
+    use satisfice_tournament::{Coding, Mode, Options as T};
+    let get = |k: &str| options.get_item(k).ok().flatten();
+    let mut o = T::default();
+    if let Some(v) = get("binarize") {
+        o.coding = match v.extract::<String>()?.as_str() {
+            "median" => Coding::Median,
+            "none" => Coding::None,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "binarize: `{other}` is not none or median"
+                )));
+            }
+        };
+    }
+    if let Some(v) = get("cv") {
+        o.mode = if v.extract::<bool>()? {
+            Mode::Cv
+        } else {
+            Mode::Fit
+        };
+    }
+    if let Some(v) = get("repeats") {
+        o.repeats = v.extract()?;
+    }
+    if let Some(v) = get("seed") {
+        o.seed = v.extract()?;
+    }
+    if let Some(v) = get("top") {
+        o.top = v.extract()?;
+    }
+    if let Some(v) = get("jobs") {
+        o.jobs = v.extract()?;
+    }
+    if let Some(v) = get("named_only") {
+        o.field = !v.extract::<bool>()?;
+    }
+    if let Some(v) = get("shuffle") {
+        o.shuffle = v.extract()?;
+    }
+    let outcome = py.detach(|| {
+        let t = satisfice_tournament::Tournament::paper()?;
+        t.run(env, &o, &|_, _| {})
+    });
+    let outcome = outcome.map_err(|e| one(py, Diagnostic::error(Code::Internal, e.to_string())))?;
+    Ok(satisfice_tournament::report::to_json(&outcome.report))
+}
+
+/// The extension module.
+#[pymodule]
+fn _satisfice(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("SatisficeError", m.py().get_type::<SatisficeError>())?;
+    m.add_class::<Catalog>()?;
+    m.add_class::<Program>()?;
+    m.add_class::<Machine>()?;
+    m.add_class::<Decision>()?;
+    m.add_class::<Stream>()?;
+    m.add_function(wrap_pyfunction!(last_cue_error, m)?)?;
+    m.add_function(wrap_pyfunction!(tournament_columns, m)?)?;
+    m.add_function(wrap_pyfunction!(tournament_csv, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
