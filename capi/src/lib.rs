@@ -179,7 +179,7 @@ struct MachineData {
     choice: Vec<u32>,
     reason_code: Vec<u8>,
     reason_message: Vec<u8>,
-    message: Vec<u8>,
+    messages: Vec<Vec<u8>>,
     // Empty between runs, typed as plain words of the same layout as the cue wrappers and
     // the `&mut dyn Cue` references: their allocations are reused, so a run allocates nothing
     // once the machine has seen its largest program.
@@ -1214,18 +1214,22 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 choice,
                 reason_code,
                 reason_message,
-                message,
+                messages,
                 wrappers,
                 refs,
             } = m;
-            // One message buffer serves the cues in turn (one runs at a time).
-            let cell = std::cell::RefCell::new(std::mem::take(message));
+            // Each cue has a message buffer of its own, kept from run to run.
+            if messages.len() < given.len() {
+                messages.resize_with(given.len(), Vec::new);
+            }
             let decision = {
-                let mut wrapped: Vec<CCueShared<'_>> = recycle(std::mem::take(wrappers));
-                wrapped.extend(given.iter().map(|&cue| CCueShared {
-                    cue,
-                    message: &cell,
-                }));
+                let mut wrapped: Vec<CCue<'_>> = recycle(std::mem::take(wrappers));
+                wrapped.extend(
+                    given
+                        .iter()
+                        .zip(messages.iter_mut())
+                        .map(|(&cue, message)| CCue { cue, message }),
+                );
                 let mut dyn_cues: Vec<&mut dyn Cue> = recycle(std::mem::take(refs));
                 dyn_cues.extend(wrapped.iter_mut().map(|c| c as &mut dyn Cue));
                 let options = Options {
@@ -1262,7 +1266,6 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 *wrappers = recycle(wrapped);
                 outcome
             };
-            *message = cell.into_inner();
             let (accepted, iterations, nested_runs) = decision;
             // SAFETY: per the contract.
             unsafe {
@@ -1284,26 +1287,4 @@ pub unsafe extern "C" fn satisfice_machine_run(
         shell.busy.store(false, Ordering::Release);
         result
     })
-}
-
-/// [`CCue`] sharing one message buffer.
-struct CCueShared<'m> {
-    cue: SatisficeCue,
-    message: &'m std::cell::RefCell<Vec<u8>>,
-}
-
-impl Cue for CCueShared<'_> {
-    fn evaluate(
-        &mut self,
-        choice: &[u32],
-        rng: &mut Rng,
-        out: &mut Vec<f64>,
-    ) -> Result<(), CueError> {
-        let mut buffer = self.message.borrow_mut();
-        CCue {
-            cue: self.cue,
-            message: &mut buffer,
-        }
-        .evaluate(choice, rng, out)
-    }
 }
