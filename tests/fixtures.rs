@@ -278,9 +278,7 @@ fn every_code_has_a_test() {
         covered.push(code.as_str().to_owned());
     }
     // Exercised by capi/tests/abi.rs: misuse of the C ABI.
-    for code in [Code::InvalidArgument] {
-        covered.push(code.as_str().to_owned());
-    }
+    covered.push(Code::InvalidArgument.as_str().to_owned());
     // Bugs, not input: no manifest can produce them (a test would have to break satisfice).
     for code in [Code::InvalidProgram, Code::Internal] {
         covered.push(code.as_str().to_owned());

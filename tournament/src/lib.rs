@@ -9,7 +9,7 @@
 //! regression. The semantics are `../shared/design/tournament.md`'s, restated in the module
 //! docs:
 //!
-//! - [`env`]: an [`Environment`] (objects, criterion, cues with missing values), from CSV
+//! - [`env`](mod@env): an [`Environment`] (objects, criterion, cues with missing values), from CSV
 //!   with diagnostics pointing at the cell, or from data; [`synth`] makes seeded synthetic
 //!   ones;
 //! - [`fit`]: coding, validities, orientation and weights on training objects, and the pairs;
