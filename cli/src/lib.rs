@@ -32,6 +32,7 @@ pub mod tournament;
 use render::render_human;
 use satisfice_compiler::catalog::{AssembleError, Catalog, Compiled};
 use satisfice_compiler::check::{Checked, check_paths};
+use satisfice_compiler::ci;
 use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, render_json, unknown_name_help};
 use satisfice_compiler::model::Library;
 use satisfice_compiler::schema;
@@ -206,9 +207,10 @@ pub struct CheckArgs {
     #[arg(required = true)]
     pub paths: Vec<PathBuf>,
     /// `human`: reports with the source underlined, on stderr; `json`: one JSON object per
-    /// diagnostic and line, on stdout.
-    #[arg(long, value_enum, default_value_t = Format::Human)]
-    pub format: Format,
+    /// diagnostic and line; `github`: GitHub Actions workflow commands; `sarif`: a SARIF 2.1.0
+    /// log; `junit`: JUnit XML, a test case per file (all on stdout).
+    #[arg(long, value_enum, default_value_t = CheckFormat::Human)]
+    pub format: CheckFormat,
     /// Treat warnings as errors (`--deny warnings`).
     #[arg(long, value_enum)]
     pub deny: Option<Deny>,
@@ -232,6 +234,21 @@ pub enum Format {
     Human,
     /// Machine-readable JSON.
     Json,
+}
+
+/// Output formats of `satisfice check`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CheckFormat {
+    /// Reports for people, with the source underlined.
+    Human,
+    /// One JSON object per diagnostic and line.
+    Json,
+    /// GitHub Actions workflow commands (`::error file=...::message`).
+    Github,
+    /// A SARIF 2.1.0 log, for code scanning.
+    Sarif,
+    /// JUnit XML, for test report views.
+    Junit,
 }
 
 /// What `--deny` may turn into errors.
@@ -276,7 +293,10 @@ where
         }
     };
     let format = match &cli.command {
-        Command::Check(a) => a.format,
+        Command::Check(a) => match a.format {
+            CheckFormat::Json => Format::Json,
+            _ => Format::Human,
+        },
         Command::Enumerate(a) => a.format,
         Command::Compile(a) => a.format,
         Command::Run(a) => a.format,
@@ -718,15 +738,26 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
 fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     let checked = check_paths(&args.paths);
     let deny = args.deny == Some(Deny::Warnings);
+    let (diags, sources) = (&checked.diagnostics, &checked.sources);
     match args.format {
-        Format::Json => {
-            let _ = write!(
-                io.out,
-                "{}",
-                render_json(&checked.diagnostics, &checked.sources)
-            );
+        CheckFormat::Json => {
+            let _ = write!(io.out, "{}", render_json(diags, sources));
         }
-        Format::Human => {
+        CheckFormat::Github => {
+            let _ = write!(io.out, "{}", ci::render_github(diags, sources));
+        }
+        CheckFormat::Sarif => {
+            let _ = write!(io.out, "{}", ci::render_sarif(diags, sources));
+        }
+        CheckFormat::Junit => {
+            let files: Vec<String> = sources
+                .iter()
+                .take(checked.user_files)
+                .map(|(_, f)| f.name().to_owned())
+                .collect();
+            let _ = write!(io.out, "{}", ci::render_junit(diags, sources, &files));
+        }
+        CheckFormat::Human => {
             io.diagnostics(&checked.diagnostics, &checked.sources);
             let errors = checked
                 .diagnostics

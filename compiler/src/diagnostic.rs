@@ -15,17 +15,25 @@ use miette::{LabeledSpan, NamedSource};
 use crate::source::{FileId, Sources};
 
 macro_rules! codes {
-    ($( $(#[$doc:meta])* $variant:ident => $name:literal, )*) => {
+    ($( $(#[doc = $doc:literal])* $variant:ident => $name:literal, )*) => {
         /// A stable diagnostic code. The string form never changes once released.
         #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
         #[non_exhaustive]
         pub enum Code {
-            $( $(#[$doc])* $variant, )*
+            $( $(#[doc = $doc])* $variant, )*
         }
 
         impl Code {
             /// Every code, in catalogue order.
             pub const ALL: &'static [Code] = &[$(Code::$variant,)*];
+
+            /// What the code means, in one sentence (its documentation): the rule's
+            /// description in SARIF logs.
+            pub fn summary(self) -> &'static str {
+                match self {
+                    $( Code::$variant => concat!($($doc, " ",)*).trim_ascii(), )*
+                }
+            }
 
             /// The code as shown to users, such as `satisfice::schema::unknown-key`.
             pub fn as_str(self) -> &'static str {

@@ -53,6 +53,7 @@
 pub mod builtins;
 pub mod catalog;
 pub mod check;
+pub mod ci;
 pub mod data;
 pub mod diagnostic;
 pub mod lint;

@@ -1,0 +1,267 @@
+//! Diagnostics in the formats CI systems read: GitHub Actions workflow commands, SARIF 2.1.0
+//! (code scanning, most CI dashboards) and JUnit XML (test report views). `satisfice check
+//! --format github|sarif|junit` prints these; each takes the same diagnostics and sources as
+//! [`render_json`](crate::diagnostic::render_json).
+
+use crate::diagnostic::{Code, Diagnostic, Severity};
+use crate::source::Sources;
+
+/// Where a diagnostic points: file, 1-based line and column, and where the span ends.
+struct Place {
+    file: String,
+    line: usize,
+    column: usize,
+    end_line: usize,
+    end_column: usize,
+}
+
+fn place(diag: &Diagnostic, sources: &Sources) -> Option<Place> {
+    let label = diag.primary.as_ref()?;
+    let file = sources.get(label.file)?;
+    let (line, column) = file.line_col(label.span.start);
+    let (end_line, end_column) = file.line_col(label.span.end.max(label.span.start));
+    Some(Place {
+        file: file.name().to_owned(),
+        line,
+        column,
+        end_line,
+        end_column,
+    })
+}
+
+/// The link to a code's entry in ERRORS.md.
+pub fn help_uri(code: Code) -> String {
+    let anchor: String = code
+        .as_str()
+        .chars()
+        .filter(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
+        .collect();
+    format!(
+        "{}/blob/main/ERRORS.md#{anchor}",
+        env!("CARGO_PKG_REPOSITORY")
+    )
+}
+
+/// A workflow command's property value: `%`, CR, LF, `:` and `,` escaped.
+fn property(s: &str) -> String {
+    s.replace('%', "%25")
+        .replace('\r', "%0D")
+        .replace('\n', "%0A")
+        .replace(':', "%3A")
+        .replace(',', "%2C")
+}
+
+/// A workflow command's message: `%`, CR and LF escaped.
+fn data(s: &str) -> String {
+    s.replace('%', "%25")
+        .replace('\r', "%0D")
+        .replace('\n', "%0A")
+}
+
+/// GitHub Actions workflow commands, one line per diagnostic: `::error file=F,line=L,col=C,
+/// endLine=..,endColumn=..,title=CODE::message` (`::warning` for warnings), the help after
+/// the message.
+pub fn render_github(diags: &[Diagnostic], sources: &Sources) -> String {
+    let mut out = String::new();
+    for d in diags {
+        let command = match d.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        let mut props = Vec::new();
+        if let Some(p) = place(d, sources) {
+            props.push(format!("file={}", property(&p.file)));
+            props.push(format!("line={}", p.line));
+            props.push(format!("col={}", p.column));
+            props.push(format!("endLine={}", p.end_line));
+            props.push(format!("endColumn={}", p.end_column));
+        }
+        props.push(format!("title={}", property(d.code.as_str())));
+        let mut message = d.message.clone();
+        if let Some(help) = &d.help {
+            message.push_str(&format!("\nhelp: {help}"));
+        }
+        out.push_str(&format!(
+            "::{command} {}::{}\n",
+            props.join(","),
+            data(&message)
+        ));
+    }
+    out
+}
+
+/// A relative or absolute path as a URI reference (SARIF's `artifactLocation.uri`).
+fn uri(path: &str) -> String {
+    let mut out = String::new();
+    for b in path.replace('\\', "/").bytes() {
+        match b {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' | b'/' => {
+                out.push(char::from(b));
+            }
+            other => out.push_str(&format!("%{other:02X}")),
+        }
+    }
+    out
+}
+
+/// A SARIF 2.1.0 log: one run, the tool with its version and one rule per code that occurs
+/// (its summary, the first help text seen for it and its ERRORS.md link), and a result per
+/// diagnostic with its physical location and region.
+pub fn render_sarif(diags: &[Diagnostic], sources: &Sources) -> String {
+    let mut codes: Vec<Code> = Vec::new();
+    for d in diags {
+        if !codes.contains(&d.code) {
+            codes.push(d.code);
+        }
+    }
+    let rules: Vec<serde_json::Value> = codes
+        .iter()
+        .map(|&code| {
+            let help = diags
+                .iter()
+                .find(|d| d.code == code)
+                .and_then(|d| d.help.clone())
+                .unwrap_or_else(|| code.summary().to_owned());
+            serde_json::json!({
+                "id": code.as_str(),
+                "shortDescription": { "text": code.summary() },
+                "help": { "text": help },
+                "helpUri": help_uri(code),
+            })
+        })
+        .collect();
+    let results: Vec<serde_json::Value> = diags
+        .iter()
+        .map(|d| {
+            let mut text = d.message.clone();
+            if let Some(help) = &d.help {
+                text.push_str(&format!(" (help: {help})"));
+            }
+            let mut result = serde_json::json!({
+                "ruleId": d.code.as_str(),
+                "ruleIndex": codes.iter().position(|c| *c == d.code).unwrap_or(0),
+                "level": match d.severity {
+                    Severity::Error => "error",
+                    Severity::Warning => "warning",
+                },
+                "message": { "text": text },
+            });
+            if let Some(p) = place(d, sources) {
+                result["locations"] = serde_json::json!([{
+                    "physicalLocation": {
+                        "artifactLocation": { "uri": uri(&p.file) },
+                        "region": {
+                            "startLine": p.line,
+                            "startColumn": p.column,
+                            "endLine": p.end_line,
+                            "endColumn": p.end_column,
+                        }
+                    }
+                }]);
+            }
+            result
+        })
+        .collect();
+    let log = serde_json::json!({
+        "$schema": "https://json.schemastore.org/sarif-2.1.0.json",
+        "version": "2.1.0",
+        "runs": [{
+            "tool": {
+                "driver": {
+                    "name": "satisfice",
+                    "version": env!("CARGO_PKG_VERSION"),
+                    "informationUri": env!("CARGO_PKG_REPOSITORY"),
+                    "rules": rules,
+                }
+            },
+            "results": results,
+        }],
+    });
+    let mut text = serde_json::to_string_pretty(&log).unwrap_or_default();
+    text.push('\n');
+    text
+}
+
+/// XML text with `&`, `<`, `>` and `"` escaped.
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// JUnit XML: one test suite, a test case per checked file (`files`, the user's files, by
+/// name), failing with its errors; warnings are printed in the case's `system-out`.
+pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -> String {
+    let failures = files
+        .iter()
+        .filter(|f| {
+            diags.iter().any(|d| {
+                d.severity == Severity::Error && place(d, sources).is_some_and(|p| &p.file == *f)
+            })
+        })
+        .count();
+    let unplaced: Vec<&Diagnostic> = diags
+        .iter()
+        .filter(|d| place(d, sources).is_none())
+        .collect();
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let cases = files.len() + usize::from(!unplaced.is_empty());
+    let failed = failures + usize::from(unplaced.iter().any(|d| d.severity == Severity::Error));
+    out.push_str(&format!(
+        "<testsuites name=\"satisfice check\" tests=\"{cases}\" failures=\"{failed}\">\n  <testsuite name=\"satisfice check\" tests=\"{cases}\" failures=\"{failed}\">\n"
+    ));
+    let line = |d: &Diagnostic| {
+        let at = place(d, sources).map_or_else(String::new, |p| {
+            format!("{}:{}:{}: ", p.file, p.line, p.column)
+        });
+        let help = d
+            .help
+            .as_ref()
+            .map_or_else(String::new, |h| format!("\n  help: {h}"));
+        format!("{at}{} [{}]{help}", d.message, d.code.as_str())
+    };
+    let mut case = |name: &str, mine: Vec<&Diagnostic>| {
+        out.push_str(&format!(
+            "    <testcase classname=\"satisfice.check\" name=\"{}\">\n",
+            xml(name)
+        ));
+        let errors: Vec<String> = mine
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .map(|d| line(d))
+            .collect();
+        if let Some(first) = mine.iter().find(|d| d.severity == Severity::Error) {
+            out.push_str(&format!(
+                "      <failure message=\"{}\" type=\"{}\">{}</failure>\n",
+                xml(&first.message),
+                xml(first.code.as_str()),
+                xml(&errors.join("\n"))
+            ));
+        }
+        let warnings: Vec<String> = mine
+            .iter()
+            .filter(|d| d.severity == Severity::Warning)
+            .map(|d| line(d))
+            .collect();
+        if !warnings.is_empty() {
+            out.push_str(&format!(
+                "      <system-out>{}</system-out>\n",
+                xml(&warnings.join("\n"))
+            ));
+        }
+        out.push_str("    </testcase>\n");
+    };
+    for f in files {
+        let mine: Vec<&Diagnostic> = diags
+            .iter()
+            .filter(|d| place(d, sources).is_some_and(|p| &p.file == f))
+            .collect();
+        case(f, mine);
+    }
+    if !unplaced.is_empty() {
+        case("(no file)", unplaced);
+    }
+    out.push_str("  </testsuite>\n</testsuites>\n");
+    out
+}
