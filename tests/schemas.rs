@@ -63,3 +63,89 @@ fn shipped_manifests_start_with_a_schema_line_for_their_kind() {
         );
     }
 }
+
+#[test]
+fn every_schema_has_an_id() {
+    for file in satisfice_cli::schema_files() {
+        let v: serde_json::Value = serde_json::from_str(&file.text).unwrap();
+        let id = v["$id"].as_str().unwrap_or_default();
+        assert!(
+            id.ends_with(&format!("/schemas/{}", file.file_name)),
+            "{}: {id}",
+            file.file_name
+        );
+    }
+}
+
+/// Every shipped component id is in the committed decision schema's enum for its slot, and
+/// every symbol of its parameters' domains in the pinned form's enum: the schema is generated
+/// from the libraries (read here independently, through the checked workspace).
+#[test]
+fn the_decision_schema_completes_every_shipped_component() {
+    use satisfice::compiler::check::check_texts;
+    use satisfice::compiler::manifest::DomainItem;
+    use satisfice::compiler::shipped::LIBRARY;
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("schemas/decision.schema.json").unwrap())
+            .unwrap();
+    let checked = check_texts(LIBRARY);
+    assert!(checked.diagnostics.is_empty());
+    let mut seen = 0;
+    {
+        for c in checked
+            .workspace
+            .components
+            .iter()
+            .map(|c| &c.item)
+            .filter(|c| !c.host)
+        {
+            let choice = &schema["$defs"][format!("Choice_{}", c.slot.as_str())];
+            let ids: Vec<&str> = choice["anyOf"][0]["enum"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter_map(|v| v.as_str())
+                .collect();
+            assert!(
+                ids.contains(&c.id.as_str()),
+                "{} missing from {}",
+                c.id,
+                c.slot.as_str()
+            );
+            let pinned = choice["anyOf"][2]["anyOf"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .find(|p| p["properties"]["component"]["const"] == c.id.as_str())
+                .unwrap();
+            for p in c.params.iter().filter(|p| p.bind.is_none()) {
+                let text = pinned["properties"][&p.name].to_string();
+                for item in &p.domain {
+                    if let DomainItem::Symbol(sym) = item {
+                        assert!(
+                            text.contains(&format!("\"{sym}\"")),
+                            "{}.{} lacks {sym}",
+                            c.id,
+                            p.name
+                        );
+                    }
+                }
+            }
+            seen += 1;
+        }
+    }
+    assert!(seen > 20, "{seen} components");
+    // Completion only adds choices: a component of another library still validates.
+    let validator = jsonschema::validator_for(&schema).unwrap();
+    let doc = serde_json::json!({
+        "kind": "decision", "id": "d", "name": "D", "summary": "s",
+        "gap": { "alternatives": ["a", "b"], "cues": [{ "id": "/c" }] },
+        "heuristic": {
+            "update_alternatives": "my_own_component", "update_cues": "fetch", "assess": "all_cues",
+            "aggregate": { "component": "sum", "policy": "weighted" }, "order": "?",
+            "take": { "component": "my_take", "n": 3 }, "accept": "always"
+        }
+    });
+    let errors: Vec<String> = validator.iter_errors(&doc).map(|e| e.to_string()).collect();
+    assert!(errors.is_empty(), "{errors:?}");
+}

@@ -219,8 +219,9 @@ pub struct CheckArgs {
 /// Arguments of `satisfice schema`.
 #[derive(Debug, clap::Args)]
 pub struct SchemaArgs {
-    /// The folder to write into.
-    #[arg(long, default_value = "schemas")]
+    /// The folder to write into (`--out` works too: write the schemas into a project of
+    /// your own and point its `#:schema` lines or `.taplo.toml` at them).
+    #[arg(long, visible_alias = "out", default_value = "schemas")]
     pub dir: PathBuf,
     /// Write nothing; exit 1 if any file differs from what would be written.
     #[arg(long)]
@@ -796,10 +797,11 @@ fn plural(n: usize) -> &'static str {
 /// Every schema `satisfice schema` writes: the compiler's and the tournament report's.
 pub fn schema_files() -> Vec<schema::SchemaFile> {
     let mut files = schema::all();
-    files.push(schema::SchemaFile {
-        file_name: "tournament.schema.json",
-        text: satisfice_tournament::report::schema(),
-    });
+    files.push(schema::file_from_json(
+        "tournament.schema.json",
+        &satisfice_tournament::report::schema(),
+        |_| {},
+    ));
     files
 }
 
