@@ -277,6 +277,8 @@ fn every_code_has_a_test() {
     ] {
         covered.push(code.as_str().to_owned());
     }
+    // Exercised by tests/exports.rs: a tree `import` cannot read.
+    covered.push(Code::NotOurTree.as_str().to_owned());
     // Exercised by capi/tests/abi.rs: misuse of the C ABI.
     covered.push(Code::InvalidArgument.as_str().to_owned());
     // Bugs, not input: no manifest can produce them (a test would have to break satisfice).

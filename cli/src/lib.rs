@@ -67,9 +67,61 @@ pub enum Command {
     Explain(ExplainArgs),
     /// The paper's book-search robot: its experiment (Table 2), then one search mission.
     Demo(DemoArgs),
+    /// Draw a decision as a state machine (DOT, Mermaid) or write it as a BehaviorTree.CPP tree.
+    Export(ExportArgs),
+    /// Read a BehaviorTree.CPP tree written by `export` back to its assembly.
+    Import(ImportArgs),
     /// Score the named heuristics and every assembly on paired comparisons of a CSV
     /// environment, fitted or cross-validated (or merge the outputs of shards).
     Tournament(tournament::TournamentArgs),
+}
+
+/// Arguments of `satisfice export`.
+#[derive(Debug, clap::Args)]
+pub struct ExportArgs {
+    /// The decision to export (its meta-decisions come with it).
+    pub decision: String,
+    /// `dot`: Graphviz; `mermaid`: a Mermaid flowchart; `btcpp`: BehaviorTree.CPP v4 XML for
+    /// Groot2.
+    #[arg(long = "to", value_enum)]
+    pub to: ExportFormat,
+    /// Write to this file instead of stdout.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// Overwrite the output file even if satisfice did not write it.
+    #[arg(long)]
+    pub force: bool,
+    /// Where the manifests come from.
+    #[command(flatten)]
+    pub manifests: ManifestArgs,
+}
+
+/// Export formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ExportFormat {
+    /// Graphviz DOT.
+    Dot,
+    /// A Mermaid flowchart.
+    Mermaid,
+    /// BehaviorTree.CPP v4 XML.
+    Btcpp,
+}
+
+/// Arguments of `satisfice import`.
+#[derive(Debug, clap::Args)]
+pub struct ImportArgs {
+    /// What the file is.
+    #[arg(long = "from", value_enum)]
+    pub from: ImportFormat,
+    /// The file.
+    pub file: PathBuf,
+}
+
+/// Import formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ImportFormat {
+    /// BehaviorTree.CPP v4 XML written by `satisfice export --to btcpp`.
+    Btcpp,
 }
 
 /// Arguments of `satisfice demo`.
@@ -303,7 +355,9 @@ where
         Command::Run(a) => a.format,
         Command::Explain(a) => a.format,
         Command::Tournament(a) => tournament::diagnostics_format(a),
-        Command::Schema(_) | Command::Demo(_) => Format::Human,
+        Command::Schema(_) | Command::Demo(_) | Command::Export(_) | Command::Import(_) => {
+            Format::Human
+        }
     };
     let mut io = Io {
         out,
@@ -320,6 +374,8 @@ where
         Command::Explain(args) => run_explain(&args, &mut io),
         Command::Demo(args) => run_demo(&args, &mut io),
         Command::Tournament(args) => tournament::run(&args, &mut io),
+        Command::Export(args) => run_export(&args, &mut io),
+        Command::Import(args) => run_import(&args, &mut io),
     }
 }
 
@@ -856,6 +912,108 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
         let _ = writeln!(io.err, "wrote {}", path.display());
     }
     0
+}
+
+/// What marks a file as written by `satisfice export`.
+const EXPORT_MARK: &str = "satisfice export";
+
+fn run_export(args: &ExportArgs, io: &mut Io<'_>) -> u8 {
+    let checked = match load(&args.manifests, None, io) {
+        Ok(c) => c,
+        Err(code) => return code,
+    };
+    if let Err(diag) = find_decision(&checked, &args.decision) {
+        return io.fail(diag);
+    }
+    let catalog = Catalog::new(&checked.workspace);
+    let compiled = match catalog.compile(&args.decision) {
+        Ok(c) => c,
+        Err(e) => return io.fail(assemble_diagnostic(&e)),
+    };
+    let lib = catalog.library();
+    let text = match args.to {
+        ExportFormat::Dot => format!(
+            "// Written by `{EXPORT_MARK} {} --to dot`.\n{}",
+            args.decision,
+            satisfice_compiler::export::dot(lib, &compiled)
+        ),
+        ExportFormat::Mermaid => format!(
+            "%% Written by `{EXPORT_MARK} {} --to mermaid`.\n{}",
+            args.decision,
+            satisfice_compiler::export::mermaid(lib, &compiled)
+        ),
+        ExportFormat::Btcpp => satisfice_compiler::export::btcpp(lib, &compiled),
+    };
+    let Some(path) = &args.output else {
+        let _ = write!(io.out, "{text}");
+        return 0;
+    };
+    if !args.force && path.exists() {
+        let ours = std::fs::read_to_string(path)
+            .is_ok_and(|t| t.lines().take(3).any(|l| l.contains(EXPORT_MARK)));
+        if !ours {
+            return io.fail(
+                Diagnostic::error(
+                    Code::OutputExists,
+                    format!("`{}` exists and satisfice did not write it", path.display()),
+                )
+                .help("choose another file, or pass --force to overwrite it"),
+            );
+        }
+    }
+    let name = path
+        .file_name()
+        .map_or_else(|| "export".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = path.with_file_name(format!(".{name}.tmp-satisfice"));
+    if let Err(e) = std::fs::write(&tmp, &text).and_then(|()| std::fs::rename(&tmp, path)) {
+        let _ = std::fs::remove_file(&tmp);
+        return io.fail(
+            Diagnostic::error(
+                Code::WriteFailed,
+                format!("cannot write `{}`: {e}", path.display()),
+            )
+            .help("check that the folder exists and is writable"),
+        );
+    }
+    let _ = writeln!(io.err, "wrote {}", path.display());
+    0
+}
+
+fn run_import(args: &ImportArgs, io: &mut Io<'_>) -> u8 {
+    let text = match std::fs::read_to_string(&args.file) {
+        Ok(t) => t,
+        Err(e) => {
+            return io.fail(
+                Diagnostic::error(
+                    if e.kind() == std::io::ErrorKind::NotFound {
+                        Code::NotFound
+                    } else {
+                        Code::ReadFailed
+                    },
+                    format!("cannot read `{}`: {e}", args.file.display()),
+                )
+                .help("check the path"),
+            );
+        }
+    };
+    let mut sources = Sources::default();
+    let file = sources.add(satisfice_compiler::source::SourceFile::new(
+        args.file.display().to_string(),
+        text.clone(),
+    ));
+    match args.from {
+        ImportFormat::Btcpp => match satisfice_compiler::export::import_btcpp(&text, file) {
+            Ok(decisions) => {
+                let tables: Vec<String> = decisions.iter().map(|d| d.heuristic_toml()).collect();
+                let _ = write!(io.out, "{}", tables.join("\n"));
+                0
+            }
+            Err(d) => {
+                io.diagnostics(&[*d], &sources);
+                1
+            }
+        },
+    }
 }
 
 fn run_demo(args: &DemoArgs, io: &mut Io<'_>) -> u8 {

@@ -141,6 +141,8 @@ codes! {
     EmptyField => "tournament::empty-field",
     /// Rows in criterion order, which rewards always taking the first alternative.
     SortedRows => "tournament::sorted-rows",
+    /// A file given to `satisfice import --from btcpp` that is not a tree satisfice writes.
+    NotOurTree => "import::not-our-tree",
     /// A C API call with a null pointer, a handle that is freed or of another kind, a machine
     /// in use on another thread, or counts that do not match.
     InvalidArgument => "capi::invalid-argument",

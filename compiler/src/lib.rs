@@ -56,6 +56,7 @@ pub mod check;
 pub mod ci;
 pub mod data;
 pub mod diagnostic;
+pub mod export;
 pub mod lint;
 pub mod lower;
 pub mod manifest;
