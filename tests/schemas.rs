@@ -149,3 +149,61 @@ fn the_decision_schema_completes_every_shipped_component() {
     let errors: Vec<String> = validator.iter_errors(&doc).map(|e| e.to_string()).collect();
     assert!(errors.is_empty(), "{errors:?}");
 }
+
+/// `run --format json` and `explain --format json` (with and without data) validate against
+/// the one schema that documents both.
+#[test]
+fn run_and_explain_json_share_the_run_schema() {
+    let schema: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string("schemas/run.schema.json").unwrap()).unwrap();
+    let validator = jsonschema::validator_for(&schema).unwrap();
+    let run = |args: &[&str]| {
+        let mut out = Vec::new();
+        let mut err = Vec::new();
+        let mut argv = vec!["satisfice"];
+        argv.extend_from_slice(args);
+        satisfice_cli::run(argv, &mut out, &mut err, false);
+        serde_json::from_slice::<serde_json::Value>(&out).unwrap()
+    };
+    let outputs = [
+        run(&[
+            "run",
+            "decide_on_room",
+            "--data",
+            "examples/data/rooms.toml",
+            "--format",
+            "json",
+        ]),
+        run(&[
+            "run",
+            "decide_on_objects",
+            "--data",
+            "examples/data/kitchen_objects.toml",
+            "--format",
+            "json",
+        ]),
+        run(&["explain", "decide_on_room", "--format", "json"]),
+        run(&[
+            "explain",
+            "decide_on_room",
+            "--data",
+            "examples/data/rooms.toml",
+            "--seed",
+            "3",
+            "--format",
+            "json",
+        ]),
+    ];
+    for v in &outputs {
+        let errors: Vec<String> = validator
+            .iter_errors(v)
+            .map(|e| format!("{e} at {}", e.instance_path()))
+            .collect();
+        assert!(errors.is_empty(), "{errors:?}\n{v}");
+    }
+    assert!(
+        outputs[3]["run"]["trace"]["events"]
+            .as_array()
+            .is_some_and(|e| !e.is_empty())
+    );
+}

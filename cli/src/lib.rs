@@ -854,6 +854,11 @@ fn plural(n: usize) -> &'static str {
 pub fn schema_files() -> Vec<schema::SchemaFile> {
     let mut files = schema::all();
     files.push(schema::file_from_json(
+        "run.schema.json",
+        &serde_json::to_string(&schemars::schema_for!(report::RunOrExplain)).unwrap_or_default(),
+        |_| {},
+    ));
+    files.push(schema::file_from_json(
         "tournament.schema.json",
         &satisfice_tournament::report::schema(),
         |_| {},

@@ -337,7 +337,7 @@ pub fn render_enumerate(r: &EnumerateReport) -> String {
 
 /// The output of `satisfice run`. An accepted run has `choice`; a rejected one has no
 /// `choice`, but `last_choice` (what the last iteration took, often nothing) and `reason`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct RunReport {
     /// The decision.
     pub decision: String,
@@ -360,7 +360,7 @@ pub struct RunReport {
 }
 
 /// Why a run was rejected: a stable code and the message.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Reason {
     /// `no_alternatives`, `no_cues`, `iteration_limit`, `cue_failed`, `nesting_too_deep`,
     /// `component_failed`, `guarantee_broken` or `malformed`.
@@ -470,7 +470,7 @@ fn choice_text(c: &satisfice_compiler::manifest::SlotChoice) -> String {
 }
 
 /// How a decision's assembly was picked, slot by slot (the `explain` report's core).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SelectionReport {
     /// The decision.
     pub decision: String,
@@ -490,7 +490,7 @@ pub struct SelectionReport {
 }
 
 /// One slot of a [`SelectionReport`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct SlotPick {
     /// The slot.
     pub slot: String,
@@ -624,7 +624,7 @@ pub fn render_selection(reports: &[SelectionReport]) -> String {
 }
 
 /// The output of `satisfice explain`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ExplainReport {
     /// The decision.
     pub decision: String,
@@ -640,7 +640,7 @@ pub struct ExplainReport {
 }
 
 /// The run part of [`ExplainReport`].
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct ExplainRun {
     /// The outcome.
     pub outcome: RunReport,
@@ -809,4 +809,17 @@ fn table(
         out.push_str(&format!("    {}\n", cells.join("  ").trim_end()));
     }
     out
+}
+
+/// What `satisfice run --format json` and `satisfice explain --format json` print: a run's
+/// report, or an explanation (whose `run`, with data, holds the same run report and the
+/// trace). One schema, `schemas/run.schema.json`, documents both.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+#[serde(untagged)]
+#[schemars(title = "RunOrExplainReport")]
+pub enum RunOrExplain {
+    /// `satisfice run --format json`.
+    Run(RunReport),
+    /// `satisfice explain --format json`.
+    Explain(ExplainReport),
 }

@@ -117,6 +117,7 @@ impl<O: Observer + ?Sized> Observer for &mut O {
 
 /// An owned copy of an [`Event`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "event", rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum TraceEvent {
@@ -269,6 +270,7 @@ impl From<Event<'_>> for TraceEvent {
 
 /// Records every event of a run, for explanation and for reproducibility checks.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Trace {
     /// The events, in order.
     pub events: Vec<TraceEvent>,
