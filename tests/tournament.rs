@@ -16,6 +16,21 @@ use common::run;
 
 const CITIES: &str = "tests/data/tournament/cities.csv";
 
+/// `satisfice tournament` on the hand-written cities, with `extra` arguments.
+fn cities(extra: &[&str]) -> (u8, String, String) {
+    let mut args = vec![
+        "tournament",
+        "--csv",
+        CITIES,
+        "--criterion",
+        "population",
+        "--object",
+        "city",
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
 fn scratch(name: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!(
         "satisfice-tournament-{}-{name}",
@@ -114,6 +129,32 @@ fn every_bad_input_has_a_diagnostic() {
 }
 
 #[test]
+fn a_csv_that_is_not_utf8_is_a_diagnostic_at_the_byte() {
+    let dir = scratch("utf8");
+    let path = dir.join("latin1.csv");
+    std::fs::write(
+        &path,
+        b"city,population,capital\nM\xfcnchen,1500,0\nBonn,300,1\n",
+    )
+    .unwrap();
+    let p = path.to_str().unwrap();
+    let (exit, _, err) = run(&[
+        "tournament",
+        "--csv",
+        p,
+        "--criterion",
+        "population",
+        "--object",
+        "city",
+    ]);
+    assert_eq!(exit, 1);
+    assert!(
+        err.contains("satisfice::io::not-utf8") && err.contains("latin1.csv:2:2"),
+        "{err}"
+    );
+}
+
+#[test]
 fn a_row_without_a_criterion_is_left_out_with_a_warning() {
     let (exit, out, err) = run(&[
         "tournament",
@@ -156,20 +197,7 @@ fn rows_in_criterion_order_are_flagged_and_shuffle_silences_it() {
 
 #[test]
 fn json_report_has_the_documented_fields_and_validates_against_its_schema() {
-    let (exit, out, err) = run(&[
-        "tournament",
-        "--csv",
-        CITIES,
-        "--criterion",
-        "population",
-        "--object",
-        "city",
-        "--shuffle",
-        "--format",
-        "json",
-        "--top",
-        "3",
-    ]);
+    let (exit, out, err) = cities(&["--shuffle", "--format", "json", "--top", "3"]);
     assert_eq!(exit, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).expect("json");
     let env = &v["environment"];
@@ -212,18 +240,7 @@ fn json_report_has_the_documented_fields_and_validates_against_its_schema() {
 
 #[test]
 fn csv_has_one_row_per_assembly() {
-    let (exit, out, err) = run(&[
-        "tournament",
-        "--csv",
-        CITIES,
-        "--criterion",
-        "population",
-        "--object",
-        "city",
-        "--shuffle",
-        "--format",
-        "csv",
-    ]);
+    let (exit, out, err) = cities(&["--shuffle", "--format", "csv"]);
     assert_eq!(exit, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(
@@ -310,14 +327,7 @@ fn the_emitted_decision_checks_compiles_and_runs_the_winner() {
     let dir = scratch("emit");
     let emitted = dir.join("cities.toml");
     let plot = dir.join("cities.svg");
-    let (exit, out, err) = run(&[
-        "tournament",
-        "--csv",
-        CITIES,
-        "--criterion",
-        "population",
-        "--object",
-        "city",
+    let (exit, out, err) = cities(&[
         "--shuffle",
         "--emit-decision",
         emitted.to_str().expect("utf-8"),
@@ -374,17 +384,7 @@ fn the_emitted_decision_checks_compiles_and_runs_the_winner() {
 #[test]
 fn a_field_of_libraries_that_fill_no_slot_is_a_diagnostic() {
     // The literature library alone fills no assess, order or accept slot.
-    let (exit, _, err) = run(&[
-        "tournament",
-        "--csv",
-        CITIES,
-        "--criterion",
-        "population",
-        "--object",
-        "city",
-        "--manifests",
-        "heuristics/library/literature.toml",
-    ]);
+    let (exit, _, err) = cities(&["--manifests", "heuristics/library/literature.toml"]);
     assert_eq!(exit, 1);
     assert!(err.contains("tournament::empty-field"), "{err}");
 }

@@ -133,7 +133,7 @@ enum SatisficeStatus satisfice_error_get(const struct SatisficeError *error,
                                          size_t index,
                                          struct SatisficeDiagnostic *out);
 
-// Every diagnostic of an error as text, one per line (`file:line:column: message [code]`);
+// Every diagnostic of an error as text, one per line (`file:line:column: severity[code]: message (help: ...)`);
 // empty for null or an invalid handle. The string belongs to the error.
 //
 // # Safety

@@ -35,7 +35,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 use satisfice_compiler::Catalog;
 use satisfice_compiler::check::{Checked, check_paths, check_texts};
-use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity};
+use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, error_chain, render_plain};
 use satisfice_compiler::manifest::DecisionManifest;
 use satisfice_compiler::source::Sources;
 use satisfice_engine::{Binding, Cue, CueError, Machine, Options, Rng, ValidProgram};
@@ -387,13 +387,8 @@ impl Failure {
             .iter()
             .map(|d| {
                 let (file, line, column) = d
-                    .primary
-                    .as_ref()
-                    .and_then(|l| {
-                        let f = self.sources.get(l.file)?;
-                        let (line, column) = f.line_col(l.span.start);
-                        Some((f.name().to_owned(), line, column))
-                    })
+                    .place(&self.sources)
+                    .map(|p| (p.file, p.line, p.column))
                     .unwrap_or_default();
                 CDiagnostic {
                     code: text(d.code.as_str()),
@@ -409,24 +404,10 @@ impl Failure {
                 }
             })
             .collect();
-        let summary: Vec<String> = diagnostics
-            .iter()
-            .map(|d| {
-                let place = if d.line > 0 {
-                    format!("{}:{}:{}: ", d.file.to_string_lossy(), d.line, d.column)
-                } else {
-                    String::new()
-                };
-                format!(
-                    "{place}{} [{}]",
-                    d.message.to_string_lossy(),
-                    d.code.to_string_lossy()
-                )
-            })
-            .collect();
+        let summary = render_plain(&self.diagnostics, &self.sources);
         ErrorData {
             diagnostics,
-            summary: text(&summary.join("\n")),
+            summary: text(summary.trim_end()),
         }
     }
 }
@@ -519,15 +500,9 @@ fn catalog_handle(catalog: Catalog) -> *mut SatisficeCatalog {
 }
 
 fn assemble_failure(e: &satisfice_compiler::AssembleError) -> Failure {
-    let mut message = e.to_string();
-    let mut source = std::error::Error::source(e);
-    while let Some(s) = source {
-        message.push_str(&format!(": {s}"));
-        source = s.source();
-    }
     Failure::new(
         SatisficeStatus::Error,
-        Diagnostic::error(e.code(), message).help(
+        Diagnostic::error(e.code(), error_chain(e)).help(
             "run `satisfice check` on the manifests for the spans (ERRORS.md explains the code)",
         ),
     )
@@ -606,7 +581,7 @@ pub unsafe extern "C" fn satisfice_error_get(
     SatisficeStatus::Ok
 }
 
-/// Every diagnostic of an error as text, one per line (`file:line:column: message [code]`);
+/// Every diagnostic of an error as text, one per line (`file:line:column: severity[code]: message (help: ...)`);
 /// empty for null or an invalid handle. The string belongs to the error.
 ///
 /// # Safety
@@ -871,22 +846,16 @@ pub unsafe extern "C" fn satisfice_program_save(
         let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
         // SAFETY: per the contract.
         let path = unsafe { text(path, "the path") }?;
-        let target = std::path::Path::new(path);
-        let name = target
-            .file_name()
-            .map_or_else(|| "program".into(), |n| n.to_string_lossy().into_owned());
-        let tmp = target.with_file_name(format!(".{name}.tmp-satisfice"));
         let body = data.program.program().to_json() + "\n";
-        std::fs::write(&tmp, body)
-            .and_then(|()| std::fs::rename(&tmp, target))
-            .map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
+        satisfice_compiler::output::write_atomically(std::path::Path::new(path), &body).map_err(
+            |e| {
                 Failure::new(
                     SatisficeStatus::Error,
                     Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}"))
                         .help("check that the folder exists and is writable"),
                 )
-            })
+            },
+        )
     })
 }
 

@@ -364,7 +364,7 @@ fn bad_manifests_give_every_diagnostic_with_its_place() {
             .unwrap();
         assert!(
             summary.contains(
-                "broken.toml:2:6: `id` has the wrong type [satisfice::schema::wrong-type]"
+                "broken.toml:2:6: error[satisfice::schema::wrong-type]: `id` has the wrong type"
             ),
             "{summary}"
         );

@@ -33,7 +33,9 @@ use render::render_human;
 use satisfice_compiler::catalog::{AssembleError, Catalog, Compiled};
 use satisfice_compiler::check::{Checked, check_paths};
 use satisfice_compiler::ci;
-use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, render_json, unknown_name_help};
+use satisfice_compiler::diagnostic::{
+    Code, Diagnostic, Severity, error_chain, render_json, unknown_name_help,
+};
 use satisfice_compiler::model::Library;
 use satisfice_compiler::schema;
 use satisfice_compiler::source::Sources;
@@ -583,37 +585,20 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
     };
     warnings_about(&checked, &decisions_of(&compiled.selections), io);
     // Never overwrite a file that is not a program artifact unless told to.
-    if !args.force {
-        if let Ok(existing) = std::fs::read_to_string(&args.output) {
-            let artifact = serde_json::from_str::<serde_json::Value>(&existing)
-                .ok()
-                .is_some_and(|v| v.get("format_version").is_some());
-            if !artifact {
-                return io.fail(
-                    Diagnostic::error(
-                        Code::OutputExists,
-                        format!(
-                            "`{}` exists and is not a program artifact",
-                            args.output.display()
-                        ),
-                    )
-                    .help("choose another output file, or pass --force to overwrite it"),
-                );
-            }
-        }
-    }
+    let artifact = |t: &str| {
+        serde_json::from_str::<serde_json::Value>(t)
+            .ok()
+            .is_some_and(|v| v.get("format_version").is_some())
+    };
     let text = compiled.program.to_json() + "\n";
-    let tmp = args.output.with_extension("tmp-satisfice");
-    let written = std::fs::write(&tmp, &text).and_then(|()| std::fs::rename(&tmp, &args.output));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return io.fail(
-            Diagnostic::error(
-                Code::WriteFailed,
-                format!("cannot write `{}`: {e}", args.output.display()),
-            )
-            .help("check that the folder exists and is writable"),
-        );
+    if let Err(d) = write_output(
+        &args.output,
+        &text,
+        args.force,
+        artifact,
+        "is not a program artifact",
+    ) {
+        return io.fail(d);
     }
     let count = compiled.program.subprograms.len();
     let summary = serde_json::json!({
@@ -835,15 +820,35 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     u8::from(checked.failed(deny))
 }
 
-/// An error and its sources, joined by `: `.
-pub(crate) fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        text.push_str(&format!(": {s}"));
-        source = s.source();
+/// Writes a command's output file through a temporary file (so a failed write leaves the
+/// previous file), refusing to replace a file `ours` does not recognise unless forced; `not_ours`
+/// ends the message for such a file ("`F` exists and ...").
+pub(crate) fn write_output(
+    path: &std::path::Path,
+    text: &str,
+    force: bool,
+    ours: impl Fn(&str) -> bool,
+    not_ours: &str,
+) -> Result<(), Box<Diagnostic>> {
+    use satisfice_compiler::output::{may_replace, write_atomically};
+    if !may_replace(path, force, ours) {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::OutputExists,
+                format!("`{}` exists and {not_ours}", path.display()),
+            )
+            .help("choose another file, or pass --force to overwrite it"),
+        ));
     }
-    text
+    write_atomically(path, text).map_err(|e| {
+        Box::new(
+            Diagnostic::error(
+                Code::WriteFailed,
+                format!("cannot write `{}`: {e}", path.display()),
+            )
+            .help("check that the folder exists and is writable"),
+        )
+    })
 }
 
 fn plural(n: usize) -> &'static str {
@@ -901,11 +906,7 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
         if std::fs::read_to_string(&path).ok().as_deref() == Some(f.text.as_str()) {
             continue;
         }
-        // Write beside the target, then rename, so a failed write never leaves half a schema.
-        let tmp = args.dir.join(format!(".{}.tmp", f.file_name));
-        let written = std::fs::write(&tmp, &f.text).and_then(|()| std::fs::rename(&tmp, &path));
-        if let Err(e) = written {
-            let _ = std::fs::remove_file(&tmp);
+        if let Err(e) = satisfice_compiler::output::write_atomically(&path, &f.text) {
             return io.fail(
                 Diagnostic::error(
                     Code::WriteFailed,
@@ -953,59 +954,23 @@ fn run_export(args: &ExportArgs, io: &mut Io<'_>) -> u8 {
         let _ = write!(io.out, "{text}");
         return 0;
     };
-    if !args.force && path.exists() {
-        let ours = std::fs::read_to_string(path)
-            .is_ok_and(|t| t.lines().take(3).any(|l| l.contains(EXPORT_MARK)));
-        if !ours {
-            return io.fail(
-                Diagnostic::error(
-                    Code::OutputExists,
-                    format!("`{}` exists and satisfice did not write it", path.display()),
-                )
-                .help("choose another file, or pass --force to overwrite it"),
-            );
-        }
-    }
-    let name = path
-        .file_name()
-        .map_or_else(|| "export".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp-satisfice"));
-    if let Err(e) = std::fs::write(&tmp, &text).and_then(|()| std::fs::rename(&tmp, path)) {
-        let _ = std::fs::remove_file(&tmp);
-        return io.fail(
-            Diagnostic::error(
-                Code::WriteFailed,
-                format!("cannot write `{}`: {e}", path.display()),
-            )
-            .help("check that the folder exists and is writable"),
-        );
+    let ours = |t: &str| t.lines().take(3).any(|l| l.contains(EXPORT_MARK));
+    if let Err(d) = write_output(path, &text, args.force, ours, "satisfice did not write it") {
+        return io.fail(d);
     }
     let _ = writeln!(io.err, "wrote {}", path.display());
     0
 }
 
 fn run_import(args: &ImportArgs, io: &mut Io<'_>) -> u8 {
-    let text = match std::fs::read_to_string(&args.file) {
+    let mut sources = Sources::default();
+    let (file, text) = match satisfice_compiler::syntax::load::read_text(&mut sources, &args.file) {
         Ok(t) => t,
-        Err(e) => {
-            return io.fail(
-                Diagnostic::error(
-                    if e.kind() == std::io::ErrorKind::NotFound {
-                        Code::NotFound
-                    } else {
-                        Code::ReadFailed
-                    },
-                    format!("cannot read `{}`: {e}", args.file.display()),
-                )
-                .help("check the path"),
-            );
+        Err(d) => {
+            io.diagnostics(&[*d], &sources);
+            return 1;
         }
     };
-    let mut sources = Sources::default();
-    let file = sources.add(satisfice_compiler::source::SourceFile::new(
-        args.file.display().to_string(),
-        text.clone(),
-    ));
     match args.from {
         ImportFormat::Btcpp => match satisfice_compiler::export::import_btcpp(&text, file) {
             Ok(decisions) => {

@@ -5,13 +5,14 @@
 //! the report, the plot and the emitted decision.
 
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use clap::ValueEnum;
 use satisfice_compiler::catalog::Catalog;
 use satisfice_compiler::check::check_paths;
 use satisfice_compiler::diagnostic::{Code, Diagnostic};
-use satisfice_compiler::source::{SourceFile, Sources};
+use satisfice_compiler::source::Sources;
+use satisfice_compiler::syntax::load::read_text;
 use satisfice_tournament::report::{self, ShardInfo};
 use satisfice_tournament::tournament::iteration_bound;
 use satisfice_tournament::{
@@ -147,39 +148,6 @@ fn parse_shard(text: &str) -> Result<ShardInfo, Box<Diagnostic>> {
     Ok(ShardInfo { index, count })
 }
 
-/// Where diagnostics about the tournament's own files point.
-fn read(
-    path: &Path,
-    sources: &mut Sources,
-) -> Result<(String, satisfice_compiler::source::FileId), Box<Diagnostic>> {
-    let bytes = std::fs::read(path).map_err(|e| {
-        let code = if e.kind() == std::io::ErrorKind::NotFound {
-            Code::NotFound
-        } else {
-            Code::ReadFailed
-        };
-        Box::new(
-            Diagnostic::error(code, format!("cannot read `{}`: {e}", path.display()))
-                .help("check the path"),
-        )
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        Box::new(
-            Diagnostic::error(
-                Code::NotUtf8,
-                format!(
-                    "`{}` is not UTF-8 (byte {} is not)",
-                    path.display(),
-                    e.utf8_error().valid_up_to()
-                ),
-            )
-            .help("save the file as UTF-8"),
-        )
-    })?;
-    let id = sources.add(SourceFile::new(path.display().to_string(), text.clone()));
-    Ok((text, id))
-}
-
 /// Runs `satisfice tournament`.
 pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
     if let Some(TournamentAction::Merge(m)) = &args.action {
@@ -197,9 +165,12 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         Err(d) => return io.fail(d),
     };
     let mut sources = Sources::default();
-    let (text, file) = match read(csv, &mut sources) {
+    let (file, text) = match read_text(&mut sources, csv) {
         Ok(t) => t,
-        Err(d) => return io.fail(d),
+        Err(d) => {
+            io.diagnostics(&[*d], &sources);
+            return 1;
+        }
     };
     let name = csv.file_stem().map_or_else(
         || "environment".to_owned(),
@@ -297,7 +268,13 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
             }
         };
         let svg = mark_svg(&svg);
-        if let Err(d) = write_file(path, &svg, args.force, |t| t.contains(SVG_MARK)) {
+        if let Err(d) = crate::write_output(
+            path,
+            &svg,
+            args.force,
+            |t| t.contains(SVG_MARK),
+            "satisfice did not write it",
+        ) {
             return io.fail(d);
         }
         let _ = writeln!(io.err, "wrote {}", path.display());
@@ -323,7 +300,13 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
             slots,
             iteration_bound(env.cues.len()),
         );
-        if let Err(d) = write_file(path, &text, args.force, |t| t.starts_with(emit::MARK)) {
+        if let Err(d) = crate::write_output(
+            path,
+            &text,
+            args.force,
+            |t| t.starts_with(emit::MARK),
+            "satisfice did not write it",
+        ) {
             return io.fail(d);
         }
         let _ = writeln!(io.err, "wrote {}", path.display());
@@ -383,13 +366,13 @@ fn tournament_diagnostic(e: &TournamentError) -> Diagnostic {
         TournamentError::EmptyField => Diagnostic::error(Code::EmptyField, e.to_string())
             .help("give --manifests libraries that fill every slot (the paper library does)"),
         TournamentError::Assemble { .. } => {
-            Diagnostic::error(Code::HostComponent, crate::error_chain(e)).help(
+            Diagnostic::error(Code::HostComponent, satisfice_compiler::diagnostic::error_chain(e)).help(
                 "the tournament runs every assembly in the engine: leave host components out of its libraries",
             )
         }
         TournamentError::Shard(_) => Diagnostic::error(Code::BadShard, e.to_string())
             .help("write --shard I/N with 1 <= I <= N"),
-        TournamentError::Named { .. } | TournamentError::Pool(_) => {
+        TournamentError::Named { .. } | TournamentError::Library(_) | TournamentError::Pool(_) => {
             Diagnostic::error(Code::Internal, e.to_string())
                 .help("report this as a bug, with the command")
         }
@@ -404,7 +387,7 @@ fn run_merge(args: &MergeArgs, io: &mut Io<'_>) -> u8 {
     let mut shards = Vec::new();
     let mut errors = Vec::new();
     for path in &args.files {
-        let (text, file) = match read(path, &mut sources) {
+        let (file, text) = match read_text(&mut sources, path) {
             Ok(t) => t,
             Err(d) => {
                 errors.push(*d);
@@ -477,44 +460,6 @@ fn mark_svg(svg: &str) -> String {
         Some((first, rest)) if first.starts_with("<?xml") => format!("{first}\n{SVG_MARK}\n{rest}"),
         _ => format!("{SVG_MARK}\n{svg}"),
     }
-}
-
-/// Writes `text` to `path` through a temporary file in the same folder, so an interrupted
-/// run never leaves half a file; refuses to replace a file that `ours` does not recognise as
-/// one satisfice wrote, unless forced.
-fn write_file(
-    path: &Path,
-    text: &str,
-    force: bool,
-    ours: impl Fn(&str) -> bool,
-) -> Result<(), Box<Diagnostic>> {
-    if !force && path.exists() {
-        let mine = std::fs::read_to_string(path).is_ok_and(|t| ours(&t));
-        if !mine {
-            return Err(Box::new(
-                Diagnostic::error(
-                    Code::OutputExists,
-                    format!("`{}` exists and satisfice did not write it", path.display()),
-                )
-                .help("choose another file, or pass --force to overwrite it"),
-            ));
-        }
-    }
-    let name = path
-        .file_name()
-        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = path.with_file_name(format!(".{name}.tmp-satisfice"));
-    let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Box::new(
-            Diagnostic::error(
-                Code::WriteFailed,
-                format!("cannot write `{}`: {e}", path.display()),
-            )
-            .help("check that the folder exists and is writable"),
-        )
-    })
 }
 
 /// The format diagnostics of the tournament use: human unless the report is JSON.

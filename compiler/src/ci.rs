@@ -4,30 +4,8 @@
 //! [`render_json`](crate::diagnostic::render_json).
 
 use crate::diagnostic::{Code, Diagnostic, Severity};
+use crate::output::xml;
 use crate::source::Sources;
-
-/// Where a diagnostic points: file, 1-based line and column, and where the span ends.
-struct Place {
-    file: String,
-    line: usize,
-    column: usize,
-    end_line: usize,
-    end_column: usize,
-}
-
-fn place(diag: &Diagnostic, sources: &Sources) -> Option<Place> {
-    let label = diag.primary.as_ref()?;
-    let file = sources.get(label.file)?;
-    let (line, column) = file.line_col(label.span.start);
-    let (end_line, end_column) = file.line_col(label.span.end.max(label.span.start));
-    Some(Place {
-        file: file.name().to_owned(),
-        line,
-        column,
-        end_line,
-        end_column,
-    })
-}
 
 /// The link to a code's entry in ERRORS.md.
 pub fn help_uri(code: Code) -> String {
@@ -69,7 +47,7 @@ pub fn render_github(diags: &[Diagnostic], sources: &Sources) -> String {
             Severity::Warning => "warning",
         };
         let mut props = Vec::new();
-        if let Some(p) = place(d, sources) {
+        if let Some(p) = d.place(sources) {
             props.push(format!("file={}", property(&p.file)));
             props.push(format!("line={}", p.line));
             props.push(format!("col={}", p.column));
@@ -146,7 +124,7 @@ pub fn render_sarif(diags: &[Diagnostic], sources: &Sources) -> String {
                 },
                 "message": { "text": text },
             });
-            if let Some(p) = place(d, sources) {
+            if let Some(p) = d.place(sources) {
                 result["locations"] = serde_json::json!([{
                     "physicalLocation": {
                         "artifactLocation": { "uri": uri(&p.file) },
@@ -182,14 +160,6 @@ pub fn render_sarif(diags: &[Diagnostic], sources: &Sources) -> String {
     text
 }
 
-/// XML text with `&`, `<`, `>` and `"` escaped.
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// JUnit XML: one test suite, a test case per checked file (`files`, the user's files, by
 /// name), failing with its errors; warnings are printed in the case's `system-out`.
 pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -> String {
@@ -197,13 +167,13 @@ pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -
         .iter()
         .filter(|f| {
             diags.iter().any(|d| {
-                d.severity == Severity::Error && place(d, sources).is_some_and(|p| &p.file == *f)
+                d.severity == Severity::Error && d.place(sources).is_some_and(|p| &p.file == *f)
             })
         })
         .count();
     let unplaced: Vec<&Diagnostic> = diags
         .iter()
-        .filter(|d| place(d, sources).is_none())
+        .filter(|d| d.place(sources).is_none())
         .collect();
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let cases = files.len() + usize::from(!unplaced.is_empty());
@@ -212,7 +182,7 @@ pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -
         "<testsuites name=\"satisfice check\" tests=\"{cases}\" failures=\"{failed}\">\n  <testsuite name=\"satisfice check\" tests=\"{cases}\" failures=\"{failed}\">\n"
     ));
     let line = |d: &Diagnostic| {
-        let at = place(d, sources).map_or_else(String::new, |p| {
+        let at = d.place(sources).map_or_else(String::new, |p| {
             format!("{}:{}:{}: ", p.file, p.line, p.column)
         });
         let help = d
@@ -255,7 +225,7 @@ pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -
     for f in files {
         let mine: Vec<&Diagnostic> = diags
             .iter()
-            .filter(|d| place(d, sources).is_some_and(|p| &p.file == f))
+            .filter(|d| d.place(sources).is_some_and(|p| &p.file == f))
             .collect();
         case(f, mine);
     }

@@ -512,13 +512,8 @@ pub fn render_plain(diags: &[Diagnostic], sources: &Sources) -> String {
     let mut out = String::new();
     for diag in diags {
         let place = diag
-            .primary
-            .as_ref()
-            .and_then(|l| {
-                let f = sources.get(l.file)?;
-                let (line, column) = f.line_col(l.span.start);
-                Some(format!("{}:{line}:{column}: ", f.name()))
-            })
+            .place(sources)
+            .map(|p| format!("{}:{}:{}: ", p.file, p.line, p.column))
             .unwrap_or_default();
         out.push_str(&format!(
             "{place}{}[{}]: {}",
@@ -564,20 +559,65 @@ pub fn number(v: f64) -> String {
 }
 
 /// A label's place as JSON: the file and the 1-based line and column of its start and end.
+/// Where a label points, in a file's name and 1-based lines and columns.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Place {
+    /// The file, as it was named.
+    pub file: String,
+    /// Where the span starts.
+    pub line: usize,
+    /// Where the span starts.
+    pub column: usize,
+    /// Where the span ends.
+    pub end_line: usize,
+    /// Where the span ends.
+    pub end_column: usize,
+}
+
+impl Label {
+    /// The label's place, if its file is in `sources`.
+    pub fn place(&self, sources: &Sources) -> Option<Place> {
+        let f = sources.get(self.file)?;
+        let (line, column) = f.line_col(self.span.start);
+        let (end_line, end_column) = f.line_col(self.span.end.max(self.span.start));
+        Some(Place {
+            file: f.name().to_owned(),
+            line,
+            column,
+            end_line,
+            end_column,
+        })
+    }
+}
+
+impl Diagnostic {
+    /// The main label's place, if there is one.
+    pub fn place(&self, sources: &Sources) -> Option<Place> {
+        self.primary.as_ref()?.place(sources)
+    }
+}
+
+/// An error and its sources, joined by `: `, for a diagnostic's message.
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    text
+}
+
 fn place_json(label: &Label, sources: &Sources) -> serde_json::Value {
-    match sources.get(label.file) {
-        Some(f) => {
-            let (line, column) = f.line_col(label.span.start);
-            let (end_line, end_column) = f.line_col(label.span.end.max(label.span.start));
-            serde_json::json!({
-                "file": f.name(),
-                "line": line,
-                "column": column,
-                "end_line": end_line,
-                "end_column": end_column,
-                "message": label.text,
-            })
-        }
+    match label.place(sources) {
+        Some(p) => serde_json::json!({
+            "file": p.file,
+            "line": p.line,
+            "column": p.column,
+            "end_line": p.end_line,
+            "end_column": p.end_column,
+            "message": label.text,
+        }),
         None => serde_json::json!({
             "file": null, "line": null, "column": null, "end_line": null, "end_column": null,
             "message": label.text,

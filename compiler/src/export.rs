@@ -8,6 +8,7 @@ use crate::catalog::Compiled;
 use crate::diagnostic::{Code, Diagnostic};
 use crate::manifest::Slot;
 use crate::model::{Candidate, Library, plain};
+use crate::output::{toml_string, xml};
 use crate::source::FileId;
 
 /// BT.CPP node type names per slot, in slot order.
@@ -227,13 +228,6 @@ pub fn mermaid(lib: &Library, compiled: &Compiled) -> String {
     out
 }
 
-fn xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// A BehaviorTree.CPP v4 document: a tree per decision, a `RetryUntilSuccessful` (its
 /// iteration limit) around a `Sequence` of the seven components as action nodes whose ports
 /// are `component` and the parameters, a component that runs a meta-decision as a `SubTree`
@@ -342,10 +336,6 @@ impl ImportedDecision {
         out.push_str(&format!("max_iterations = {}\n", self.max_iterations));
         out
     }
-}
-
-fn toml_string(s: &str) -> String {
-    format!("\"{}\"", s.replace('\\', "\\\\").replace('"', "\\\""))
 }
 
 /// A port's text as the TOML value it stood for: a boolean, an integer, or a symbol.

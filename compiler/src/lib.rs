@@ -61,6 +61,7 @@ pub mod lint;
 pub mod lower;
 pub mod manifest;
 pub mod model;
+pub mod output;
 pub mod progress;
 pub mod resolve;
 pub mod schema;

@@ -31,8 +31,8 @@ from ._satisfice import (  # noqa: F401
     Machine,
     Program,
     SatisficeError,
+    Stream,
     __version__,
-    last_cue_error,
     tournament_columns,
     tournament_csv,
 )
@@ -43,7 +43,7 @@ __all__ = [
     "Machine",
     "Program",
     "SatisficeError",
-    "last_cue_error",
+    "Stream",
     "tournament",
 ]
 

@@ -51,8 +51,15 @@ class Decision:
     nested_runs: int
     reason: Optional[str]
     reason_message: Optional[str]
+    cue_error: Optional[BaseException]
 
-CueFn = Callable[[list[int], float], Sequence[float]]
+class Stream:
+    """The run's seeded random stream, lent to a cue callable."""
+
+    def random(self) -> float: ...
+    def __call__(self) -> float: ...
+
+CueFn = Callable[[list[int], Stream], Sequence[float]]
 CueValue = Union[CueFn, Sequence[float], Any]
 
 class Machine:
@@ -74,7 +81,6 @@ class Machine:
         alternatives: Optional[int] = None,
     ) -> tuple[Decision, dict[str, Any]]: ...
 
-def last_cue_error() -> Optional[BaseException]: ...
 def tournament(
     data: Union[str, PathLike[str], Any],
     criterion: str,

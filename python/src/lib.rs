@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use satisfice_compiler::Catalog as RustCatalog;
 use satisfice_compiler::check::{Checked, check_paths, check_texts};
-use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity};
+use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, error_chain, render_plain};
 use satisfice_compiler::manifest::DecisionManifest;
 use satisfice_compiler::source::{SourceFile, Sources};
 use satisfice_engine::{
@@ -25,137 +25,48 @@ create_exception!(
     "A failure with diagnostics: `code`, `message`, `file`, `line` and `column` of the first, and `diagnostics`, a list of dicts with those keys (and `severity`, `help`)."
 );
 
-/// The exception for diagnostics (with their places in `sources`).
+/// The exception for diagnostics (with their places in `sources`): the message lists them
+/// one per line; `code`, `message`, `file`, `line` and `column` are the first one's, and
+/// `diagnostics` holds a dict per diagnostic.
 fn error(py: Python<'_>, diagnostics: &[Diagnostic], sources: &Sources) -> PyErr {
-    let list: Vec<HashMap<&'static str, Py<PyAny>>> = diagnostics
+    let err = SatisficeError::new_err(render_plain(diagnostics, sources).trim_end().to_owned());
+    let dicts: PyResult<Vec<Bound<'_, PyDict>>> = diagnostics
         .iter()
         .map(|d| {
             let (file, line, column) = d
-                .primary
-                .as_ref()
-                .and_then(|l| {
-                    let f = sources.get(l.file)?;
-                    let (line, column) = f.line_col(l.span.start);
-                    Some((f.name().to_owned(), line, column))
-                })
+                .place(sources)
+                .map(|p| (p.file, p.line, p.column))
                 .unwrap_or_default();
-            let mut m: HashMap<&'static str, Py<PyAny>> = HashMap::new();
-            let put = |m: &mut HashMap<&'static str, Py<PyAny>>, k, v: Py<PyAny>| {
-                m.insert(k, v);
-            };
-            put(
-                &mut m,
-                "code",
-                d.code
-                    .as_str()
-                    .into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
+            let dict = PyDict::new(py);
+            dict.set_item("code", d.code.as_str())?;
+            dict.set_item(
                 "severity",
                 match d.severity {
                     Severity::Error => "error",
                     Severity::Warning => "warning",
-                }
-                .into_pyobject(py)
-                .map(|o| o.into_any().unbind())
-                .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
-                "message",
-                d.message
-                    .clone()
-                    .into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
-                "help",
-                d.help
-                    .clone()
-                    .unwrap_or_default()
-                    .into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
-                "file",
-                file.into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
-                "line",
-                line.into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            put(
-                &mut m,
-                "column",
-                column
-                    .into_pyobject(py)
-                    .map(|o| o.into_any().unbind())
-                    .unwrap_or_else(|_| py.None()),
-            );
-            m
+                },
+            )?;
+            dict.set_item("message", &d.message)?;
+            dict.set_item("help", d.help.as_deref().unwrap_or(""))?;
+            dict.set_item("file", file)?;
+            dict.set_item("line", line)?;
+            dict.set_item("column", column)?;
+            Ok(dict)
         })
         .collect();
-    let summary: Vec<String> = diagnostics
-        .iter()
-        .zip(&list)
-        .map(|(d, m)| {
-            let place = m
-                .get("file")
-                .and_then(|f| f.extract::<String>(py).ok())
-                .filter(|f| !f.is_empty())
-                .map(|f| {
-                    let line = m
-                        .get("line")
-                        .and_then(|l| l.extract::<usize>(py).ok())
-                        .unwrap_or(0);
-                    let col = m
-                        .get("column")
-                        .and_then(|l| l.extract::<usize>(py).ok())
-                        .unwrap_or(0);
-                    format!("{f}:{line}:{col}: ")
-                })
-                .unwrap_or_default();
-            format!("{place}{} [{}]", d.message, d.code.as_str())
-        })
-        .collect();
-    let err = SatisficeError::new_err(summary.join("\n"));
     let value = err.value(py);
-    let first = list.first();
-    for key in ["code", "message", "file", "line", "column"] {
-        let v = first
-            .and_then(|m| m.get(key))
-            .map_or_else(|| py.None(), |v| v.clone_ref(py));
-        let _ = value.setattr(key, v);
-    }
-    let dicts: Vec<Bound<'_, PyDict>> = list
-        .iter()
-        .map(|m| {
-            let d = PyDict::new(py);
-            for (k, v) in m {
-                let _ = d.set_item(*k, v.clone_ref(py));
+    let attached = dicts.and_then(|dicts| {
+        if let Some(first) = dicts.first() {
+            for key in ["code", "message", "file", "line", "column"] {
+                value.setattr(key, first.get_item(key)?)?;
             }
-            d
-        })
-        .collect();
-    let _ = value.setattr(
-        "diagnostics",
-        PyList::new(py, dicts)
-            .map(|l| l.into_any().unbind())
-            .unwrap_or_else(|_| py.None()),
-    );
-    err
+        }
+        value.setattr("diagnostics", PyList::new(py, dicts)?)
+    });
+    match attached {
+        Ok(()) => err,
+        Err(e) => e,
+    }
 }
 
 fn one(py: Python<'_>, d: Diagnostic) -> PyErr {
@@ -255,24 +166,49 @@ impl Catalog {
 }
 
 fn assemble_error(py: Python<'_>, e: &satisfice_compiler::AssembleError) -> PyErr {
-    let mut message = e.to_string();
-    let mut source = std::error::Error::source(e);
-    while let Some(s) = source {
-        message.push_str(&format!(": {s}"));
-        source = s.source();
-    }
-    one(py, Diagnostic::error(e.code(), message))
+    one(py, Diagnostic::error(e.code(), error_chain(e)))
 }
 
 /// A compiled decision: its alternatives and cues, saved and loaded as a JSON artifact.
 #[pyclass(frozen, module = "satisfice")]
 struct Program {
     inner: ValidProgram,
+    // Bindings by the cue names' order, so that runs with the same dict bind once.
+    bindings: std::sync::Mutex<Vec<(Vec<String>, Binding)>>,
 }
+
+/// How many orders of cue names a program keeps bindings for.
+const BINDINGS_KEPT: usize = 16;
 
 impl Program {
     fn new(inner: ValidProgram) -> Program {
-        Program { inner }
+        Program {
+            inner,
+            bindings: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The binding of the cues named in this order.
+    fn binding(&self, py: Python<'_>, names: Vec<String>) -> PyResult<Binding> {
+        let mut kept = self.bindings.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((_, b)) = kept.iter().find(|(n, _)| *n == names) {
+            return Ok(b.clone());
+        }
+        let binding = self
+            .inner
+            .bind(names.iter().map(String::as_str))
+            .map_err(|e| {
+                one(
+                    py,
+                    Diagnostic::error(Code::UnknownCue, e.to_string())
+                        .help("give every cue of the program once (Program.cues lists them)"),
+                )
+            })?;
+        if kept.len() >= BINDINGS_KEPT {
+            kept.remove(0);
+        }
+        kept.push((names, binding.clone()));
+        Ok(binding)
     }
 }
 
@@ -315,20 +251,16 @@ impl Program {
 
     /// Saves the artifact, through a temporary file and a rename.
     fn save(&self, py: Python<'_>, path: &str) -> PyResult<()> {
-        let target = std::path::Path::new(path);
-        let name = target
-            .file_name()
-            .map_or_else(|| "program".into(), |n| n.to_string_lossy().into_owned());
-        let tmp = target.with_file_name(format!(".{name}.tmp-satisfice"));
-        std::fs::write(&tmp, self.to_json() + "\n")
-            .and_then(|()| std::fs::rename(&tmp, target))
-            .map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                one(
-                    py,
-                    Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}")),
-                )
-            })
+        satisfice_compiler::output::write_atomically(
+            std::path::Path::new(path),
+            &(self.to_json() + "\n"),
+        )
+        .map_err(|e| {
+            one(
+                py,
+                Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}")),
+            )
+        })
     }
 
     /// The named alternatives of the entry decision (empty when the host supplies them).
@@ -364,6 +296,8 @@ struct Decision {
     reason: Option<String>,
     /// The reason in words, or None.
     reason_message: Option<String>,
+    /// The exception a cue callable raised, which rejected the decision, or None.
+    cue_error: Option<Py<PyAny>>,
 }
 
 #[pymethods]
@@ -487,8 +421,6 @@ impl Cue for PyCue<'_> {
 #[pyclass(module = "satisfice")]
 struct Machine {
     inner: RustMachine,
-    // Bindings by program identity and cue names, so repeated runs bind once.
-    bindings: HashMap<(usize, Vec<String>), Binding>,
 }
 
 impl Machine {
@@ -514,33 +446,6 @@ impl Machine {
         Ok((names, given))
     }
 
-    fn binding(
-        &mut self,
-        py: Python<'_>,
-        program: &Program,
-        names: Vec<String>,
-    ) -> PyResult<Binding> {
-        let key = (std::ptr::from_ref(&program.inner) as usize, names);
-        if let Some(b) = self.bindings.get(&key) {
-            return Ok(b.clone());
-        }
-        let binding = program
-            .inner
-            .bind(key.1.iter().map(String::as_str))
-            .map_err(|e| {
-                one(
-                    py,
-                    Diagnostic::error(Code::UnknownCue, e.to_string())
-                        .help("give every cue of the program once (Program.cues lists them)"),
-                )
-            })?;
-        if self.bindings.len() > 64 {
-            self.bindings.clear();
-        }
-        self.bindings.insert(key, binding.clone());
-        Ok(binding)
-    }
-
     #[allow(clippy::too_many_arguments, reason = "the run's inputs")]
     fn go(
         &mut self,
@@ -552,7 +457,7 @@ impl Machine {
         trace: Option<&mut Trace>,
     ) -> PyResult<Decision> {
         let (names, mut given) = Machine::cues(cues)?;
-        let binding = self.binding(py, program, names)?;
+        let binding = program.binding(py, names)?;
         let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
         let options = Options { seed, alternatives };
         let d = match trace {
@@ -585,23 +490,19 @@ impl Machine {
             nested_runs: d.nested_runs,
             reason: d.reason.map(|r| r.code().to_owned()),
             reason_message: d.reason.map(ToString::to_string),
+            cue_error: None,
         };
         drop(dyn_cues);
-        // A cue's exception is not lost: it becomes the cause of the decision's rejection,
-        // kept on the decision's reason message and re-raised if asked (see `run`).
-        for cue in &mut given {
-            if let PyCue::Callable(_, Some(e)) = cue {
-                let pending = e.clone_ref(py);
-                PENDING.with(|p| *p.borrow_mut() = Some(pending));
-                break;
-            }
-        }
-        Ok(decision)
+        // A cue's exception is not lost: the decision keeps the one that rejected it.
+        let cue_error = given.iter().find_map(|cue| match cue {
+            PyCue::Callable(_, Some(e)) => Some(e.value(py).clone().into_any().unbind()),
+            _ => None,
+        });
+        Ok(Decision {
+            cue_error,
+            ..decision
+        })
     }
-}
-
-thread_local! {
-    static PENDING: std::cell::RefCell<Option<PyErr>> = const { std::cell::RefCell::new(None) };
 }
 
 #[pymethods]
@@ -610,7 +511,6 @@ impl Machine {
     fn new() -> Machine {
         Machine {
             inner: RustMachine::new(),
-            bindings: HashMap::new(),
         }
     }
 
@@ -620,7 +520,7 @@ impl Machine {
     /// of numbers or a float64 array with one value per alternative. `alternatives` is the
     /// number of alternatives for a program whose alternatives the host supplies. A cue that
     /// raises rejects the decision (reason `cue_failed`, naming the cue); the exception is
-    /// kept: `satisfice.last_cue_error()` returns it.
+    /// kept as the decision's `cue_error`.
     #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
     fn run(
         &mut self,
@@ -630,7 +530,6 @@ impl Machine {
         seed: u64,
         alternatives: Option<usize>,
     ) -> PyResult<Decision> {
-        PENDING.with(|p| *p.borrow_mut() = None);
         self.go(py, program, cues, seed, alternatives, None)
     }
 
@@ -645,23 +544,12 @@ impl Machine {
         seed: u64,
         alternatives: Option<usize>,
     ) -> PyResult<(Decision, Bound<'py, PyAny>)> {
-        PENDING.with(|p| *p.borrow_mut() = None);
         let mut trace = Trace::new();
         let decision = self.go(py, program, cues, seed, alternatives, Some(&mut trace))?;
         let json = py.import("json")?;
         let dict = json.call_method1("loads", (trace.to_json(),))?;
         Ok((decision, dict))
     }
-}
-
-/// The exception the last failing cue callable raised on this thread, or None.
-#[pyfunction]
-fn last_cue_error(py: Python<'_>) -> Option<Py<PyAny>> {
-    PENDING.with(|p| {
-        p.borrow()
-            .as_ref()
-            .map(|e| e.value(py).clone().into_any().unbind())
-    })
 }
 
 /// Runs the tournament on an environment given as columns and returns the report as JSON
@@ -696,14 +584,10 @@ fn tournament_csv(
     exclude: Vec<String>,
     options: &Bound<'_, PyDict>,
 ) -> PyResult<String> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        one(
-            py,
-            Diagnostic::error(Code::NotFound, format!("cannot read `{path}`: {e}")),
-        )
-    })?;
     let mut sources = Sources::default();
-    let file = sources.add(SourceFile::new(path, text.clone()));
+    let (file, text) =
+        satisfice_compiler::syntax::load::read_text(&mut sources, std::path::Path::new(path))
+            .map_err(|d| error(py, &[*d], &sources))?;
     let name = std::path::Path::new(path).file_stem().map_or_else(
         || "environment".to_owned(),
         |s| s.to_string_lossy().into_owned(),
@@ -779,7 +663,6 @@ fn _satisfice(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Machine>()?;
     m.add_class::<Decision>()?;
     m.add_class::<Stream>()?;
-    m.add_function(wrap_pyfunction!(last_cue_error, m)?)?;
     m.add_function(wrap_pyfunction!(tournament_columns, m)?)?;
     m.add_function(wrap_pyfunction!(tournament_csv, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

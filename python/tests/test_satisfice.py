@@ -95,7 +95,9 @@ def test_a_cue_that_raises_rejects_the_decision_and_keeps_the_exception():
     assert not d.accepted
     assert d.reason == "cue_failed"
     assert "/is_book" in d.reason_message and "offline" in d.reason_message
-    assert isinstance(satisfice.last_cue_error(), DetectorOffline)
+    assert isinstance(d.cue_error, DetectorOffline)
+    ok = satisfice.Machine().run(program, paper_objects())
+    assert ok.cue_error is None
 
 
 def test_programs_save_load_and_explain():

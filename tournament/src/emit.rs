@@ -7,6 +7,7 @@
 use satisfice_compiler::Catalog;
 use satisfice_compiler::manifest::Slot;
 use satisfice_compiler::model::Candidate;
+use satisfice_compiler::output::toml_string;
 
 use crate::fit::Fit;
 use crate::report::{FieldResult, Mode, Report};
@@ -31,22 +32,6 @@ pub fn decision_id(name: &str) -> String {
         Some(c) if c.is_ascii_digit() => format!("env_{id}"),
         Some(_) => id,
     }
-}
-
-/// A TOML basic string.
-fn quoted(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            c if c.is_control() => out.push_str(&format!("\\u{:04X}", c as u32)),
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
 }
 
 /// The manifest for `winner` (an assembly of `catalog`'s library, `slots`), fitted as `fit`
@@ -82,14 +67,14 @@ pub fn decision(
          # 0 for both objects when either value is missing).\n",
     );
     out.push_str("kind = \"decision\"\n");
-    out.push_str(&format!("id = {}\n", quoted(&id)));
+    out.push_str(&format!("id = {}\n", toml_string(&id)));
     out.push_str(&format!(
         "name = {}\n",
-        quoted(&format!("{} (tournament winner)", report.environment.name))
+        toml_string(&format!("{} (tournament winner)", report.environment.name))
     ));
     out.push_str(&format!(
         "summary = {}\n\n",
-        quoted(&format!(
+        toml_string(&format!(
             "Which of two objects of {} has the larger criterion",
             report.environment.name
         ))
@@ -106,10 +91,10 @@ pub fn decision(
         }
         out.push_str(&format!(
             "  {{ id = {}, validity = {:?}, weight = {:?}, about = {} }},\n",
-            quoted(&format!("/{}", c.name)),
+            toml_string(&format!("/{}", c.name)),
             c.validity,
             c.weight,
-            quoted(&about)
+            toml_string(&about)
         ));
     }
     out.push_str("]\n\n[heuristic]\n");
@@ -126,7 +111,7 @@ pub fn decision(
 
 /// A pinned component's form with its nested decision named.
 fn with_decision(form: &str, nested: &str) -> String {
-    let decision = format!("decision = {}", quoted(nested));
+    let decision = format!("decision = {}", toml_string(nested));
     match form.strip_suffix(" }") {
         Some(open) => format!("{open}, {decision} }}"),
         None => format!("{{ component = {form}, {decision} }}"),

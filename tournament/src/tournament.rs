@@ -12,6 +12,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
 use satisfice_compiler::check::check_texts;
+use satisfice_compiler::diagnostic::error_chain;
 use satisfice_compiler::manifest::{Alternatives, CueDecl, Gap};
 use satisfice_compiler::model::Candidate;
 use satisfice_compiler::search::{Flow, full_domains, search};
@@ -87,6 +88,8 @@ pub enum TournamentError {
         /// Why.
         error: String,
     },
+    /// The field's libraries cannot be enumerated (the shipped ones always can).
+    Library(String),
     /// The worker pool could not be built.
     Pool(String),
     /// A shard that does not exist (`index` must lie in 1..=`count`).
@@ -105,6 +108,9 @@ impl std::fmt::Display for TournamentError {
                     f,
                     "the named heuristic `{name}` cannot be assembled: {error}"
                 )
+            }
+            TournamentError::Library(e) => {
+                write!(f, "the field's libraries cannot be enumerated: {e}")
             }
             TournamentError::Pool(e) => write!(f, "cannot start the worker threads: {e}"),
             TournamentError::Shard(s) => {
@@ -159,7 +165,7 @@ impl Tournament {
         let checked = check_texts(&shipped::LIBRARY[..1]);
         let field = checked
             .into_catalog()
-            .map_err(|e| TournamentError::Pool(e.to_string()))?;
+            .map_err(|e| TournamentError::Library(e.to_string()))?;
         Tournament::new(field)
     }
 
@@ -175,10 +181,9 @@ impl Tournament {
             error,
         })?;
         let lib = field.library();
-        let options = lib.options(None).map_err(|e| TournamentError::Named {
-            name: "field".into(),
-            error: e.to_string(),
-        })?;
+        let options = lib
+            .options(None)
+            .map_err(|e| TournamentError::Library(e.to_string()))?;
         let domains = full_domains(&options);
         let mut assemblies = Vec::new();
         search(lib, &domains, |a| {
@@ -301,7 +306,7 @@ impl Tournament {
                     .assemble(&d.name, &gap, &heuristic)
                     .map_err(|e| TournamentError::Named {
                         name: d.name.clone(),
-                        error: chain(&e),
+                        error: error_chain(&e),
                     })?;
                 let binding = bind(&program, &names).map_err(|error| TournamentError::Named {
                     name: d.name.clone(),
@@ -548,15 +553,4 @@ fn summary(scores: &[Score], with_sd: bool) -> (f64, Option<f64>, f64, f64) {
     let frugality = scores.iter().map(Score::frugality).sum::<f64>() / n;
     let values = scores.iter().map(Score::values_read).sum::<f64>() / n;
     (mean, sd, frugality, values)
-}
-
-/// An error with its causes, as one line.
-fn chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        text.push_str(&format!(": {s}"));
-        source = s.source();
-    }
-    text
 }

@@ -102,26 +102,13 @@ impl Loaded {
 
     /// Loads one file's contents under a display name.
     pub fn load_bytes(&mut self, name: &str, bytes: Vec<u8>, validators: &Validators) -> FileId {
-        let text = match String::from_utf8(bytes) {
-            Ok(text) => text,
-            Err(e) => {
-                let at = e.utf8_error().valid_up_to();
-                let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
-                // The lossy text has the same prefix, so `at` is a valid offset in it.
-                let id = self.sources.add(SourceFile::new(name, lossy));
-                self.diagnostics.push(
-                    Diagnostic::error(Code::NotUtf8, format!("`{name}` is not valid UTF-8"))
-                        .at(
-                            id,
-                            at..at + char::REPLACEMENT_CHARACTER.len_utf8(),
-                            "this byte is not UTF-8",
-                        )
-                        .help("save the file as UTF-8"),
-                );
-                return id;
+        match utf8(&mut self.sources, name, bytes) {
+            Ok(text) => self.load_text(name, text, validators),
+            Err((id, diag)) => {
+                self.diagnostics.push(*diag);
+                id
             }
-        };
-        self.load_text(name, text, validators)
+        }
     }
 
     /// Loads one file's text under a display name, returning the file's id.
@@ -333,4 +320,51 @@ fn check_document(
             None
         }
     }
+}
+
+/// A file's bytes as text, or (the file added to `sources` lossily, so that the diagnostic can
+/// point at the first byte that is not UTF-8) `io::not-utf8`.
+fn utf8(
+    sources: &mut Sources,
+    name: &str,
+    bytes: Vec<u8>,
+) -> Result<String, (FileId, Box<Diagnostic>)> {
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let lossy = String::from_utf8_lossy(e.as_bytes()).into_owned();
+        // The lossy text has the same prefix, so `at` is a valid offset in it.
+        let id = sources.add(SourceFile::new(name, lossy));
+        let diag = Diagnostic::error(Code::NotUtf8, format!("`{name}` is not valid UTF-8"))
+            .at(
+                id,
+                at..at + char::REPLACEMENT_CHARACTER.len_utf8(),
+                "this byte is not UTF-8",
+            )
+            .help("save the file as UTF-8");
+        (id, Box::new(diag))
+    })
+}
+
+/// Reads a text file that is not a manifest (a CSV environment, a tree to import) into
+/// `sources`, with the manifests' diagnostics for a path that does not exist (`io::not-found`),
+/// cannot be read (`io::read`) or is not UTF-8 (`io::not-utf8`, at the byte).
+pub fn read_text(
+    sources: &mut Sources,
+    path: &FsPath,
+) -> Result<(FileId, String), Box<Diagnostic>> {
+    let name = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| {
+        let code = if e.kind() == std::io::ErrorKind::NotFound {
+            Code::NotFound
+        } else {
+            Code::ReadFailed
+        };
+        Box::new(
+            Diagnostic::error(code, format!("cannot read `{name}`: {e}"))
+                .help("check the path and the file's permissions"),
+        )
+    })?;
+    let text = utf8(sources, &name, bytes).map_err(|(_, d)| d)?;
+    let id = sources.add(SourceFile::new(name, text.as_str()));
+    Ok((id, text))
 }
