@@ -188,6 +188,17 @@ struct Frame {
 }
 
 impl Frame {
+    /// A' from the positions TAKE chose: the alternatives at those positions of C.
+    #[inline]
+    fn take_positions(&mut self) {
+        self.taken.clear();
+        self.taken.extend(
+            self.taken_pos
+                .iter()
+                .filter_map(|&p| self.c.get(p as usize).copied()),
+        );
+    }
+
     fn reset(&mut self, cues: usize) {
         self.c.clear();
         self.c_prev.clear();
@@ -558,13 +569,7 @@ fn iterate<O: Observer>(
                         &mut frame.taken_pos,
                         &mut frame.scratch,
                     );
-                    frame.taken.clear();
-                    frame.taken.extend(
-                        frame
-                            .taken_pos
-                            .iter()
-                            .filter_map(|&p| frame.c.get(p as usize).copied()),
-                    );
+                    frame.take_positions();
                     run.observer.event(Event::Taken {
                         depth,
                         choice: &frame.taken,
@@ -709,13 +714,7 @@ fn extended_step<O: Observer>(
                 &mut run.rng,
                 &mut frame.taken_pos,
             );
-            frame.taken.clear();
-            frame.taken.extend(
-                frame
-                    .taken_pos
-                    .iter()
-                    .filter_map(|&p| frame.c.get(p as usize).copied()),
-            );
+            frame.take_positions();
             run.observer.event(Event::Taken {
                 depth,
                 choice: &frame.taken,
@@ -938,13 +937,7 @@ fn host_step<O: Observer>(
             }
             check_size(spec, frame.host_u32.len()).map_err(broken)?;
             std::mem::swap(&mut frame.taken_pos, &mut frame.host_u32);
-            frame.taken.clear();
-            frame.taken.extend(
-                frame
-                    .taken_pos
-                    .iter()
-                    .filter_map(|&p| frame.c.get(p as usize).copied()),
-            );
+            frame.take_positions();
             run.observer.event(Event::Taken {
                 depth,
                 choice: &frame.taken,

@@ -204,10 +204,19 @@ fn named_heuristics_equal_the_reference_on_a_hand_written_environment() {
     check(&env, false, &tournament);
     check(&env, true, &tournament);
     check(&env.shuffled(3), false, &tournament);
-    // The same by hand, to make sure the reference itself reads the file right: Aberg (the
-    // capital) beats everyone on the capital cue alone.
-    let expected = reference(&env, false);
-    assert!(expected[0].accuracy > 50.0 && expected[0].frugality >= 1.0);
+    // Facts checked by hand on the file, so that both sides read it right: 10 cities, 44
+    // pairs (Hollin and Ilsby tie at 300), and the capital cue, set for Aberg alone, the
+    // largest, decides its 9 pairs all right: validity 1, not reversed.
+    assert_eq!(env.objects.len(), 10);
+    let all: Vec<u32> = (0..10).collect();
+    assert_eq!(
+        pairs(&env.criterion, &all),
+        (pairs(&env.criterion, &all).0, 1)
+    );
+    assert_eq!(pairs(&env.criterion, &all).0.len(), 44);
+    let fit = Fit::new(&env, &all, Coding::None);
+    assert_eq!(fit.cues[0].name, "capital");
+    assert_eq!((fit.cues[0].validity, fit.cues[0].reversed), (1.0, false));
 }
 
 /// Runs `heuristic` of the shipped catalog on every pair of `env`'s fit with `weights`, and
