@@ -209,11 +209,8 @@ fn named_heuristics_equal_the_reference_on_a_hand_written_environment() {
     // largest, decides its 9 pairs all right: validity 1, not reversed.
     assert_eq!(env.objects.len(), 10);
     let all: Vec<u32> = (0..10).collect();
-    assert_eq!(
-        pairs(&env.criterion, &all),
-        (pairs(&env.criterion, &all).0, 1)
-    );
-    assert_eq!(pairs(&env.criterion, &all).0.len(), 44);
+    let (list, ties) = pairs(&env.criterion, &all);
+    assert_eq!((list.len(), ties), (44, 1));
     let fit = Fit::new(&env, &all, Coding::None);
     assert_eq!(fit.cues[0].name, "capital");
     assert_eq!((fit.cues[0].validity, fit.cues[0].reversed), (1.0, false));
