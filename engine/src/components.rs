@@ -161,6 +161,36 @@ pub fn fetch_ordered(
     }
 }
 
+/// [`fetch_ordered`] with the order of the unused cues worked out before the run: `order`
+/// holds every cue of the gap once, in the order the component takes them, and the first
+/// `iter_add` unused ones are added. (`by_validity`'s order never changes during a run.)
+pub fn fetch_in_order(
+    order: &[u32],
+    reuse: bool,
+    iter_add: usize,
+    prev_w: &[u32],
+    used: &mut [bool],
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    if reuse {
+        out.extend_from_slice(prev_w);
+    }
+    let mut added = 0;
+    for &j in order {
+        if added >= iter_add {
+            break;
+        }
+        if let Some(flag) = used.get_mut(j as usize)
+            && !*flag
+        {
+            *flag = true;
+            out.push(j);
+            added += 1;
+        }
+    }
+}
+
 /// `fetch`: the new working set is the previous one (when `reuse`) or nothing, then up to
 /// `iter_add` cues of the gap not used before, in gap order. Newly added cues are marked used.
 pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], out: &mut Vec<u32>) {

@@ -76,8 +76,10 @@ pub mod cue;
 pub mod host;
 pub mod machine;
 pub mod observe;
+mod plan;
 pub mod program;
 pub mod rng;
+mod special;
 pub mod valid;
 
 pub use cue::{Cue, CueError, TableCue, UniformCue};

@@ -24,6 +24,7 @@ use crate::program::{
     UpdateCues,
 };
 use crate::rng::Rng;
+use crate::special;
 use crate::valid::{Binding, ValidProgram};
 
 /// The outcome of a run, borrowing the machine's buffers.
@@ -173,6 +174,8 @@ struct Frame {
     used: Vec<bool>,
     m: Vec<f64>,
     e: Vec<f64>,
+    /// Whether E is M (a specialised identity aggregate), so `e` is not read.
+    e_is_m: bool,
     e_cols: usize,
     ranks: Vec<u32>,
     weights: Vec<f64>,
@@ -213,6 +216,7 @@ impl Frame {
         self.used.resize(cues, false);
         self.m.clear();
         self.e.clear();
+        self.e_is_m = false;
         self.e_cols = 0;
         self.ranks.clear();
         self.accepted = false;
@@ -450,6 +454,7 @@ fn iterate<O: Observer>(
     cues: &mut Host<'_, '_>,
 ) -> Result<(), RejectReason> {
     let program = run.program;
+    let specialised = program.plan().specialised;
     loop {
         if frame.iterations >= sub.max_iterations {
             return Err(RejectReason::IterationLimit);
@@ -532,7 +537,18 @@ fn iterate<O: Observer>(
                         matrix: &frame.m,
                     });
                 }
+                Step::Aggregate(Aggregate::Identity) if specialised => {
+                    // E is M: the steps after read M where they would read a copy.
+                    frame.e_is_m = true;
+                    frame.e_cols = frame.m.len().checked_div(n).unwrap_or(0);
+                    run.observer.event(Event::Aggregated {
+                        depth,
+                        rows: n,
+                        matrix: &frame.m,
+                    });
+                }
                 Step::Aggregate(agg) => {
+                    frame.e_is_m = false;
                     frame.e_cols = components::aggregate(
                         agg,
                         &frame.m,
@@ -548,14 +564,19 @@ fn iterate<O: Observer>(
                     });
                 }
                 Step::Order(order) => {
-                    components::order(
-                        order,
-                        &frame.e,
-                        n,
-                        frame.e_cols,
-                        &mut frame.ranks,
-                        &mut frame.scratch,
-                    );
+                    let e = if frame.e_is_m { &frame.m } else { &frame.e };
+                    if !(specialised
+                        && special::order_pair(order, e, n, frame.e_cols, &mut frame.ranks))
+                    {
+                        components::order(
+                            order,
+                            e,
+                            n,
+                            frame.e_cols,
+                            &mut frame.ranks,
+                            &mut frame.scratch,
+                        );
+                    }
                     run.observer.event(Event::Ordered {
                         depth,
                         ranks: &frame.ranks,
@@ -652,6 +673,22 @@ fn extended_step<O: Observer>(
                 &[]
             };
             frame.w_fresh = prev.len();
+            if order == CueOrder::Validity && program.plan().specialised {
+                // The validity order was worked out at validation.
+                components::fetch_in_order(
+                    &program.plan().sub(id.index()).validity_order,
+                    reuse,
+                    iter_add.get(),
+                    prev,
+                    &mut frame.used,
+                    &mut frame.w,
+                );
+                run.observer.event(Event::Cues {
+                    depth,
+                    working_set: &frame.w,
+                });
+                return Ok(());
+            }
             frame.validities.clear();
             if order == CueOrder::Validity {
                 frame
@@ -699,6 +736,7 @@ fn extended_step<O: Observer>(
                 &mut frame.e,
                 &mut frame.scratch,
             );
+            frame.e_is_m = false;
             run.observer.event(Event::Aggregated {
                 depth,
                 rows: n,
@@ -823,7 +861,11 @@ fn host_step<O: Observer>(
         working_set: &frame.w,
         used: &frame.used,
         matrix: if slot > 2 { &frame.m } else { &[] },
-        evaluation: if slot > 3 { &frame.e } else { &[] },
+        evaluation: match slot {
+            4.. if frame.e_is_m => &frame.m,
+            4.. => &frame.e,
+            _ => &[],
+        },
         evaluation_columns: if slot > 3 { frame.e_cols } else { 0 },
         ranks: if slot > 4 { &frame.ranks } else { &[] },
         choice: match slot {
@@ -892,6 +934,7 @@ fn host_step<O: Observer>(
                 return Err(broken(format!("it wrote the non-finite value {v}")));
             }
             std::mem::swap(&mut frame.e, &mut frame.host_f64);
+            frame.e_is_m = false;
             frame.e_cols = cols;
             run.observer.event(Event::Aggregated {
                 depth,

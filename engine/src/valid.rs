@@ -10,6 +10,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::host::{Component, Components};
+use crate::plan::Plan;
 use crate::program::{AlternativesSpec, Program, ProgramError};
 
 /// Gives every validated program an identity, so a binding is used with its own program only.
@@ -24,6 +25,8 @@ pub struct ValidProgram {
     id: u64,
     /// The implementations of the program's host components, by index.
     components: Vec<Component>,
+    /// What validation worked out for the program's runs ([`crate::plan`]).
+    plan: Plan,
 }
 
 impl PartialEq for ValidProgram {
@@ -81,11 +84,31 @@ impl ValidProgram {
             }
             tied.push(c.clone());
         }
+        let plan = Plan::of(&program);
         Ok(ValidProgram {
             program,
             id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
             components: tied,
+            plan,
         })
+    }
+
+    /// The same program, run with the general form of every step only: the reference that
+    /// the specialised forms are tested against. Decisions and traces are the same either
+    /// way; the general form is slower. (Bindings of the program stay valid.)
+    pub fn general(mut self) -> ValidProgram {
+        self.plan.specialised = false;
+        self
+    }
+
+    /// Whether runs use the specialised forms of steps (see [`ValidProgram::general`]).
+    pub fn is_specialised(&self) -> bool {
+        self.plan.specialised
+    }
+
+    /// What validation worked out for the program's runs.
+    pub(crate) fn plan(&self) -> &Plan {
+        &self.plan
     }
 
     /// Parses a program from JSON (checking its format version first) and validates it.

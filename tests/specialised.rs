@@ -1,0 +1,211 @@
+//! Specialised steps against the general ones: every assembly a `ValidProgram` runs with
+//! specialised forms of its steps ([`satisfice::engine::ValidProgram::general`] turns them
+//! off) must reach the same decision with the same trace.
+//!
+//! Programs are drawn from every assembly of both shipped libraries (208896, take-the-best's
+//! meta-decision included) on random gaps (one to six alternatives, most often two, as in the
+//! tournament; one to five cues with validities and weights, sometimes a quality requirement)
+//! and random cue tables with many ties, signed zeros and negatives, and a cue that draws from
+//! the run's generator. Each runs three times per program with different seeds, on one
+//! machine per form (so Take-The-Last's memory carries over as it would for a host). The test
+//! also checks that the sample covers every component of the libraries with every parameter
+//! value (each distinct lowered step). `SATISFICE_SPECIALISED_CASES=N` changes the number of
+//! programs (default 6000).
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+use std::collections::BTreeSet;
+
+use satisfice::compiler::Catalog;
+use satisfice::compiler::manifest::{
+    Alternatives, CueDecl, Gap, QualityRelation, QualityRequirement, Requirements,
+};
+use satisfice::engine::{Cue, CueError, Machine, Options, Rng, TableCue, Trace, ValidProgram};
+use satisfice::tournament::Tournament;
+
+/// Values with many ties, signed zeros, negatives and large magnitudes.
+const VALUES: [f64; 10] = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, 2.0, 0.0, 1e300, -1e300];
+const VALIDITIES: [Option<f64>; 7] = [
+    None,
+    Some(0.3),
+    Some(0.5),
+    Some(0.6),
+    Some(0.6),
+    Some(0.8),
+    Some(1.0),
+];
+const WEIGHTS: [f64; 5] = [1.0, 0.5, 2.0, -1.0, 0.0];
+
+fn pick<T: Copy>(rng: &mut Rng, items: &[T]) -> T {
+    items[rng.below(items.len() as u64) as usize]
+}
+
+/// A cue that draws one value per alternative from the run's generator.
+struct Drawn;
+
+impl Cue for Drawn {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        out.extend(choice.iter().map(|_| (rng.below(3) as f64) - 1.0));
+        Ok(())
+    }
+}
+
+/// A problem's cue.
+enum Host {
+    Table(TableCue),
+    Drawn(Drawn),
+}
+
+impl Cue for Host {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        match self {
+            Host::Table(t) => t.evaluate(choice, rng, out),
+            Host::Drawn(d) => d.evaluate(choice, rng, out),
+        }
+    }
+}
+
+/// A random problem: the gap, and a table per cue (`None`: a drawn cue).
+fn problem(rng: &mut Rng) -> (Gap, Vec<Option<Vec<f64>>>) {
+    let alternatives = if rng.below(2) == 0 {
+        2
+    } else {
+        1 + rng.below(6) as usize
+    };
+    let cues = 1 + rng.below(5) as usize;
+    let decls: Vec<CueDecl> = (0..cues)
+        .map(|j| CueDecl {
+            id: format!("/c{j}"),
+            about: None,
+            validity: pick(rng, &VALIDITIES),
+            weight: Some(pick(rng, &WEIGHTS)),
+            meta: None,
+        })
+        .collect();
+    let quality = if rng.below(5) == 0 {
+        vec![QualityRequirement {
+            cue: format!("/c{}", rng.below(cues as u64)),
+            rel: pick(
+                rng,
+                &[
+                    QualityRelation::Above,
+                    QualityRelation::AtLeast,
+                    QualityRelation::Below,
+                    QualityRelation::AtMost,
+                ],
+            ),
+            value: pick(rng, &[0.0, 0.5, 1.0]),
+        }]
+    } else {
+        Vec::new()
+    };
+    let gap = Gap {
+        alternatives: Alternatives::List((0..alternatives).map(|i| format!("a{i}")).collect()),
+        cues: decls,
+        requirements: Requirements {
+            size: None,
+            quality,
+        },
+    };
+    let tables = (0..cues)
+        .map(|_| {
+            (rng.below(8) != 0).then(|| (0..alternatives).map(|_| pick(rng, &VALUES)).collect())
+        })
+        .collect();
+    (gap, tables)
+}
+
+/// Runs `program` on the problem's cues; the decision and the trace as JSON.
+fn run(
+    machine: &mut Machine,
+    program: &ValidProgram,
+    tables: &[Option<Vec<f64>>],
+    seed: u64,
+) -> String {
+    let binding = program.bind(program.cue_names()).unwrap();
+    let mut owned: Vec<Host> = tables
+        .iter()
+        .map(|t| match t {
+            Some(values) => Host::Table(TableCue::new(values.clone())),
+            None => Host::Drawn(Drawn),
+        })
+        .collect();
+    let mut cues: Vec<&mut dyn Cue> = owned.iter_mut().map(|c| c as &mut dyn Cue).collect();
+    let mut trace = Trace::new();
+    let decision = machine
+        .run_with(
+            program,
+            &binding,
+            Options::seed(seed),
+            &mut cues,
+            &mut trace,
+        )
+        .owned();
+    format!("{decision:?}\n{}", trace.to_json())
+}
+
+#[test]
+fn specialised_programs_decide_and_trace_as_the_general_ones() {
+    let cases: u64 = std::env::var("SATISFICE_SPECIALISED_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(6000);
+    let field = Tournament::new(Catalog::shipped().unwrap()).unwrap();
+    let mut rng = Rng::new(0x5BEC_1A15_ED00_0016);
+    let mut seen = BTreeSet::new();
+    let mut ran = 0u64;
+    for case in 0..cases {
+        let (gap, tables) = problem(&mut rng);
+        let index = rng.below(field.len() as u64) as usize;
+        let bound = 1 + rng.below(12) as u32;
+        let Ok(program) = field.program(index, &gap, bound) else {
+            continue;
+        };
+        assert!(program.is_specialised());
+        let general = program.clone().general();
+        assert!(!general.is_specialised());
+        let (mut fast, mut slow) = (Machine::new(), Machine::new());
+        for _ in 0..3 {
+            let seed = rng.next_u64();
+            let a = run(&mut fast, &program, &tables, seed);
+            let b = run(&mut slow, &general, &tables, seed);
+            assert_eq!(
+                a,
+                b,
+                "case {case}: assembly {index} ({}) differs specialised (left) and general (right) \
+                 on seed {seed}\ngap: {gap:?}\ntables: {tables:?}",
+                field.describe(index)
+            );
+        }
+        ran += 1;
+        for candidate in field.assembly(index).unwrap() {
+            seen.insert(format!("{:?}", candidate.choice.step));
+        }
+    }
+    assert!(
+        ran > cases * 9 / 10,
+        "only {ran} of {cases} programs assembled"
+    );
+    // Every component with every parameter value the libraries give it.
+    let every: BTreeSet<String> = (0..field.len())
+        .flat_map(|i| field.assembly(i).unwrap().iter())
+        .map(|c| format!("{:?}", c.choice.step))
+        .collect();
+    let missing: Vec<&String> = every.difference(&seen).collect();
+    assert!(missing.is_empty(), "never ran: {missing:?}");
+}
