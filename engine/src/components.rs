@@ -213,6 +213,7 @@ pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], ou
 
 /// ASSESS, one cue: appends the cue's column for `choice` onto the assessment matrix `m`
 /// and checks it (see [`check_column`]).
+#[inline]
 pub fn assess_column(
     cue: &mut dyn Cue,
     choice: &[u32],
@@ -220,8 +221,27 @@ pub fn assess_column(
     m: &mut Vec<f64>,
 ) -> Result<(), CueError> {
     let start = m.len();
+    let finite = cue.always_finite();
     cue.evaluate(choice, rng, m)?;
-    check_column(m, start, choice)
+    if finite {
+        check_length(m, start, choice)
+    } else {
+        check_column(m, start, choice)
+    }
+}
+
+/// The first half of [`check_column`], for a cue whose values are always finite
+/// ([`Cue::always_finite`]): one value per member of `choice`.
+#[inline]
+pub fn check_length(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueError> {
+    if m.len() < start || m.len() - start != choice.len() {
+        return Err(CueError::new(format!(
+            "returned {} values for {} alternatives",
+            m.len().saturating_sub(start),
+            choice.len()
+        )));
+    }
+    Ok(())
 }
 
 /// Checks the column a cue appended to `m` from `start`: one finite value per member of

@@ -45,18 +45,29 @@ pub trait Cue {
         rng: &mut Rng,
         out: &mut Vec<f64>,
     ) -> Result<(), CueError>;
+
+    /// Whether every value this cue can write is finite, so the machine need not check each
+    /// value it writes (it still checks there is one per member of the choice set). A cue
+    /// answers true only when it knows; the default is false. [`TableCue`] knows from its
+    /// table.
+    fn always_finite(&self) -> bool {
+        false
+    }
 }
 
 /// A cue with a fixed value per alternative.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TableCue {
     values: Vec<f64>,
+    /// Whether every value of the table is finite.
+    finite: bool,
 }
 
 impl TableCue {
     /// A cue whose value for alternative `i` is `values[i]`.
     pub fn new(values: Vec<f64>) -> TableCue {
-        TableCue { values }
+        let finite = values.iter().all(|v| v.is_finite());
+        TableCue { values, finite }
     }
 
     /// The values, by alternative.
@@ -66,6 +77,10 @@ impl TableCue {
 }
 
 impl Cue for TableCue {
+    fn always_finite(&self) -> bool {
+        self.finite
+    }
+
     fn evaluate(
         &mut self,
         choice: &[u32],

@@ -1059,8 +1059,6 @@ fn assess(
         let Some(spec) = sub.gap.cues.get(j as usize) else {
             return Err(malformed("a cue index is out of range"));
         };
-        // Cues append their column straight onto M; what they appended is checked.
-        let start = frame.m.len();
         let evaluated = match spec.meta {
             Some(MetaCueKind::Validity) => {
                 for &a in &frame.c {
@@ -1088,12 +1086,13 @@ fn assess(
                 Ok(())
             }
             None => match cues.cue(j as usize) {
-                Some(cue) => cue.evaluate(&frame.c, rng, &mut frame.m),
+                Some(cue) => components::assess_column(cue, &frame.c, rng, &mut frame.m),
                 None => Err(CueError::new("no implementation was supplied for this cue")),
             },
         };
-        let checked = evaluated.and_then(|()| components::check_column(&frame.m, start, &frame.c));
-        if let Err(e) = checked {
+        // Meta cues' values are validities, finite (`validate`) and checked for NaN as they
+        // are read; host cues' answers are checked by `assess_column`.
+        if let Err(e) = evaluated {
             return Err(RejectReason::CueFailed {
                 cue: spec.name.clone(),
                 message: e.message,

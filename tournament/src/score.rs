@@ -21,6 +21,8 @@ pub struct PairTable {
     /// How many cues.
     pub cues: usize,
     values: Vec<f64>,
+    /// Whether every value is finite (so the machine need not check the cues' answers).
+    finite: bool,
     /// Whether each pair's first object has the larger criterion value.
     pub first_larger: Vec<bool>,
 }
@@ -39,6 +41,7 @@ impl PairTable {
         }
         PairTable {
             cues: k,
+            finite: values.iter().all(|v| v.is_finite()),
             values,
             first_larger: pairs.iter().map(|p| p.a_larger).collect(),
         }
@@ -123,6 +126,10 @@ struct PairCue<'t> {
 }
 
 impl Cue for PairCue<'_> {
+    fn always_finite(&self) -> bool {
+        self.table.finite
+    }
+
     fn evaluate(
         &mut self,
         choice: &[u32],
