@@ -7,7 +7,9 @@
 //! tournament; one to five cues with validities and weights, sometimes a quality requirement)
 //! and random cue tables with many ties, signed zeros and negatives, and a cue that draws from
 //! the run's generator. Each runs three times per program with different seeds, on one
-//! machine per form (so Take-The-Last's memory carries over as it would for a host). The test
+//! machine per form (so Take-The-Last's memory carries over as it would for a host): traced
+//! in full, traced without ranks by an observer that reads none (so ORDER and TAKE may be
+//! fused), and unobserved (decisions compared). The test
 //! also checks that the sample covers every component of the libraries with every parameter
 //! value (each distinct lowered step). `SATISFICE_SPECIALISED_CASES=N` changes the number of
 //! programs (default 6000).
@@ -25,7 +27,10 @@ use satisfice::compiler::Catalog;
 use satisfice::compiler::manifest::{
     Alternatives, CueDecl, Gap, QualityRelation, QualityRequirement, Requirements,
 };
-use satisfice::engine::{Cue, CueError, Machine, Options, Rng, TableCue, Trace, ValidProgram};
+use satisfice::engine::{
+    Cue, CueError, Event, Machine, NoObserver, Observer, Options, Rng, TableCue, Trace,
+    ValidProgram,
+};
 use satisfice::tournament::Tournament;
 
 /// Values with many ties, signed zeros, negatives and large magnitudes.
@@ -130,12 +135,42 @@ fn problem(rng: &mut Rng) -> (Gap, Vec<Option<Vec<f64>>>) {
     (gap, tables)
 }
 
-/// Runs `program` on the problem's cues; the decision and the trace as JSON.
+/// A trace without the `Ordered` events, of an observer that reads ranks (`wants`) or not.
+struct Unranked {
+    trace: Trace,
+    wants: bool,
+}
+
+impl Observer for Unranked {
+    fn event(&mut self, event: Event<'_>) {
+        if !matches!(event, Event::Ordered { .. }) {
+            self.trace.event(event);
+        }
+    }
+
+    fn wants_ranks(&self) -> bool {
+        self.wants
+    }
+}
+
+/// How a run is observed.
+#[derive(Clone, Copy)]
+enum Watch {
+    /// The whole trace.
+    Trace,
+    /// The trace without ranks, by an observer that reads ranks or not.
+    Unranked(bool),
+    /// Nothing (the decision only).
+    Nothing,
+}
+
+/// Runs `program` on the problem's cues; the decision and what was observed.
 fn run(
     machine: &mut Machine,
     program: &ValidProgram,
     tables: &[Option<Vec<f64>>],
     seed: u64,
+    watch: Watch,
 ) -> String {
     let binding = program.bind(program.cue_names()).unwrap();
     let mut owned: Vec<Host> = tables
@@ -146,17 +181,26 @@ fn run(
         })
         .collect();
     let mut cues: Vec<&mut dyn Cue> = owned.iter_mut().map(|c| c as &mut dyn Cue).collect();
-    let mut trace = Trace::new();
-    let decision = machine
-        .run_with(
-            program,
-            &binding,
-            Options::seed(seed),
-            &mut cues,
-            &mut trace,
-        )
-        .owned();
-    format!("{decision:?}\n{}", trace.to_json())
+    let options = Options::seed(seed);
+    match watch {
+        Watch::Trace => {
+            let mut trace = Trace::new();
+            let d = machine.run_with(program, &binding, options, &mut cues, &mut trace);
+            format!("{:?}\n{}", d.owned(), trace.to_json())
+        }
+        Watch::Unranked(wants) => {
+            let mut seen = Unranked {
+                trace: Trace::new(),
+                wants,
+            };
+            let d = machine.run_with(program, &binding, options, &mut cues, &mut seen);
+            format!("{:?}\n{}", d.owned(), seen.trace.to_json())
+        }
+        Watch::Nothing => {
+            let d = machine.run_with(program, &binding, options, &mut cues, &mut NoObserver);
+            format!("{:?}", d.owned())
+        }
+    }
 }
 
 #[test]
@@ -180,10 +224,15 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
         let general = program.clone().general();
         assert!(!general.is_specialised());
         let (mut fast, mut slow) = (Machine::new(), Machine::new());
-        for _ in 0..3 {
+        for round in 0..3 {
             let seed = rng.next_u64();
-            let a = run(&mut fast, &program, &tables, seed);
-            let b = run(&mut slow, &general, &tables, seed);
+            let (fast_watch, slow_watch) = match round {
+                0 => (Watch::Trace, Watch::Trace),
+                1 => (Watch::Unranked(false), Watch::Unranked(true)),
+                _ => (Watch::Nothing, Watch::Nothing),
+            };
+            let a = run(&mut fast, &program, &tables, seed, fast_watch);
+            let b = run(&mut slow, &general, &tables, seed, slow_watch);
             assert_eq!(
                 a,
                 b,

@@ -176,6 +176,8 @@ struct Frame {
     e: Vec<f64>,
     /// Whether E is M (a specialised identity aggregate), so `e` is not read.
     e_is_m: bool,
+    /// Whether ORDER already took the choice (fused with TAKE), so TAKE only reports it.
+    taken_early: bool,
     e_cols: usize,
     ranks: Vec<u32>,
     weights: Vec<f64>,
@@ -217,6 +219,7 @@ impl Frame {
         self.m.clear();
         self.e.clear();
         self.e_is_m = false;
+        self.taken_early = false;
         self.e_cols = 0;
         self.ranks.clear();
         self.accepted = false;
@@ -455,6 +458,12 @@ fn iterate<O: Observer>(
 ) -> Result<(), RejectReason> {
     let program = run.program;
     let specialised = program.plan().specialised;
+    // ORDER and TAKE in one, for an observer that reads no ranks.
+    let fused = if specialised && !run.observer.wants_ranks() {
+        program.plan().sub(id.index()).fused_take
+    } else {
+        None
+    };
     loop {
         if frame.iterations >= sub.max_iterations {
             return Err(RejectReason::IterationLimit);
@@ -563,6 +572,25 @@ fn iterate<O: Observer>(
                         matrix: &frame.e,
                     });
                 }
+                Step::Order(order) if fused.is_some() && frame.e_cols == 1 => {
+                    // TAKE straight from the values: no ranks (the observer reads none).
+                    let e = if frame.e_is_m { &frame.m } else { &frame.e };
+                    if let Some(take) = fused {
+                        special::take_by_value(
+                            order,
+                            take,
+                            e.get(..n).unwrap_or(e),
+                            &mut run.rng,
+                            &mut frame.taken_pos,
+                        );
+                    }
+                    frame.ranks.clear();
+                    frame.taken_early = true;
+                    run.observer.event(Event::Ordered {
+                        depth,
+                        ranks: &frame.ranks,
+                    });
+                }
                 Step::Order(order) => {
                     let e = if frame.e_is_m { &frame.m } else { &frame.e };
                     if !(specialised
@@ -580,6 +608,14 @@ fn iterate<O: Observer>(
                     run.observer.event(Event::Ordered {
                         depth,
                         ranks: &frame.ranks,
+                    });
+                }
+                Step::Take(_) if frame.taken_early => {
+                    frame.taken_early = false;
+                    frame.take_positions();
+                    run.observer.event(Event::Taken {
+                        depth,
+                        choice: &frame.taken,
                     });
                 }
                 Step::Take(take) => {

@@ -97,6 +97,14 @@ pub enum Event<'a> {
 pub trait Observer {
     /// Called for every event.
     fn event(&mut self, event: Event<'_>);
+
+    /// Whether the observer reads the ranks of [`Event::Ordered`]. An observer that does not
+    /// lets the machine take the choice straight from a one-column evaluation where TAKE
+    /// only needs the best or the worst (no dense ranks are computed); its `Ordered` events
+    /// then carry no ranks. Every other event is the same. The default is true.
+    fn wants_ranks(&self) -> bool {
+        true
+    }
 }
 
 /// The observer that does nothing; with it, observation costs nothing.
@@ -106,12 +114,22 @@ pub struct NoObserver;
 impl Observer for NoObserver {
     #[inline(always)]
     fn event(&mut self, _event: Event<'_>) {}
+
+    #[inline(always)]
+    fn wants_ranks(&self) -> bool {
+        false
+    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
     #[inline(always)]
     fn event(&mut self, event: Event<'_>) {
         (**self).event(event);
+    }
+
+    #[inline(always)]
+    fn wants_ranks(&self) -> bool {
+        (**self).wants_ranks()
     }
 }
 

@@ -10,7 +10,8 @@
 //! program both ways (`engine/tests/specialised.rs`).
 
 use crate::components::cmp_real;
-use crate::program::Program;
+use crate::program::{HostSlot, HostStep, Program, Step, SubProgram, Take, Transition};
+use crate::special;
 
 /// The specialised facts of a program, per sub-program in program order.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -26,6 +27,39 @@ pub(crate) struct SubPlan {
     /// The gap's cues, most valid first, cues without a validity last, ties in gap order: the
     /// order in which `by_validity` fetches them.
     pub(crate) validity_order: Vec<u32>,
+    /// The TAKE that ORDER may compute straight from a one-column evaluation (without dense
+    /// ranks, for an observer that does not read them): set when ORDER is built in and ranks
+    /// by value, the state after it is a built-in TAKE that needs only the best or the worst,
+    /// and ACCEPT is built in (a host ACCEPT may read the ranks).
+    pub(crate) fused_take: Option<Take>,
+}
+
+/// The TAKE fused into ORDER, if any (see [`SubPlan::fused_take`]).
+fn fused_take(sub: &SubProgram) -> Option<Take> {
+    let host_accept = sub.states.iter().any(|s| {
+        matches!(
+            s.step,
+            Step::Host(HostStep {
+                slot: HostSlot::Accept,
+                ..
+            })
+        )
+    });
+    if host_accept {
+        return None;
+    }
+    let mut orders = sub.states.iter().filter_map(|s| match (s.step, s.next) {
+        (Step::Order(order), Transition::Continue(next)) => Some((order, next)),
+        _ => None,
+    });
+    let (order, next) = orders.next()?;
+    if orders.next().is_some() {
+        return None;
+    }
+    match sub.states.get(next.index())?.step {
+        Step::Take(take) if special::fusable(order, take) => Some(take),
+        _ => None,
+    }
 }
 
 impl Plan {
@@ -47,7 +81,10 @@ impl Plan {
                 let mut validity_order: Vec<u32> = (0..sub.gap.cues.len() as u32).collect();
                 // A stable sort: ties keep gap order, as the general step's does.
                 validity_order.sort_by(|a, b| cmp_real(key(b), key(a)));
-                SubPlan { validity_order }
+                SubPlan {
+                    validity_order,
+                    fused_take: fused_take(sub),
+                }
             })
             .collect();
         Plan {
@@ -60,6 +97,7 @@ impl Plan {
     pub(crate) fn sub(&self, index: usize) -> &SubPlan {
         static EMPTY: SubPlan = SubPlan {
             validity_order: Vec::new(),
+            fused_take: None,
         };
         self.subs.get(index).unwrap_or(&EMPTY)
     }

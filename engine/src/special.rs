@@ -6,7 +6,129 @@
 use std::cmp::Ordering;
 
 use crate::components::cmp_real;
-use crate::program::{CondorcetPolicy, DominatingPolicy, Order};
+use crate::program::{CondorcetPolicy, DominatingPolicy, EliminateCount, Order, Take, TakeCount};
+use crate::rng::Rng;
+
+/// Whether `order` ranks a one-column evaluation by its value (dense ranks of the values,
+/// higher first): Copeland scores, lexicographic order and Pareto fronts all do.
+fn ranks_by_value(order: Order) -> bool {
+    matches!(
+        order,
+        Order::Condorcet(CondorcetPolicy::Copeland)
+            | Order::Lexicographic
+            | Order::Dominating {
+                policy: DominatingPolicy::ParetoFronts,
+                ..
+            }
+    )
+}
+
+/// Whether TAKE `take` after ORDER `order` can be computed from a one-column evaluation's
+/// values alone: the order ranks by value or is majority rule (rank 0 for the maximum, 1 for
+/// the rest), and TAKE needs only which alternatives have rank 0 or the worst rank.
+pub(crate) fn fusable(order: Order, take: Take) -> bool {
+    let majority = matches!(
+        order,
+        Order::Dominating {
+            policy: DominatingPolicy::MajorityRule,
+            ..
+        }
+    );
+    (ranks_by_value(order) || majority)
+        && matches!(
+            take,
+            Take::TakeBest { .. }
+                | Take::EliminateWorst {
+                    n: EliminateCount::AllTied,
+                    ..
+                }
+        )
+}
+
+/// The positions of the values that satisfy `keep`, in order.
+fn positions(column: &[f64], keep: impl Fn(f64) -> bool) -> impl Iterator<Item = u32> {
+    column
+        .iter()
+        .enumerate()
+        .filter(move |(_, v)| keep(**v))
+        .map(|(p, _)| p as u32)
+}
+
+/// ORDER then TAKE on a one-column evaluation `column` (all finite), for a [`fusable`] pair:
+/// writes the positions TAKE would take from ORDER's dense ranks into `out`, drawing from
+/// `rng` exactly as TAKE does.
+///
+/// By value, rank 0 is the maximum and the worst rank the minimum. Under majority rule rank
+/// 0 is the maximum and every other value has rank 1; strict majority rule gives everyone
+/// rank 0 when the maximum is shared. Either way all ranks are 0 when every value is equal.
+pub(crate) fn take_by_value(
+    order: Order,
+    take: Take,
+    column: &[f64],
+    rng: &mut Rng,
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    let Some((&first, rest)) = column.split_first() else {
+        return;
+    };
+    let (mut max, mut min) = (first, first);
+    for &v in rest {
+        if cmp_real(v, max) == Ordering::Greater {
+            max = v;
+        }
+        if cmp_real(v, min) == Ordering::Less {
+            min = v;
+        }
+    }
+    let is = |v: f64, m: f64| cmp_real(v, m) == Ordering::Equal;
+    let (majority, strict) = match order {
+        Order::Dominating {
+            policy: DominatingPolicy::MajorityRule,
+            strict,
+        } => (true, strict),
+        _ => (false, false),
+    };
+    let shared = || column.iter().filter(|v| is(**v, max)).count() > 1;
+    let all_best = is(min, max) || (strict && shared());
+    let best = |v: f64| all_best || is(v, max);
+    match take {
+        Take::TakeBest {
+            n: TakeCount::AllTied,
+            ..
+        } => out.extend(positions(column, best)),
+        Take::TakeBest {
+            n: TakeCount::One,
+            random_ties,
+        } => {
+            let tied = column.iter().filter(|v| best(**v)).count();
+            let pick = if random_ties {
+                rng.below(tied as u64) as usize
+            } else {
+                0
+            };
+            if let Some(p) = positions(column, best).nth(pick) {
+                out.push(p);
+            }
+        }
+        Take::EliminateWorst { force_take, .. } => {
+            if all_best {
+                if force_take {
+                    out.extend(0..column.len() as u32);
+                }
+                return;
+            }
+            // Majority rule's worst rank is everything below the maximum.
+            if majority {
+                out.extend(positions(column, |v| is(v, max)));
+            } else {
+                out.extend(positions(column, |v| !is(v, min)));
+            }
+        }
+        // Not fusable: `fusable` said so.
+        _ => {}
+    }
+}
 
 /// ORDER for one or two rows, by comparison instead of a sort: writes the dense ranks into
 /// `out` and returns true, or returns false (leaving `out` alone) when it does not apply.
@@ -23,16 +145,7 @@ pub(crate) fn order_pair(order: Order, e: &[f64], n: usize, k: usize, out: &mut 
             true
         }
         2 => {
-            let by_value = matches!(
-                order,
-                Order::Condorcet(CondorcetPolicy::Copeland)
-                    | Order::Lexicographic
-                    | Order::Dominating {
-                        policy: DominatingPolicy::ParetoFronts,
-                        ..
-                    }
-            );
-            if !(order == Order::Lexicographic || (k == 1 && by_value)) {
+            if !(order == Order::Lexicographic || (k == 1 && ranks_by_value(order))) {
                 return false;
             }
             // Row 0 against row 1, column by column; later columns break ties.

@@ -200,6 +200,10 @@ impl Observer for Lookups {
             _ => {}
         }
     }
+
+    fn wants_ranks(&self) -> bool {
+        false
+    }
 }
 
 /// A seed for one pair of one repeat, from the tournament's seed.
