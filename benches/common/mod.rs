@@ -50,6 +50,11 @@ impl Cue for Distance {
 pub struct Table(pub &'static [f64]);
 
 impl Cue for Table {
+    // The tables are constants of the paper's world, all finite.
+    fn always_finite(&self) -> bool {
+        true
+    }
+
     #[inline]
     fn evaluate(
         &mut self,

@@ -309,15 +309,16 @@ pub fn aggregate(
         }
         Aggregate::Signed(policy) => {
             out.resize(n, 0.0);
+            // Branch-free, so the inner loop vectorises: +1 for a positive value, and -1
+            // (Dawes) or 0 (tallying) for the rest.
+            let rest = if policy == SignedPolicy::Dawes {
+                -1.0
+            } else {
+                0.0
+            };
             for column in m.chunks_exact(n) {
                 for (slot, v) in out.iter_mut().zip(column) {
-                    *slot += if *v > 0.0 {
-                        1.0
-                    } else if policy == SignedPolicy::Dawes {
-                        -1.0
-                    } else {
-                        0.0
-                    };
+                    *slot += if *v > 0.0 { 1.0 } else { rest };
                 }
             }
             1

@@ -54,6 +54,16 @@ fn positions(column: &[f64], keep: impl Fn(f64) -> bool) -> impl Iterator<Item =
         .map(|(p, _)| p as u32)
 }
 
+/// Appends the positions of the values that satisfy `keep` to `out`, in order.
+fn push_positions(column: &[f64], keep: impl Fn(f64) -> bool, out: &mut Vec<u32>) {
+    out.reserve(column.len());
+    for (p, &v) in column.iter().enumerate() {
+        if keep(v) {
+            out.push(p as u32);
+        }
+    }
+}
+
 /// ORDER then TAKE on a one-column evaluation `column` (all finite), for a [`fusable`] pair:
 /// writes the positions TAKE would take from ORDER's dense ranks into `out`, drawing from
 /// `rng` exactly as TAKE does.
@@ -72,16 +82,14 @@ pub(crate) fn take_by_value(
     let Some((&first, rest)) = column.split_first() else {
         return;
     };
+    // The values are finite, so the float comparisons agree with `cmp_real` (both zeros
+    // compare equal either way).
     let (mut max, mut min) = (first, first);
     for &v in rest {
-        if cmp_real(v, max) == Ordering::Greater {
-            max = v;
-        }
-        if cmp_real(v, min) == Ordering::Less {
-            min = v;
-        }
+        max = if v > max { v } else { max };
+        min = if v < min { v } else { min };
     }
-    let is = |v: f64, m: f64| cmp_real(v, m) == Ordering::Equal;
+    let is = |v: f64, m: f64| v == m;
     let (majority, strict) = match order {
         Order::Dominating {
             policy: DominatingPolicy::MajorityRule,
@@ -96,7 +104,7 @@ pub(crate) fn take_by_value(
         Take::TakeBest {
             n: TakeCount::AllTied,
             ..
-        } => out.extend(positions(column, best)),
+        } => push_positions(column, best, out),
         Take::TakeBest {
             n: TakeCount::One,
             random_ties,
@@ -120,9 +128,9 @@ pub(crate) fn take_by_value(
             }
             // Majority rule's worst rank is everything below the maximum.
             if majority {
-                out.extend(positions(column, |v| is(v, max)));
+                push_positions(column, |v| is(v, max), out);
             } else {
-                out.extend(positions(column, |v| !is(v, min)));
+                push_positions(column, |v| !is(v, min), out);
             }
         }
         // Not fusable: `fusable` said so.
