@@ -340,9 +340,7 @@ pub fn aggregate(
                 if normalize {
                     // A constant column maps to 0, not NaN.
                     if let Some(unit) = UnitInterval::of(column) {
-                        for (slot, v) in out.iter_mut().zip(column) {
-                            *slot += w * unit.map(*v);
-                        }
+                        unit.add_mapped(w, column, out);
                     }
                 } else {
                     for (slot, v) in out.iter_mut().zip(column) {
@@ -618,16 +616,49 @@ struct UnitInterval {
 impl UnitInterval {
     /// The map of a column, `None` when the column is constant.
     fn of(column: &[f64]) -> Option<UnitInterval> {
-        let (lo, hi) = column
+        // The values are finite, so comparisons find the same bounds as `f64::min`/`max`
+        // would; eight independent lanes let the loop vectorise.
+        let mut lo = [f64::INFINITY; 8];
+        let mut hi = [f64::NEG_INFINITY; 8];
+        let chunks = column.chunks_exact(8);
+        let rest = chunks.remainder();
+        for chunk in chunks {
+            for ((l, h), &v) in lo.iter_mut().zip(hi.iter_mut()).zip(chunk) {
+                *l = if v < *l { v } else { *l };
+                *h = if v > *h { v } else { *h };
+            }
+        }
+        let mut lo = lo
             .iter()
-            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-                (lo.min(*v), hi.max(*v))
-            });
+            .fold(f64::INFINITY, |a, &b| if b < a { b } else { a });
+        let mut hi = hi
+            .iter()
+            .fold(f64::NEG_INFINITY, |a, &b| if b > a { b } else { a });
+        for &v in rest {
+            lo = if v < lo { v } else { lo };
+            hi = if v > hi { v } else { hi };
+        }
         (hi > lo).then(|| UnitInterval {
             lo,
             hi,
             halves: !(hi - lo).is_finite(),
         })
+    }
+
+    /// `out[i] += w * map(column[i])`, with the choice of [`UnitInterval::map`]'s formula
+    /// made once for the column rather than per value.
+    fn add_mapped(self, w: f64, column: &[f64], out: &mut [f64]) {
+        if self.halves {
+            let (lo, span) = (self.lo * 0.5, self.hi * 0.5 - self.lo * 0.5);
+            for (slot, v) in out.iter_mut().zip(column) {
+                *slot += w * ((v * 0.5 - lo) / span);
+            }
+        } else {
+            let (lo, span) = (self.lo, self.hi - self.lo);
+            for (slot, v) in out.iter_mut().zip(column) {
+                *slot += w * ((v - lo) / span);
+            }
+        }
     }
 
     /// `(v - lo) / (hi - lo)`; rounding is monotone, so the result stays in `[0, 1]`.
