@@ -227,6 +227,19 @@ impl Frame {
     }
 }
 
+/// The previous working set for an UPDATE_CUES that reuses it (copied into `w_prev`, since
+/// the step rewrites `w`), or nothing.
+#[inline]
+fn previous_working_set<'a>(w: &[u32], w_prev: &'a mut Vec<u32>, reuse: bool) -> &'a [u32] {
+    if reuse {
+        w_prev.clear();
+        w_prev.extend_from_slice(w);
+        w_prev
+    } else {
+        &[]
+    }
+}
+
 fn malformed(message: &str) -> RejectReason {
     RejectReason::Malformed {
         message: message.to_owned(),
@@ -458,9 +471,11 @@ fn iterate<O: Observer>(
 ) -> Result<(), RejectReason> {
     let program = run.program;
     let specialised = program.plan().specialised;
+    let plan = program.plan().sub(id.index());
+    let validity_order = plan.validity_order.as_slice();
     // ORDER and TAKE in one, for an observer that reads no ranks.
     let fused = if specialised && !run.observer.wants_ranks() {
-        program.plan().sub(id.index()).fused_take
+        plan.fused_take
     } else {
         None
     };
@@ -487,6 +502,28 @@ fn iterate<O: Observer>(
             };
             let n = frame.c.len();
             match state.step {
+                // Take-the-best's cue order without a meta-decision (the tournament's most
+                // common fetch), from the order worked out at validation.
+                Step::UpdateCues(UpdateCues::FetchOrdered {
+                    order: CueOrder::Validity,
+                    reuse,
+                    iter_add,
+                }) if specialised => {
+                    let prev = previous_working_set(&frame.w, &mut frame.w_prev, reuse);
+                    frame.w_fresh = prev.len();
+                    components::fetch_in_order(
+                        validity_order,
+                        reuse,
+                        iter_add.get(),
+                        prev,
+                        &mut frame.used,
+                        &mut frame.w,
+                    );
+                    run.observer.event(Event::Cues {
+                        depth,
+                        working_set: &frame.w,
+                    });
+                }
                 // The literature library's steps and host steps run out of line, so that the
                 // paper's steps compile to the loop they had before.
                 step @ (Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { .. })
@@ -520,14 +557,7 @@ fn iterate<O: Observer>(
                     });
                 }
                 Step::UpdateCues(UpdateCues::Fetch { reuse, iter_add }) => {
-                    // Only reuse reads the previous working set.
-                    let prev: &[u32] = if reuse {
-                        frame.w_prev.clear();
-                        frame.w_prev.extend_from_slice(&frame.w);
-                        &frame.w_prev
-                    } else {
-                        &[]
-                    };
+                    let prev = previous_working_set(&frame.w, &mut frame.w_prev, reuse);
                     frame.w_fresh = prev.len();
                     components::fetch(reuse, iter_add.get(), prev, &mut frame.used, &mut frame.w);
                     run.observer.event(Event::Cues {
@@ -701,30 +731,8 @@ fn extended_step<O: Observer>(
             reuse,
             iter_add,
         }) => {
-            let prev: &[u32] = if reuse {
-                frame.w_prev.clear();
-                frame.w_prev.extend_from_slice(&frame.w);
-                &frame.w_prev
-            } else {
-                &[]
-            };
+            let prev = previous_working_set(&frame.w, &mut frame.w_prev, reuse);
             frame.w_fresh = prev.len();
-            if order == CueOrder::Validity && program.plan().specialised {
-                // The validity order was worked out at validation.
-                components::fetch_in_order(
-                    &program.plan().sub(id.index()).validity_order,
-                    reuse,
-                    iter_add.get(),
-                    prev,
-                    &mut frame.used,
-                    &mut frame.w,
-                );
-                run.observer.event(Event::Cues {
-                    depth,
-                    working_set: &frame.w,
-                });
-                return Ok(());
-            }
             frame.validities.clear();
             if order == CueOrder::Validity {
                 frame
