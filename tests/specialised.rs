@@ -6,10 +6,11 @@
 //! meta-decision included) on random gaps (one to six alternatives, most often two, as in the
 //! tournament; one to five cues with validities and weights, sometimes a quality requirement)
 //! and random cue tables with many ties, signed zeros and negatives, and a cue that draws from
-//! the run's generator. Each runs three times per program with different seeds, on one
+//! the run's generator. Each runs four times per program with different seeds, on one
 //! machine per form (so Take-The-Last's memory carries over as it would for a host): traced
 //! in full, traced without ranks by an observer that reads none (so ORDER and TAKE may be
-//! fused), and unobserved (decisions compared). The test
+//! fused), counted by an observer that lets repeated iterations be skipped (decisions,
+//! iterations and values read compared), and unobserved (decisions compared). The test
 //! also checks that the sample covers every component of the libraries with every parameter
 //! value (each distinct lowered step). `SATISFICE_SPECIALISED_CASES=N` changes the number of
 //! programs (default 6000).
@@ -32,6 +33,11 @@ use satisfice::engine::{
     ValidProgram,
 };
 use satisfice::tournament::Tournament;
+
+thread_local! {
+    /// How many runs observed by a skipping tally skipped repeated iterations.
+    static SKIPPED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+}
 
 /// Values with many ties, signed zeros, negatives and large magnitudes.
 const VALUES: [f64; 10] = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, 2.0, 0.0, 1e300, -1e300];
@@ -72,6 +78,20 @@ enum Host {
 }
 
 impl Cue for Host {
+    fn always_finite(&self) -> bool {
+        match self {
+            Host::Table(t) => t.always_finite(),
+            Host::Drawn(d) => d.always_finite(),
+        }
+    }
+
+    fn repeatable(&self) -> bool {
+        match self {
+            Host::Table(t) => t.repeatable(),
+            Host::Drawn(d) => d.repeatable(),
+        }
+    }
+
     fn evaluate(
         &mut self,
         choice: &[u32],
@@ -153,6 +173,43 @@ impl Observer for Unranked {
     }
 }
 
+/// The entry decision's iterations and the cue values its assessments read, by an observer
+/// that lets the machine skip repeated iterations (`skips`) or not.
+struct Tally {
+    skips: bool,
+    iterations: u64,
+    values: u64,
+    last: u64,
+    repeats: u64,
+}
+
+impl Observer for Tally {
+    fn event(&mut self, event: Event<'_>) {
+        match event {
+            Event::Iteration { depth: 0, .. } => self.iterations += 1,
+            Event::Assessed {
+                depth: 0, matrix, ..
+            } => {
+                self.last = matrix.len() as u64;
+                self.values += self.last;
+            }
+            _ => {}
+        }
+    }
+
+    fn skips_repeats(&self) -> bool {
+        self.skips
+    }
+
+    fn repeated(&mut self, depth: u32, iterations: u32) {
+        if depth == 0 {
+            self.iterations += u64::from(iterations);
+            self.values += self.last * u64::from(iterations);
+            self.repeats += 1;
+        }
+    }
+}
+
 /// How a run is observed.
 #[derive(Clone, Copy)]
 enum Watch {
@@ -162,6 +219,8 @@ enum Watch {
     Unranked(bool),
     /// Nothing (the decision only).
     Nothing,
+    /// Iterations and values read, by an observer that lets repeats be skipped or not.
+    Tally(bool),
 }
 
 /// Runs `program` on the problem's cues; the decision and what was observed.
@@ -200,6 +259,18 @@ fn run(
             let d = machine.run_with(program, &binding, options, &mut cues, &mut NoObserver);
             format!("{:?}", d.owned())
         }
+        Watch::Tally(skips) => {
+            let mut tally = Tally {
+                skips,
+                iterations: 0,
+                values: 0,
+                last: 0,
+                repeats: 0,
+            };
+            let d = machine.run_with(program, &binding, options, &mut cues, &mut tally);
+            SKIPPED.with(|s| s.set(s.get() + tally.repeats));
+            format!("{:?} {} {}", d.owned(), tally.iterations, tally.values)
+        }
     }
 }
 
@@ -224,11 +295,12 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
         let general = program.clone().general();
         assert!(!general.is_specialised());
         let (mut fast, mut slow) = (Machine::new(), Machine::new());
-        for round in 0..3 {
+        for round in 0..4 {
             let seed = rng.next_u64();
             let (fast_watch, slow_watch) = match round {
                 0 => (Watch::Trace, Watch::Trace),
                 1 => (Watch::Unranked(false), Watch::Unranked(true)),
+                2 => (Watch::Tally(true), Watch::Tally(false)),
                 _ => (Watch::Nothing, Watch::Nothing),
             };
             let a = run(&mut fast, &program, &tables, seed, fast_watch);
@@ -250,6 +322,9 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
         ran > cases * 9 / 10,
         "only {ran} of {cases} programs assembled"
     );
+    // Repeated iterations were skipped often enough to matter.
+    let skipped = SKIPPED.with(std::cell::Cell::get);
+    assert!(skipped > cases / 50, "only {skipped} runs skipped repeats");
     // Every component with every parameter value the libraries give it.
     let every: BTreeSet<String> = (0..field.len())
         .flat_map(|i| field.assembly(i).unwrap().iter())

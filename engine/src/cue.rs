@@ -53,6 +53,15 @@ pub trait Cue {
     fn always_finite(&self) -> bool {
         false
     }
+
+    /// Whether asking again for the same choice set always gives the same values: no draws
+    /// from the run's stream, no state of its own, no world that changes during a run. The
+    /// machine may then skip iterations that would repeat the one before
+    /// ([`crate::Observer::skips_repeats`]). A cue answers true only when it knows; the
+    /// default is false. [`TableCue`] is.
+    fn repeatable(&self) -> bool {
+        false
+    }
 }
 
 /// A cue with a fixed value per alternative.
@@ -79,6 +88,10 @@ impl TableCue {
 impl Cue for TableCue {
     fn always_finite(&self) -> bool {
         self.finite
+    }
+
+    fn repeatable(&self) -> bool {
+        true
     }
 
     fn evaluate(

@@ -178,6 +178,8 @@ struct Frame {
     e_is_m: bool,
     /// Whether ORDER already took the choice (fused with TAKE), so TAKE only reports it.
     taken_early: bool,
+    /// Where the current iteration started, when the machine watches for repeats.
+    start: Snapshot,
     e_cols: usize,
     ranks: Vec<u32>,
     weights: Vec<f64>,
@@ -238,6 +240,88 @@ fn previous_working_set<'a>(w: &[u32], w_prev: &'a mut Vec<u32>, reuse: bool) ->
     } else {
         &[]
     }
+}
+
+/// The first iteration that watches for a repeat (see `iterate`). Watching costs a copy of
+/// the decision's state per iteration; most decisions end before it.
+const WATCH_FROM: u32 = 5;
+
+/// What an iteration reads of the decision's state: choice set, choice, next unfetched
+/// alternative, working set, used cues. (Everything else an iteration reads is fixed for the
+/// run, or is the random stream.)
+#[derive(Clone, Copy)]
+struct FrameState<'a> {
+    c: &'a [u32],
+    taken: &'a [u32],
+    next_unfetched: usize,
+    w: &'a [u32],
+    used: &'a [bool],
+}
+
+/// A frame's [`FrameState`], borrowing only the fields it names (so that the frame's
+/// snapshot can be written at the same time).
+macro_rules! frame_state {
+    ($frame:expr) => {
+        FrameState {
+            c: &$frame.c,
+            taken: &$frame.taken,
+            next_unfetched: $frame.next_unfetched,
+            w: &$frame.w,
+            used: &$frame.used,
+        }
+    };
+}
+
+/// A copy of a [`FrameState`], the stream's position and the nested runs so far, taken when
+/// an iteration starts. Its buffers are reused.
+#[derive(Debug, Default)]
+struct Snapshot {
+    c: Vec<u32>,
+    taken: Vec<u32>,
+    next_unfetched: usize,
+    w: Vec<u32>,
+    used: Vec<bool>,
+    rng: u64,
+    nested_runs: u32,
+}
+
+impl Snapshot {
+    fn save(&mut self, state: FrameState<'_>, rng: u64, nested_runs: u32) {
+        self.c.clear();
+        self.c.extend_from_slice(state.c);
+        self.taken.clear();
+        self.taken.extend_from_slice(state.taken);
+        self.next_unfetched = state.next_unfetched;
+        self.w.clear();
+        self.w.extend_from_slice(state.w);
+        self.used.clear();
+        self.used.extend_from_slice(state.used);
+        self.rng = rng;
+        self.nested_runs = nested_runs;
+    }
+
+    /// Whether `state` and the stream are where they were when this snapshot was saved.
+    fn is(&self, state: FrameState<'_>, rng: u64) -> bool {
+        self.rng == rng
+            && self.next_unfetched == state.next_unfetched
+            && self.c == state.c
+            && self.taken == state.taken
+            && self.w == state.w
+            && self.used == state.used
+    }
+}
+
+/// Whether every cue of `w` gives the same values when asked again: meta cues (computed by
+/// the machine) and host cues that say they are [`Cue::repeatable`].
+fn repeatable_cues(sub: &SubProgram, w: &[u32], cues: &mut Host<'_, '_>) -> bool {
+    w.iter().all(|&j| {
+        let meta = sub
+            .gap
+            .cues
+            .get(j as usize)
+            .is_some_and(|c| c.meta.is_some());
+        meta || cues.cue(j as usize).is_some_and(|c| c.repeatable())
+    })
 }
 
 fn malformed(message: &str) -> RejectReason {
@@ -471,6 +555,7 @@ fn iterate<O: Observer>(
 ) -> Result<(), RejectReason> {
     let program = run.program;
     let specialised = program.plan().specialised;
+    let repeats = specialised && program.plan().repeatable && run.observer.skips_repeats();
     let plan = program.plan().sub(id.index());
     let validity_order = plan.validity_order.as_slice();
     // ORDER and TAKE in one, for an observer that reads no ranks.
@@ -488,6 +573,14 @@ fn iterate<O: Observer>(
             depth,
             iteration: frame.iterations,
         });
+        // From the fifth iteration on, remember where this one starts, to see whether it
+        // comes back there (decisions that end within four iterations pay nothing).
+        let watching = repeats && frame.iterations >= WATCH_FROM;
+        if watching {
+            frame
+                .start
+                .save(frame_state!(frame), run.rng.position(), run.nested_runs);
+        }
         let mut at = sub.start;
         // A valid program reaches ACCEPT within seven steps; the bound keeps a malformed one
         // from looping without counting iterations.
@@ -690,7 +783,21 @@ fn iterate<O: Observer>(
                     at = next;
                 }
                 Transition::AcceptOrLoop { .. } if frame.accepted => return Ok(()),
-                Transition::AcceptOrLoop { .. } => break,
+                Transition::AcceptOrLoop { .. } => {
+                    // (An iteration that ran a nested decision is not skipped: its count
+                    // is part of the decision, and the shipped meta-decision draws anyway.)
+                    if watching
+                        && run.nested_runs == frame.start.nested_runs
+                        && frame.start.is(frame_state!(frame), run.rng.position())
+                        && repeatable_cues(sub, &frame.w, cues)
+                    {
+                        // Every later iteration would repeat this one: skip to the limit.
+                        let left = sub.max_iterations.saturating_sub(frame.iterations);
+                        frame.iterations = sub.max_iterations;
+                        run.observer.repeated(depth, left);
+                    }
+                    break;
+                }
             }
         }
     }

@@ -105,6 +105,24 @@ pub trait Observer {
     fn wants_ranks(&self) -> bool {
         true
     }
+
+    /// Whether the machine may skip iterations that would repeat the one before exactly. An
+    /// iteration that is rejected and leaves the decision as it found it (the same choice
+    /// set, choice, working set and used cues, no draw from the random stream, no nested
+    /// decision, only cues that are [`crate::Cue::repeatable`]) would be followed by the
+    /// same iteration until
+    /// the iteration limit; an observer that says true gets one [`Observer::repeated`] call
+    /// instead of those iterations' events. Decisions are the same either way. The default
+    /// is false (every event is sent).
+    fn skips_repeats(&self) -> bool {
+        false
+    }
+
+    /// `iterations` iterations at `depth` were skipped, each of which would have sent the
+    /// same events as the iteration before them (see [`Observer::skips_repeats`]).
+    fn repeated(&mut self, depth: u32, iterations: u32) {
+        let _ = (depth, iterations);
+    }
 }
 
 /// The observer that does nothing; with it, observation costs nothing.
@@ -119,6 +137,11 @@ impl Observer for NoObserver {
     fn wants_ranks(&self) -> bool {
         false
     }
+
+    #[inline(always)]
+    fn skips_repeats(&self) -> bool {
+        true
+    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
@@ -130,6 +153,16 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     #[inline(always)]
     fn wants_ranks(&self) -> bool {
         (**self).wants_ranks()
+    }
+
+    #[inline(always)]
+    fn skips_repeats(&self) -> bool {
+        (**self).skips_repeats()
+    }
+
+    #[inline(always)]
+    fn repeated(&mut self, depth: u32, iterations: u32) {
+        (**self).repeated(depth, iterations);
     }
 }
 

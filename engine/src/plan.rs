@@ -10,7 +10,9 @@
 //! program both ways (`engine/tests/specialised.rs`).
 
 use crate::components::cmp_real;
-use crate::program::{HostSlot, HostStep, Program, Step, SubProgram, Take, Transition};
+use crate::program::{
+    CueOrder, HostSlot, HostStep, Program, Step, SubProgram, Take, Transition, UpdateCues,
+};
 use crate::special;
 
 /// The specialised facts of a program, per sub-program in program order.
@@ -18,6 +20,10 @@ use crate::special;
 pub(crate) struct Plan {
     /// Whether the specialised forms are used (false: the general steps only).
     pub(crate) specialised: bool,
+    /// Whether an iteration that leaves a decision as it found it repeats exactly: no
+    /// sub-program runs a host step (a host component may keep state) or Take-The-Last
+    /// (whose memory a nested decision's acceptance changes).
+    pub(crate) repeatable: bool,
     subs: Vec<SubPlan>,
 }
 
@@ -87,8 +93,21 @@ impl Plan {
                 }
             })
             .collect();
+        let repeatable = program.subprograms.iter().all(|sub| {
+            sub.states.iter().all(|s| {
+                !matches!(
+                    s.step,
+                    Step::Host(_)
+                        | Step::UpdateCues(UpdateCues::FetchOrdered {
+                            order: CueOrder::Last,
+                            ..
+                        })
+                )
+            })
+        });
         Plan {
             specialised: true,
+            repeatable,
             subs,
         }
     }

@@ -130,6 +130,10 @@ impl Cue for PairCue<'_> {
         self.table.finite
     }
 
+    fn repeatable(&self) -> bool {
+        true
+    }
+
     fn evaluate(
         &mut self,
         choice: &[u32],
@@ -165,6 +169,8 @@ struct Lookups {
     seen: Vec<u64>,
     cues: u64,
     values: u64,
+    /// The values the entry decision's last assessment read.
+    last: u64,
 }
 
 impl Lookups {
@@ -173,6 +179,7 @@ impl Lookups {
         self.seen.resize(k.div_ceil(64), 0);
         self.cues = 0;
         self.values = 0;
+        self.last = 0;
     }
 }
 
@@ -196,13 +203,28 @@ impl Observer for Lookups {
             }
             Event::Assessed {
                 depth: 0, matrix, ..
-            } => self.values += matrix.len() as u64,
+            } => {
+                self.last = matrix.len() as u64;
+                self.values += self.last;
+            }
             _ => {}
         }
     }
 
     fn wants_ranks(&self) -> bool {
         false
+    }
+
+    // Skipped iterations look up no new cue (the same working set) and read what the last
+    // assessment read, each.
+    fn skips_repeats(&self) -> bool {
+        true
+    }
+
+    fn repeated(&mut self, depth: u32, iterations: u32) {
+        if depth == 0 {
+            self.values += self.last * u64::from(iterations);
+        }
     }
 }
 
