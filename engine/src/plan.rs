@@ -1,13 +1,13 @@
 //! Specialisation: what validation works out once about a program so that its runs do less.
 //!
 //! A [`crate::ValidProgram`] carries a [`Plan`]: per sub-program, facts the general steps
-//! would recompute every iteration (the gap's cues in validity order for `by_validity`), and
-//! the choice of specialised forms of steps (an identity aggregate that leaves the evaluation
-//! to be read from the assessment matrix instead of copying it; dense ranks of one or two
-//! rows by comparison instead of a sort). Each specialised form computes exactly what the
-//! general step computes and reports the same events, so decisions and traces are the same;
-//! [`crate::ValidProgram::general`] turns them off, and the differential tests run every
-//! program both ways (`engine/tests/specialised.rs`).
+//! would recompute every iteration (the gap's cues in validity order for `by_validity`) and
+//! the TAKE that ORDER may compute directly ([`crate::special`]); for the whole program,
+//! whether an iteration that changed nothing is sure to repeat (no host steps, no
+//! Take-The-Last), so that the machine may skip such repeats. Each specialised form gives
+//! exactly the general step's decision and events (an observer only misses what it said it
+//! does not read: ranks, repeated iterations). [`crate::ValidProgram::general`] turns them
+//! off, and `tests/specialised.rs` runs programs from every shipped assembly both ways.
 
 use crate::components::cmp_real;
 use crate::program::{
@@ -35,8 +35,8 @@ pub(crate) struct SubPlan {
     pub(crate) validity_order: Vec<u32>,
     /// The TAKE that ORDER may compute straight from a one-column evaluation (without dense
     /// ranks, for an observer that does not read them): set when ORDER is built in and ranks
-    /// by value, the state after it is a built-in TAKE that needs only the best or the worst,
-    /// and ACCEPT is built in (a host ACCEPT may read the ranks).
+    /// by value or by majority rule, the state after it is a built-in TAKE that needs only
+    /// the best or the worst, and ACCEPT is built in (a host ACCEPT may read the ranks).
     pub(crate) fused_take: Option<Take>,
 }
 
