@@ -4,7 +4,8 @@
 //! member, higher being better. Hosts implement [`Cue`] over their own world model; data-driven
 //! runs use the built-in [`TableCue`] (a value per alternative) and [`UniformCue`] (a seeded
 //! draw per alternative at every assessment). The machine checks every answer: a wrong length
-//! or a non-finite value rejects the decision with the cue's name in the reason.
+//! or a non-finite value rejects the decision with the cue's name in the reason (a cue that
+//! promises [`Cue::always_finite`] has only its length checked).
 
 use crate::rng::Rng;
 
