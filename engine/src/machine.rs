@@ -624,6 +624,20 @@ fn iterate<O: Observer>(
                 | Step::Aggregate(Aggregate::Franklin | Aggregate::LogOdds)
                 | Step::Take(Take::EliminateByAspects)
                 | Step::Host(_)) => extended_step(run, id, sub, depth, frame, step)?,
+                // `keep all` with every alternative fetched and room for the whole choice set
+                // leaves C as it is: nothing to copy or rebuild.
+                Step::UpdateAlternatives(UpdateAlternatives::Keep {
+                    policy: KeepPolicy::All,
+                    capacity,
+                }) if specialised
+                    && frame.next_unfetched >= frame.alternatives
+                    && capacity.get() >= frame.c.len() =>
+                {
+                    run.observer.event(Event::Alternatives {
+                        depth,
+                        choice_set: &frame.c,
+                    });
+                }
                 Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) => {
                     // Only `keep all` reads the previous choice set. It is copied rather than
                     // swapped: swapping would leave one buffer without capacity after an odd
