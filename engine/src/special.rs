@@ -79,6 +79,36 @@ pub(crate) fn take_by_value(
     out: &mut Vec<u32>,
 ) {
     out.clear();
+    // Two alternatives (a paired comparison): every fusable order ranks the larger first and
+    // ties both at rank 0, so each TAKE is a comparison.
+    if let [a, b] = *column {
+        let larger = u32::from(b > a);
+        match take {
+            Take::TakeBest {
+                n: TakeCount::AllTied,
+                ..
+            } if a == b => out.extend_from_slice(&[0, 1]),
+            Take::TakeBest {
+                n: TakeCount::One,
+                random_ties,
+            } if a == b => out.push(if random_ties { rng.below(2) as u32 } else { 0 }),
+            Take::TakeBest {
+                n: TakeCount::One,
+                random_ties: true,
+            } => {
+                // One tied for best: the draw TAKE makes among one.
+                rng.below(1);
+                out.push(larger);
+            }
+            Take::EliminateWorst { force_take, .. } if a == b => {
+                if force_take {
+                    out.extend_from_slice(&[0, 1]);
+                }
+            }
+            _ => out.push(larger),
+        }
+        return;
+    }
     let Some((&first, rest)) = column.split_first() else {
         return;
     };
