@@ -110,10 +110,6 @@ pub fn fetch_ordered(
     out: &mut Vec<u32>,
     s: &mut Scratch,
 ) {
-    out.clear();
-    if reuse {
-        out.extend_from_slice(prev_w);
-    }
     // The unused cues, in the order the component takes them.
     s.idx.clear();
     match order {
@@ -153,19 +149,16 @@ pub fn fetch_ordered(
             }
         }
     }
-    for &j in s.idx.iter().take(iter_add) {
-        if let Some(flag) = used.get_mut(j as usize) {
-            *flag = true;
-        }
-        out.push(j);
-    }
+    fetch_in_order(s.idx.iter().copied(), reuse, iter_add, prev_w, used, out);
 }
 
-/// [`fetch_ordered`] with the order of the unused cues worked out before the run: `order`
-/// holds every cue of the gap once, in the order the component takes them, and the first
-/// `iter_add` unused ones are added. (`by_validity`'s order never changes during a run.)
+/// The fetch every UPDATE_CUES component shares: the new working set is the previous one
+/// (when `reuse`) or nothing, then the first `iter_add` cues of `order` not used before,
+/// which are marked used. [`fetch`] takes them in gap order, [`fetch_ordered`] in its
+/// component's order; the machine passes `by_validity`'s order worked out at validation.
+#[inline]
 pub fn fetch_in_order(
-    order: &[u32],
+    order: impl IntoIterator<Item = u32>,
     reuse: bool,
     iter_add: usize,
     prev_w: &[u32],
@@ -177,7 +170,7 @@ pub fn fetch_in_order(
         out.extend_from_slice(prev_w);
     }
     let mut added = 0;
-    for &j in order {
+    for j in order {
         if added >= iter_add {
             break;
         }
@@ -194,21 +187,7 @@ pub fn fetch_in_order(
 /// `fetch`: the new working set is the previous one (when `reuse`) or nothing, then up to
 /// `iter_add` cues of the gap not used before, in gap order. Newly added cues are marked used.
 pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], out: &mut Vec<u32>) {
-    out.clear();
-    if reuse {
-        out.extend_from_slice(prev_w);
-    }
-    let mut added = 0;
-    for (cue, flag) in used.iter_mut().enumerate() {
-        if added >= iter_add {
-            break;
-        }
-        if !*flag {
-            *flag = true;
-            out.push(cue as u32);
-            added += 1;
-        }
-    }
+    fetch_in_order(0..used.len() as u32, reuse, iter_add, prev_w, used, out);
 }
 
 /// ASSESS, one cue: appends the cue's column for `choice` onto the assessment matrix `m`
@@ -739,15 +718,11 @@ fn dominates(e: &[f64], n: usize, k: usize, i: usize, j: usize, strict: bool) ->
     strict || better_somewhere
 }
 
-/// ORDER: dense ranks (0 = best) for the `n` rows of the `n x k` evaluation `e`.
-pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s: &mut Scratch) {
-    out.clear();
-    if n == 0 {
-        return;
-    }
-    // With one measure, Copeland scores, lexicographic order and Pareto fronts all rank by
-    // that measure (each score grows with the value), so rank it directly.
-    let by_value = matches!(
+/// Whether `order` ranks a one-column evaluation by its value (dense ranks of the values,
+/// higher first): Copeland scores, lexicographic order and Pareto fronts all do, since each
+/// score grows with the value.
+pub(crate) fn ranks_by_value(order: Order) -> bool {
+    matches!(
         order,
         Order::Condorcet(CondorcetPolicy::Copeland)
             | Order::Lexicographic
@@ -755,8 +730,16 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
                 policy: DominatingPolicy::ParetoFronts,
                 ..
             }
-    );
-    if k == 1 && by_value {
+    )
+}
+
+/// ORDER: dense ranks (0 = best) for the `n` rows of the `n x k` evaluation `e`.
+pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s: &mut Scratch) {
+    out.clear();
+    if n == 0 {
+        return;
+    }
+    if k == 1 && ranks_by_value(order) {
         dense_ranks(e.get(..n).unwrap_or(e), &mut s.sorted, out);
         return;
     }

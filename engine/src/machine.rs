@@ -605,7 +605,7 @@ fn iterate<O: Observer>(
                     let prev = previous_working_set(&frame.w, &mut frame.w_prev, reuse);
                     frame.w_fresh = prev.len();
                     components::fetch_in_order(
-                        validity_order,
+                        validity_order.iter().copied(),
                         reuse,
                         iter_add.get(),
                         prev,

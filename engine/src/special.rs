@@ -5,23 +5,9 @@
 
 use std::cmp::Ordering;
 
-use crate::components::cmp_real;
-use crate::program::{CondorcetPolicy, DominatingPolicy, EliminateCount, Order, Take, TakeCount};
+use crate::components::{cmp_real, ranks_by_value};
+use crate::program::{DominatingPolicy, EliminateCount, Order, Take, TakeCount};
 use crate::rng::Rng;
-
-/// Whether `order` ranks a one-column evaluation by its value (dense ranks of the values,
-/// higher first): Copeland scores, lexicographic order and Pareto fronts all do.
-fn ranks_by_value(order: Order) -> bool {
-    matches!(
-        order,
-        Order::Condorcet(CondorcetPolicy::Copeland)
-            | Order::Lexicographic
-            | Order::Dominating {
-                policy: DominatingPolicy::ParetoFronts,
-                ..
-            }
-    )
-}
 
 /// Whether TAKE `take` after ORDER `order` can be computed from a one-column evaluation's
 /// values alone: the order ranks by value or is majority rule (rank 0 for the maximum, 1 for
