@@ -441,6 +441,15 @@ fn load(
     Ok(checked)
 }
 
+/// The manifests loaded and checked, for a command on one decision that must be among them.
+fn load_for(manifests: &ManifestArgs, decision: &str, io: &mut Io<'_>) -> Result<Checked, u8> {
+    let checked = load(manifests, None, io)?;
+    if let Err(diag) = find_decision(&checked, decision) {
+        return Err(io.fail(diag));
+    }
+    Ok(checked)
+}
+
 /// Prints the warnings about these decisions (the one asked for and its nested ones), once.
 fn warnings_about(checked: &Checked, decisions: &[&str], io: &mut Io<'_>) {
     let files: Vec<_> = decisions
@@ -570,13 +579,10 @@ fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
 }
 
 fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
-    let checked = match load(&args.manifests, None, io) {
+    let checked = match load_for(&args.manifests, &args.decision, io) {
         Ok(c) => c,
         Err(code) => return code,
     };
-    if let Err(diag) = find_decision(&checked, &args.decision) {
-        return io.fail(diag);
-    }
     let catalog = Catalog::new(&checked.workspace);
     // The artifact is data: host components are tied to implementations where it is loaded.
     let compiled = match catalog.lower(&args.decision) {
@@ -924,13 +930,10 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
 const EXPORT_MARK: &str = "satisfice export";
 
 fn run_export(args: &ExportArgs, io: &mut Io<'_>) -> u8 {
-    let checked = match load(&args.manifests, None, io) {
+    let checked = match load_for(&args.manifests, &args.decision, io) {
         Ok(c) => c,
         Err(code) => return code,
     };
-    if let Err(diag) = find_decision(&checked, &args.decision) {
-        return io.fail(diag);
-    }
     let catalog = Catalog::new(&checked.workspace);
     let compiled = match catalog.compile(&args.decision) {
         Ok(c) => c,
