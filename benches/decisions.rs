@@ -14,12 +14,9 @@ mod common;
 
 use std::hint::black_box;
 
-use common::{
-    Distance, Hand, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED,
-    Table,
-};
+use common::{Hand, WorldCues};
 use criterion::{Criterion, criterion_group, criterion_main};
-use satisfice::engine::{Cue, Machine, Rng};
+use satisfice::engine::{Machine, Rng};
 
 fn decide_on_objects(c: &mut Criterion) {
     let (objects, _, _) = common::programs();
@@ -27,13 +24,8 @@ fn decide_on_objects(c: &mut Criterion) {
     let mut machine = Machine::new();
     let mut seed = 0u64;
     g.bench_function("engine", |b| {
-        let (mut d, mut v, mut w, mut k) = (
-            Distance,
-            Table(&OBJ_VISITED),
-            Table(&OBJ_DOORWAY),
-            Table(&OBJ_BOOK),
-        );
-        let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+        let mut world = WorldCues::objects();
+        let mut cues = world.as_dyn();
         b.iter(|| {
             seed = seed.wrapping_add(1);
             black_box(
@@ -46,13 +38,8 @@ fn decide_on_objects(c: &mut Criterion) {
     });
     let host = common::objects_with_host_order();
     g.bench_function("engine_host_order", |b| {
-        let (mut d, mut v, mut w, mut k) = (
-            Distance,
-            Table(&OBJ_VISITED),
-            Table(&OBJ_DOORWAY),
-            Table(&OBJ_BOOK),
-        );
-        let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+        let mut world = WorldCues::objects();
+        let mut cues = world.as_dyn();
         b.iter(|| {
             seed = seed.wrapping_add(1);
             black_box(
@@ -86,13 +73,8 @@ fn decide_on_room(c: &mut Criterion) {
     let mut machine = Machine::new();
     let mut seed = 0u64;
     let mut hand = Hand::default();
-    let (mut v, mut h, mut d, mut dist) = (
-        Table(&ROOM_VISITED),
-        Table(&ROOM_HABITS),
-        Table(&ROOM_DOORWAY),
-        Distance,
-    );
-    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    let mut world = WorldCues::rooms();
+    let mut cues = world.as_dyn();
     g.bench_function("engine_take_the_best", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
@@ -151,13 +133,8 @@ fn take_the_best(c: &mut Criterion) {
     let mut g = c.benchmark_group("take_the_best");
     let mut machine = Machine::new();
     let mut seed = 0u64;
-    let (mut v, mut h, mut d, mut dist) = (
-        Table(&ROOM_VISITED),
-        Table(&ROOM_HABITS),
-        Table(&ROOM_DOORWAY),
-        Distance,
-    );
-    let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+    let mut world = WorldCues::rooms();
+    let mut cues = world.as_dyn();
     g.bench_function("engine_in_a_one_room_decision", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);

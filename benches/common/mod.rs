@@ -67,6 +67,48 @@ impl Cue for Table {
     }
 }
 
+/// The paper world's cues, owned, to pass to a run in the order the benches bind them:
+/// [`OBJECT_CUES`] (the distance first) or [`ROOM_CUES`] (the distance last).
+pub struct WorldCues {
+    distance: Distance,
+    tables: [Table; 3],
+    distance_first: bool,
+}
+
+impl WorldCues {
+    /// The objects' cues, in [`OBJECT_CUES`] order.
+    pub fn objects() -> WorldCues {
+        WorldCues {
+            distance: Distance,
+            tables: [Table(&OBJ_VISITED), Table(&OBJ_DOORWAY), Table(&OBJ_BOOK)],
+            distance_first: true,
+        }
+    }
+
+    /// The rooms' cues, in [`ROOM_CUES`] order.
+    pub fn rooms() -> WorldCues {
+        WorldCues {
+            distance: Distance,
+            tables: [
+                Table(&ROOM_VISITED),
+                Table(&ROOM_HABITS),
+                Table(&ROOM_DOORWAY),
+            ],
+            distance_first: false,
+        }
+    }
+
+    /// The cues as a run takes them.
+    pub fn as_dyn(&mut self) -> [&mut dyn Cue; 4] {
+        let [a, b, c] = &mut self.tables;
+        if self.distance_first {
+            [&mut self.distance, a, b, c]
+        } else {
+            [a, b, c, &mut self.distance]
+        }
+    }
+}
+
 /// The object cues by name, in the order the benches pass them.
 pub const OBJECT_CUES: [&str; 4] = ["/distance", "/visited", "/in_doorway", "/is_book"];
 /// The room cues by name, in the order the benches pass them.

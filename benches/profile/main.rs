@@ -15,10 +15,8 @@
 #[path = "../common/mod.rs"]
 mod common;
 
-use common::{
-    Distance, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED, Table,
-};
-use satisfice::engine::{Cue, Machine};
+use common::WorldCues;
+use satisfice::engine::Machine;
 
 fn main() {
     let mut args = std::env::args().skip(1);
@@ -28,13 +26,8 @@ fn main() {
     let mut machine = Machine::new();
     let mut chosen = 0usize;
     if which == "objects" {
-        let (mut d, mut v, mut w, mut k) = (
-            Distance,
-            Table(&OBJ_VISITED),
-            Table(&OBJ_DOORWAY),
-            Table(&OBJ_BOOK),
-        );
-        let mut cues: [&mut dyn Cue; 4] = [&mut d, &mut v, &mut w, &mut k];
+        let mut world = WorldCues::objects();
+        let mut cues = world.as_dyn();
         for seed in 0..runs {
             chosen += machine
                 .run(&objects.program, &objects.cues, &mut cues, seed)
@@ -43,13 +36,8 @@ fn main() {
         }
     } else {
         let ready = if which == "room" { &room } else { &fixed };
-        let (mut v, mut h, mut d, mut dist) = (
-            Table(&ROOM_VISITED),
-            Table(&ROOM_HABITS),
-            Table(&ROOM_DOORWAY),
-            Distance,
-        );
-        let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
+        let mut world = WorldCues::rooms();
+        let mut cues = world.as_dyn();
         for seed in 0..runs {
             chosen += machine
                 .run(&ready.program, &ready.cues, &mut cues, seed)
