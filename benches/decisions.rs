@@ -1,5 +1,7 @@
 //! The paper's decisions end to end, engine only, on the paper's facts, side by side with the
-//! same decisions written by hand (the floor) and run as bonsai-bt trees (tree ticking).
+//! same decisions written by hand (the floor), compiled ahead of time to Rust
+//! (`benches/generated/`, `satisfice compile --emit rust`) and run as bonsai-bt trees (tree
+//! ticking).
 //!
 //! `cargo bench --bench decisions`
 
@@ -14,8 +16,9 @@ mod common;
 
 use std::hint::black_box;
 
-use common::{Hand, WorldCues};
+use common::{Hand, WorldCues, aot};
 use criterion::{Criterion, criterion_group, criterion_main};
+use satisfice::engine::aot::State;
 use satisfice::engine::{Machine, Rng};
 
 fn decide_on_objects(c: &mut Criterion) {
@@ -57,6 +60,18 @@ fn decide_on_objects(c: &mut Criterion) {
             black_box(hand.objects(&mut Rng::new(seed)).len())
         })
     });
+    let mut state = State::new();
+    g.bench_function("aot", |b| {
+        let mut world = WorldCues::objects();
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(
+                aot::objects::decide(&mut state, &mut world, seed)
+                    .choice
+                    .len(),
+            )
+        })
+    });
     let mut tree = common::objects_tree();
     g.bench_function("bonsai_bt", |b| {
         b.iter(|| {
@@ -86,6 +101,18 @@ fn decide_on_room(c: &mut Criterion) {
             )
         })
     });
+    let mut state = State::new();
+    let mut aot_world = WorldCues::rooms();
+    g.bench_function("aot_take_the_best", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(
+                aot::room::decide(&mut state, &mut aot_world, seed)
+                    .choice
+                    .len(),
+            )
+        })
+    });
     g.bench_function("hand_written_take_the_best", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
@@ -98,6 +125,16 @@ fn decide_on_room(c: &mut Criterion) {
             black_box(
                 machine
                     .run(&fixed.program, &fixed.cues, &mut cues, seed)
+                    .choice
+                    .len(),
+            )
+        })
+    });
+    g.bench_function("aot_fixed_order", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(
+                aot::fixed_room::decide(&mut state, &mut aot_world, seed)
                     .choice
                     .len(),
             )
@@ -125,10 +162,7 @@ fn decide_on_room(c: &mut Criterion) {
 /// gap has one room (accepted in one iteration).
 fn take_the_best(c: &mut Criterion) {
     let (_, room, _) = common::programs();
-    let mut one_room = room.program.program().clone();
-    one_room.subprograms[0].gap.alternatives =
-        satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
-    let one_room = satisfice::engine::ValidProgram::new(one_room).unwrap();
+    let one_room = common::one_room(&room.program);
     let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
     let mut g = c.benchmark_group("take_the_best");
     let mut machine = Machine::new();
@@ -143,6 +177,14 @@ fn take_the_best(c: &mut Criterion) {
                     .run(&one_room, &one_room_cues, &mut cues, seed)
                     .nested_runs,
             )
+        })
+    });
+    let mut state = State::new();
+    let mut aot_world = WorldCues::rooms();
+    g.bench_function("aot_in_a_one_room_decision", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(aot::one_room::decide(&mut state, &mut aot_world, seed).nested_runs)
         })
     });
     g.bench_function("hand_written", |b| {

@@ -256,6 +256,7 @@ fn every_code_has_a_test() {
         Code::UnknownRoom,
         Code::StaleSchema,
         Code::HostComponentRun,
+        Code::AotHostComponent,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -109,6 +109,80 @@ impl WorldCues {
     }
 }
 
+/// The world's cues for generated modules: cue `j` of the gap is `as_dyn()[j]` (the benches
+/// pass them in gap order), called statically.
+impl satisfice_engine::aot::Cues for WorldCues {
+    #[inline]
+    fn evaluate(
+        &mut self,
+        cue: usize,
+        choice: &[u32],
+        rng: &mut Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), CueError> {
+        let table = if self.distance_first {
+            cue.checked_sub(1)
+        } else {
+            (cue < 3).then_some(cue)
+        };
+        match table.and_then(|t| self.tables.get_mut(t)) {
+            Some(t) => t.evaluate(choice, rng, out),
+            None if cue < 4 => self.distance.evaluate(choice, rng, out),
+            None => Err(CueError::new("no such cue")),
+        }
+    }
+
+    #[inline]
+    fn always_finite(&self, cue: usize) -> bool {
+        if self.distance_first {
+            cue != 0
+        } else {
+            cue < 3
+        }
+    }
+}
+
+/// The benches' four programs compiled ahead of time (`benches/generated/`, written by
+/// `tests/generated.rs` from [`generated_programs`]).
+pub mod aot {
+    /// Decide-On-Objects.
+    pub mod objects {
+        include!("../generated/objects.rs");
+    }
+    /// Decide-On-Room with take-the-best.
+    pub mod room {
+        include!("../generated/room.rs");
+    }
+    /// Decide-On-Room with a fixed cue order.
+    pub mod fixed_room {
+        include!("../generated/fixed_room.rs");
+    }
+    /// Take-the-best inside a one-room decision.
+    pub mod one_room {
+        include!("../generated/one_room.rs");
+    }
+}
+
+/// The programs of [`aot`], by file name.
+pub fn generated_programs() -> [(&'static str, ValidProgram); 4] {
+    let (objects, room, fixed) = programs();
+    [
+        ("objects", objects.program),
+        ("room", room.program.clone()),
+        ("fixed_room", fixed.program),
+        ("one_room", one_room(&room.program)),
+    ]
+}
+
+/// Decide-On-Room with one room: take-the-best's meta-decision runs once, inside a minimal
+/// caller (the `take_the_best` bench).
+pub fn one_room(room: &ValidProgram) -> ValidProgram {
+    let mut one_room = room.program().clone();
+    one_room.subprograms[0].gap.alternatives =
+        satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
+    ValidProgram::new(one_room).unwrap()
+}
+
 /// The object cues by name, in the order the benches pass them.
 pub const OBJECT_CUES: [&str; 4] = ["/distance", "/visited", "/in_doorway", "/is_book"];
 /// The room cues by name, in the order the benches pass them.

@@ -198,10 +198,18 @@ pub struct EnumerateArgs {
 pub struct CompileArgs {
     /// The decision to compile.
     pub decision: String,
-    /// The program file to write.
+    /// The file to write (without it, the program goes to stdout).
     #[arg(short, long, value_name = "FILE")]
-    pub output: PathBuf,
-    /// Overwrite the output even if it is not a program artifact.
+    pub output: Option<PathBuf>,
+    /// What to write: the program artifact (JSON) the engine loads, or a Rust module that
+    /// runs the decision without the machine (`engine::aot`).
+    #[arg(long, value_enum, default_value_t = Emit::Program)]
+    pub emit: Emit,
+    /// With `--emit rust`: the path of the engine crate in the code that includes the
+    /// module (`::satisfice::engine` for a crate that depends on the `satisfice` facade).
+    #[arg(long, value_name = "PATH", default_value = "::satisfice_engine")]
+    pub engine_path: String,
+    /// Overwrite the output even if satisfice did not write it.
     #[arg(long)]
     pub force: bool,
     /// `human`: a line on stderr saying what was written; `json`: that as a JSON object on
@@ -280,6 +288,15 @@ pub struct SchemaArgs {
     /// Write nothing; exit 1 if any file differs from what would be written.
     #[arg(long)]
     pub check: bool,
+}
+
+/// What `satisfice compile` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Emit {
+    /// The program artifact: JSON the engine loads.
+    Program,
+    /// A Rust module: the program as straight-line code over the host's cues.
+    Rust,
 }
 
 /// Output formats.
@@ -590,26 +607,42 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
         Err(e) => return io.fail(assemble_diagnostic(&e)),
     };
     warnings_about(&checked, &decisions_of(&compiled.selections), io);
-    // Never overwrite a file that is not a program artifact unless told to.
-    let artifact = |t: &str| {
-        serde_json::from_str::<serde_json::Value>(t)
-            .ok()
-            .is_some_and(|v| v.get("format_version").is_some())
+    let (text, what): (String, &str) = match args.emit {
+        Emit::Program => (
+            compiled.program.to_json() + "\n",
+            "is not a program artifact",
+        ),
+        Emit::Rust => {
+            let options = satisfice_compiler::aot::RustOptions {
+                engine: args.engine_path.clone(),
+                command: format!("satisfice compile {} --emit rust", args.decision),
+            };
+            match satisfice_compiler::aot::rust_module(&compiled.program, &options) {
+                Ok(t) => (t, "is not a module satisfice generated"),
+                Err(d) => return io.fail(d),
+            }
+        }
     };
-    let text = compiled.program.to_json() + "\n";
-    if let Err(d) = write_output(
-        &args.output,
-        &text,
-        args.force,
-        artifact,
-        "is not a program artifact",
-    ) {
+    let count = compiled.program.subprograms.len();
+    let Some(output) = &args.output else {
+        // No file: the program goes to stdout, and nothing else does.
+        let _ = io.out.write_all(text.as_bytes());
+        return 0;
+    };
+    // Never overwrite a file satisfice did not write unless told to.
+    let ours = |t: &str| match args.emit {
+        Emit::Program => serde_json::from_str::<serde_json::Value>(t)
+            .ok()
+            .is_some_and(|v| v.get("format_version").is_some()),
+        Emit::Rust => t.starts_with(satisfice_compiler::aot::HEADER),
+    };
+    if let Err(d) = write_output(output, &text, args.force, ours, what) {
         return io.fail(d);
     }
-    let count = compiled.program.subprograms.len();
     let summary = serde_json::json!({
-        "wrote": args.output.display().to_string(),
+        "wrote": output.display().to_string(),
         "decision": args.decision,
+        "emit": match args.emit { Emit::Program => "program", Emit::Rust => "rust" },
         "subprograms": count,
         "format_version": compiled.program.format_version,
     });
@@ -617,10 +650,13 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
         Format::Human => {
             let _ = writeln!(
                 io.err,
-                "wrote {} ({count} decision{}, format version {})",
-                args.output.display(),
+                "wrote {} ({count} decision{}, {})",
+                output.display(),
                 plural(count),
-                compiled.program.format_version
+                match args.emit {
+                    Emit::Program => format!("format version {}", compiled.program.format_version),
+                    Emit::Rust => "a Rust module".to_owned(),
+                }
             );
         }
         Format::Json => io.result(String::new, summary),

@@ -167,6 +167,8 @@ codes! {
     NoImplementation => "lower::no-implementation",
     /// A compiled program that does not validate (a bug).
     InvalidProgram => "lower::invalid-program",
+    /// A program with host components, which `compile --emit rust` cannot write as Rust.
+    AotHostComponent => "aot::host-component",
     /// Something that should not happen did (a bug in satisfice).
     Internal => "internal",
     /// A decision id that no loaded manifest declares, named on the command line.

@@ -50,6 +50,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod aot;
 pub mod builtins;
 pub mod catalog;
 pub mod check;

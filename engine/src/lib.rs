@@ -68,6 +68,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod aot;
 // The component functions are public for the benchmarks, which time them one by one; they
 // are not a stable API: programs reach them through the machine.
 #[doc(hidden)]

@@ -104,19 +104,19 @@ pub struct Machine {
 /// What Take-The-Last remembers between runs: for each validated program and decision, the
 /// cue order its next run starts from.
 #[derive(Debug, Default)]
-struct Memory {
-    orders: Vec<Remembered>,
+pub(crate) struct Memory {
+    pub(crate) orders: Vec<Remembered>,
 }
 
 #[derive(Debug)]
-struct Remembered {
+pub(crate) struct Remembered {
     program: u64,
     decision: u32,
     order: Vec<u32>,
 }
 
 impl Memory {
-    fn order(&self, program: u64, decision: SubProgramId) -> &[u32] {
+    pub(crate) fn order(&self, program: u64, decision: SubProgramId) -> &[u32] {
         self.orders
             .iter()
             .find(|r| r.program == program && r.decision == decision.0)
@@ -125,7 +125,13 @@ impl Memory {
 
     /// Moves the cues that decided to the front of the remembered order (which starts as gap
     /// order), keeping the rest in their order.
-    fn decided(&mut self, program: u64, decision: SubProgramId, cues: usize, deciding: &[u32]) {
+    pub(crate) fn decided(
+        &mut self,
+        program: u64,
+        decision: SubProgramId,
+        cues: usize,
+        deciding: &[u32],
+    ) {
         let index = match self
             .orders
             .iter()
@@ -422,29 +428,16 @@ impl Machine {
             .subprograms
             .get(program.entry.index())
             .ok_or_else(|| malformed("the program's entry does not exist"))?;
-        let alternatives = match (&entry.gap.alternatives, options.alternatives) {
-            (AlternativesSpec::Named(names), None) => names.len(),
-            (AlternativesSpec::Named(names), Some(n)) if n == names.len() => n,
-            (AlternativesSpec::Named(names), Some(n)) => {
-                return Err(RejectReason::Malformed {
-                    message: format!(
-                        "the gap names {} alternatives, but the problem has {n}",
-                        names.len()
-                    ),
-                });
-            }
-            (AlternativesSpec::Host, Some(n)) => n,
-            (AlternativesSpec::Host, None) => {
-                return Err(malformed(
-                    "the gap takes its alternatives from the host; pass their number in Options",
-                ));
-            }
-            (AlternativesSpec::ParentCues, _) => {
+        let named = match &entry.gap.alternatives {
+            AlternativesSpec::Named(names) => Some(names.len()),
+            AlternativesSpec::Host => None,
+            AlternativesSpec::ParentCues => {
                 return Err(malformed(
                     "a meta-decision cannot be run on its own; it runs inside take_the_best",
                 ));
             }
         };
+        let alternatives = entry_alternatives(named, options.alternatives)?;
         let frame = self
             .frames
             .first_mut()
@@ -454,6 +447,25 @@ impl Machine {
         frame.alt_map.clear();
         frame.meta_validity.clear();
         Ok(())
+    }
+}
+
+/// The number of alternatives of an entry gap that names `named` (`None`: the host gives
+/// them) when the host says `given`.
+pub(crate) fn entry_alternatives(
+    named: Option<usize>,
+    given: Option<usize>,
+) -> Result<usize, RejectReason> {
+    match (named, given) {
+        (Some(n), None) => Ok(n),
+        (Some(n), Some(m)) if n == m => Ok(n),
+        (Some(n), Some(m)) => Err(RejectReason::Malformed {
+            message: format!("the gap names {n} alternatives, but the problem has {m}"),
+        }),
+        (None, Some(m)) => Ok(m),
+        (None, None) => Err(malformed(
+            "the gap takes its alternatives from the host; pass their number in Options",
+        )),
     }
 }
 
@@ -525,7 +537,7 @@ fn run_decision<O: Observer>(
 impl RejectReason {
     /// Whether the reason is a fault of a cue, a host component or the program (rather than a
     /// decision that found nothing acceptable).
-    fn is_fault(&self) -> bool {
+    pub(crate) fn is_fault(&self) -> bool {
         matches!(
             self,
             RejectReason::CueFailed { .. }
@@ -536,7 +548,7 @@ impl RejectReason {
     }
 
     /// Whether the decision stopped before it had a choice to report.
-    fn leaves_no_choice(&self) -> bool {
+    pub(crate) fn leaves_no_choice(&self) -> bool {
         matches!(
             self,
             RejectReason::NoAlternatives | RejectReason::NoCues | RejectReason::NestingTooDeep

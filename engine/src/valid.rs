@@ -11,7 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::host::{Component, Components};
 use crate::plan::Plan;
-use crate::program::{AlternativesSpec, Program, ProgramError};
+use crate::program::{AlternativesSpec, Program, ProgramError, SubProgramId, Take};
 
 /// Gives every validated program an identity, so a binding is used with its own program only.
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -109,6 +109,18 @@ impl ValidProgram {
     /// What validation worked out for the program's runs.
     pub(crate) fn plan(&self) -> &Plan {
         &self.plan
+    }
+
+    /// Sub-program `sub`'s cues in the order `by_validity` fetches them: most valid first,
+    /// cues without a validity last, ties in gap order (empty for a sub-program out of range).
+    pub fn validity_order(&self, sub: SubProgramId) -> &[u32] {
+        &self.plan.sub(sub.index()).validity_order
+    }
+
+    /// The TAKE that sub-program `sub`'s ORDER may compute straight from a one-column
+    /// evaluation, without dense ranks, when nothing reads the ranks.
+    pub fn fused_take(&self, sub: SubProgramId) -> Option<Take> {
+        self.plan.sub(sub.index()).fused_take
     }
 
     /// Parses a program from JSON (checking its format version first) and validates it.

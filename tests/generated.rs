@@ -1,0 +1,101 @@
+//! The modules the benches run ahead of time (`benches/generated/`) are what the compiler
+//! writes for the benches' programs today (`SATISFICE_BLESS=1 cargo test --test generated`
+//! writes them again), and they decide as the machine does on the benches' cues, seed by
+//! seed.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+#[path = "../benches/common/mod.rs"]
+mod common;
+
+use common::WorldCues;
+use satisfice::compiler::aot::{RustOptions, rust_module};
+use satisfice::engine::Machine;
+use satisfice::engine::aot::State;
+
+#[test]
+fn the_generated_bench_modules_are_fresh() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/generated");
+    for (name, program) in common::generated_programs() {
+        let options = RustOptions {
+            engine: "::satisfice_engine".into(),
+            command: "SATISFICE_BLESS=1 cargo test --test generated".into(),
+        };
+        let text = rust_module(&program, &options).unwrap();
+        let path = dir.join(format!("{name}.rs"));
+        if std::env::var_os("SATISFICE_BLESS").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let committed = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            committed == text,
+            "{} is stale: run `SATISFICE_BLESS=1 cargo test --test generated`",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn the_generated_bench_modules_decide_as_the_machine() {
+    let (objects, room, fixed) = common::programs();
+    let one_room = common::one_room(&room.program);
+    let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
+    let mut machine = Machine::new();
+    let mut state = State::new();
+    for seed in 0..500 {
+        let mut world = WorldCues::objects();
+        let expected = machine
+            .run(&objects.program, &objects.cues, &mut world.as_dyn(), seed)
+            .owned();
+        let got = common::aot::objects::decide(&mut state, &mut world, seed).owned();
+        assert_eq!(got, expected, "objects, seed {seed}");
+        let mut world = WorldCues::rooms();
+        let runs = [
+            (&room.program, &room.cues, 0),
+            (&fixed.program, &fixed.cues, 1),
+            (&one_room, &one_room_cues, 2),
+        ];
+        for (program, binding, which) in runs {
+            let expected = machine
+                .run(program, binding, &mut world.as_dyn(), seed)
+                .owned();
+            let got = match which {
+                0 => common::aot::room::decide(&mut state, &mut world, seed),
+                1 => common::aot::fixed_room::decide(&mut state, &mut world, seed),
+                _ => common::aot::one_room::decide(&mut state, &mut world, seed),
+            }
+            .owned();
+            assert_eq!(got, expected, "room program {which}, seed {seed}");
+        }
+    }
+}
+
+#[test]
+fn the_build_script_helper_writes_what_compile_emits() {
+    use satisfice::compiler::aot::generate;
+    let dir = std::env::temp_dir().join(format!("satisfice-generate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("room.rs");
+    let paths = [std::path::PathBuf::from("heuristics")];
+    generate(&paths, "decide_on_room", &out, &RustOptions::default()).unwrap();
+    let catalog = satisfice::compiler::Catalog::from_paths(&paths).unwrap();
+    let program = catalog.compile("decide_on_room").unwrap().program;
+    let expected = rust_module(&program, &RustOptions::default()).unwrap();
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), expected);
+    // A decision the manifests do not declare: the diagnostic, in words, and no file.
+    let missing = dir.join("missing.rs");
+    let e = generate(&paths, "decide_on_rooms", &missing, &RustOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("decide_on_rooms"), "{e}");
+    assert!(!missing.exists());
+    // Manifests with errors: their diagnostics.
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "kind = \"decision\"\nid = 3\n").unwrap();
+    let e = generate(&[bad], "x", &missing, &RustOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("satisfice::schema"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
