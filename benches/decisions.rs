@@ -12,11 +12,12 @@
     reason = "benchmark set-up fails loudly"
 )]
 
+mod aot;
 mod common;
 
 use std::hint::black_box;
 
-use common::{Hand, WorldCues, aot};
+use common::{Hand, WorldCues};
 use criterion::{Criterion, criterion_group, criterion_main};
 use satisfice::engine::aot::State;
 use satisfice::engine::{Machine, Rng};

@@ -1,7 +1,8 @@
 //! The benchmarks' baselines decide what the engine decides: on the benches' own inputs
 //! (`benches/common`), the hand-written decisions and the bonsai-bt trees reach the same
 //! choice as the compiled programs, seed by seed, so the timings compare like with like; so
-//! does Decide-On-Objects with its ORDER run as a host component.
+//! does Decide-On-Objects with its ORDER run as a host component, and so do the programs
+//! compiled ahead of time (`benches/generated/`).
 
 #![allow(
     clippy::unwrap_used,
@@ -12,6 +13,9 @@
 
 #[path = "../benches/common/mod.rs"]
 mod common;
+
+#[path = "../benches/aot.rs"]
+mod aot;
 
 use common::{
     Distance, Hand, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED,
@@ -139,5 +143,40 @@ fn take_the_best_baseline_agrees_with_the_engine() {
         assert!(decision.accepted);
         let hand = Hand::take_the_best(&[false; 4], &mut Rng::new(seed)).map(|c| vec![c as u32]);
         assert_eq!(first.0, hand, "seed {seed}");
+    }
+}
+
+#[test]
+fn the_modules_compiled_ahead_of_time_decide_as_the_engine() {
+    let (objects, room, fixed) = common::programs();
+    let one_room = common::one_room(&room.program);
+    let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
+    let mut machine = Machine::new();
+    let mut state = satisfice::engine::aot::State::new();
+    for seed in 0..500 {
+        let mut world = common::WorldCues::objects();
+        let expected = machine
+            .run(&objects.program, &objects.cues, &mut world.as_dyn(), seed)
+            .owned();
+        let got = aot::objects::decide(&mut state, &mut world, seed).owned();
+        assert_eq!(got, expected, "objects, seed {seed}");
+        let mut world = common::WorldCues::rooms();
+        let runs = [
+            (&room.program, &room.cues, 0),
+            (&fixed.program, &fixed.cues, 1),
+            (&one_room, &one_room_cues, 2),
+        ];
+        for (program, binding, which) in runs {
+            let expected = machine
+                .run(program, binding, &mut world.as_dyn(), seed)
+                .owned();
+            let got = match which {
+                0 => aot::room::decide(&mut state, &mut world, seed),
+                1 => aot::fixed_room::decide(&mut state, &mut world, seed),
+                _ => aot::one_room::decide(&mut state, &mut world, seed),
+            }
+            .owned();
+            assert_eq!(got, expected, "room program {which}, seed {seed}");
+        }
     }
 }

@@ -1,7 +1,7 @@
 //! The modules the benches run ahead of time (`benches/generated/`) are what the compiler
 //! writes for the benches' programs today (`SATISFICE_BLESS=1 cargo test --test generated`
-//! writes them again), and they decide as the machine does on the benches' cues, seed by
-//! seed.
+//! writes them again; `tests/baselines.rs` checks they decide as the machine does), and the
+//! build-script helper writes what `compile --emit rust` does.
 
 #![allow(
     clippy::unwrap_used,
@@ -13,10 +13,7 @@
 #[path = "../benches/common/mod.rs"]
 mod common;
 
-use common::WorldCues;
 use satisfice::compiler::aot::{RustOptions, rust_module};
-use satisfice::engine::Machine;
-use satisfice::engine::aot::State;
 
 #[test]
 fn the_generated_bench_modules_are_fresh() {
@@ -37,41 +34,6 @@ fn the_generated_bench_modules_are_fresh() {
             "{} is stale: run `SATISFICE_BLESS=1 cargo test --test generated`",
             path.display()
         );
-    }
-}
-
-#[test]
-fn the_generated_bench_modules_decide_as_the_machine() {
-    let (objects, room, fixed) = common::programs();
-    let one_room = common::one_room(&room.program);
-    let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
-    let mut machine = Machine::new();
-    let mut state = State::new();
-    for seed in 0..500 {
-        let mut world = WorldCues::objects();
-        let expected = machine
-            .run(&objects.program, &objects.cues, &mut world.as_dyn(), seed)
-            .owned();
-        let got = common::aot::objects::decide(&mut state, &mut world, seed).owned();
-        assert_eq!(got, expected, "objects, seed {seed}");
-        let mut world = WorldCues::rooms();
-        let runs = [
-            (&room.program, &room.cues, 0),
-            (&fixed.program, &fixed.cues, 1),
-            (&one_room, &one_room_cues, 2),
-        ];
-        for (program, binding, which) in runs {
-            let expected = machine
-                .run(program, binding, &mut world.as_dyn(), seed)
-                .owned();
-            let got = match which {
-                0 => common::aot::room::decide(&mut state, &mut world, seed),
-                1 => common::aot::fixed_room::decide(&mut state, &mut world, seed),
-                _ => common::aot::one_room::decide(&mut state, &mut world, seed),
-            }
-            .owned();
-            assert_eq!(got, expected, "room program {which}, seed {seed}");
-        }
     }
 }
 

@@ -142,28 +142,8 @@ impl satisfice_engine::aot::Cues for WorldCues {
     }
 }
 
-/// The benches' four programs compiled ahead of time (`benches/generated/`, written by
-/// `tests/generated.rs` from [`generated_programs`]).
-pub mod aot {
-    /// Decide-On-Objects.
-    pub mod objects {
-        include!("../generated/objects.rs");
-    }
-    /// Decide-On-Room with take-the-best.
-    pub mod room {
-        include!("../generated/room.rs");
-    }
-    /// Decide-On-Room with a fixed cue order.
-    pub mod fixed_room {
-        include!("../generated/fixed_room.rs");
-    }
-    /// Take-the-best inside a one-room decision.
-    pub mod one_room {
-        include!("../generated/one_room.rs");
-    }
-}
-
-/// The programs of [`aot`], by file name.
+/// The programs the benches run compiled ahead of time (`benches/generated/`, written by
+/// `tests/generated.rs`; `benches/aot.rs` includes them), by file name.
 pub fn generated_programs() -> [(&'static str, ValidProgram); 4] {
     let (objects, room, fixed) = programs();
     [

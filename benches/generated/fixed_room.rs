@@ -49,16 +49,16 @@ static D0_VALIDITIES: [f64; 4] = [0.8, 0.7, 0.6, 0.6];
 static D0_QUALITY: [QualityBound; 0] = [];
 static D0_BY_VALIDITY: [u32; 4] = [0, 1, 2, 3];
 
-#[allow(unused_variables, clippy::diverging_sub_expression)]
+#[allow(unused_variables, unreachable_code, clippy::all)]
 #[inline]
 fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {
-    aot::decision(x, frames, 0, 4, |x, f, deeper| loop {
+    aot::decision(x, frames, 0, 4, |x, f, deeper| {
+        // Iteration 1.
         f.iteration(16)?;
-        f.keep(KeepPolicy::Taken, usize::MAX);
-        f.need_alternatives()?;
-        f.fetch(&[], false, 1);
-        f.need_cues()?;
-        f.assess(x, cues, &D0_CUES)?;
+        f.set_c(&[0, 1, 2, 3], 4);
+        f.set_w(&[0], 0, &[true, false, false, false]);
+        f.clear_m();
+        f.assess_cue_on(x, cues, 0, &D0_CUES[0], &[0, 1, 2, 3])?;
         f.identity();
         f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
         f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
@@ -66,5 +66,53 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        // Iteration 2.
+        f.iteration(16)?;
+        f.keep(KeepPolicy::Taken, usize::MAX);
+        f.need_alternatives()?;
+        f.set_w(&[1], 0, &[true, true, false, false]);
+        f.clear_m();
+        f.assess_cue(x, cues, 1, &D0_CUES[1])?;
+        f.identity();
+        f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
+        f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
+        f.accept(Accept::Size { rel: SizeRel::Eq, n: 1 }, &D0_QUALITY);
+        if f.accepted() {
+            return Ok(());
+        }
+        // Iteration 3.
+        f.iteration(16)?;
+        f.keep(KeepPolicy::Taken, usize::MAX);
+        f.need_alternatives()?;
+        f.set_w(&[2], 0, &[true, true, true, false]);
+        f.clear_m();
+        f.assess_cue(x, cues, 2, &D0_CUES[2])?;
+        f.identity();
+        f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
+        f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
+        f.accept(Accept::Size { rel: SizeRel::Eq, n: 1 }, &D0_QUALITY);
+        if f.accepted() {
+            return Ok(());
+        }
+        // Iteration 4.
+        f.iteration(16)?;
+        f.keep(KeepPolicy::Taken, usize::MAX);
+        f.need_alternatives()?;
+        f.set_w(&[3], 0, &[true, true, true, true]);
+        f.clear_m();
+        f.assess_cue(x, cues, 3, &D0_CUES[3])?;
+        f.identity();
+        f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
+        f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
+        f.accept(Accept::Size { rel: SizeRel::Eq, n: 1 }, &D0_QUALITY);
+        if f.accepted() {
+            return Ok(());
+        }
+        // Iteration 5.
+        f.iteration(16)?;
+        f.keep(KeepPolicy::Taken, usize::MAX);
+        f.need_alternatives()?;
+        f.set_w(&[], 0, &[true, true, true, true]);
+        return Err(RejectReason::NoCues);
     })
 }

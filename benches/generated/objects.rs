@@ -49,22 +49,23 @@ static D0_VALIDITIES: [f64; 4] = [f64::NAN, f64::NAN, f64::NAN, f64::NAN];
 static D0_QUALITY: [QualityBound; 0] = [];
 static D0_BY_VALIDITY: [u32; 4] = [0, 1, 2, 3];
 
-#[allow(unused_variables, clippy::diverging_sub_expression)]
+#[allow(unused_variables, unreachable_code, clippy::all)]
 #[inline]
 fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {
-    aot::decision(x, frames, 0, 4, |x, f, deeper| loop {
+    aot::decision(x, frames, 0, 4, |x, f, deeper| {
+        // Iteration 1.
         f.iteration(100)?;
-        f.keep(KeepPolicy::None, usize::MAX);
-        f.need_alternatives()?;
-        f.fetch(&[], false, usize::MAX);
-        f.need_cues()?;
-        f.assess(x, cues, &D0_CUES)?;
-        f.aggregate(Aggregate::Signed(SignedPolicy::Dawes), &D0_VALIDITIES);
+        f.set_c(&[0, 1, 2, 3, 4, 5], 6);
+        f.set_w(&[0, 1, 2, 3], 0, &[true, true, true, true]);
+        f.clear_m();
+        f.assess_cue_on(x, cues, 0, &D0_CUES[0], &[0, 1, 2, 3, 4, 5])?;
+        f.assess_cue_on(x, cues, 1, &D0_CUES[1], &[0, 1, 2, 3, 4, 5])?;
+        f.assess_cue_on(x, cues, 2, &D0_CUES[2], &[0, 1, 2, 3, 4, 5])?;
+        f.assess_cue_on(x, cues, 3, &D0_CUES[3], &[0, 1, 2, 3, 4, 5])?;
+        f.signed::<6>(SignedPolicy::Dawes);
         f.order(x, Order::Condorcet(CondorcetPolicy::Copeland), false, Some(Take::TakeBest { n: TakeCount::AllTied, random_ties: false }));
         f.take(x, Take::TakeBest { n: TakeCount::AllTied, random_ties: false });
         f.accept(Accept::Always, &D0_QUALITY);
-        if f.accepted() {
-            return Ok(());
-        }
+        return Ok(());
     })
 }

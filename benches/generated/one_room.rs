@@ -49,10 +49,26 @@ static D0_VALIDITIES: [f64; 4] = [0.8, 0.7, 0.6, 0.6];
 static D0_QUALITY: [QualityBound; 0] = [];
 static D0_BY_VALIDITY: [u32; 4] = [0, 1, 2, 3];
 
-#[allow(unused_variables, clippy::diverging_sub_expression)]
+#[allow(unused_variables, unreachable_code, clippy::all)]
 #[inline]
 fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {
-    aot::decision(x, frames, 0, 4, |x, f, deeper| loop {
+    aot::decision(x, frames, 0, 4, |x, f, deeper| {
+        // Iteration 1.
+        f.iteration(16)?;
+        f.set_c(&[0], 1);
+        f.meta_begin(x, deeper, depth, MAX_DEPTH, &D0_VALIDITIES, &D0_NAMES)?;
+        let nested = d1(x, deeper, depth + 1, &mut NoCues);
+        f.meta_end(deeper, nested)?;
+        f.need_cues()?;
+        f.assess(x, cues, &D0_CUES)?;
+        f.identity();
+        f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
+        f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
+        f.accept(Accept::Size { rel: SizeRel::Eq, n: 1 }, &D0_QUALITY);
+        if f.accepted() {
+            return Ok(());
+        }
+        // Iteration 2.
         f.iteration(16)?;
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
@@ -68,6 +84,23 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        loop {
+            f.iteration(16)?;
+            f.keep(KeepPolicy::Taken, usize::MAX);
+            f.need_alternatives()?;
+            f.meta_begin(x, deeper, depth, MAX_DEPTH, &D0_VALIDITIES, &D0_NAMES)?;
+            let nested = d1(x, deeper, depth + 1, &mut NoCues);
+            f.meta_end(deeper, nested)?;
+            f.need_cues()?;
+            f.assess(x, cues, &D0_CUES)?;
+            f.identity();
+            f.order(x, Order::Dominating { strict: false, policy: DominatingPolicy::MajorityRule }, true, Some(Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true }));
+            f.take(x, Take::EliminateWorst { n: EliminateCount::AllTied, random_ties: false, force_take: true });
+            f.accept(Accept::Size { rel: SizeRel::Eq, n: 1 }, &D0_QUALITY);
+            if f.accepted() {
+                return Ok(());
+            }
+        }
     })
 }
 
@@ -81,16 +114,17 @@ static D1_VALIDITIES: [f64; 1] = [f64::NAN];
 static D1_QUALITY: [QualityBound; 1] = [QualityBound { cue: 0, rel: QualityRel::AtLeast, value: 0.5 }];
 static D1_BY_VALIDITY: [u32; 1] = [0];
 
-#[allow(unused_variables, clippy::diverging_sub_expression)]
+#[allow(unused_variables, unreachable_code, clippy::all)]
 #[inline]
 fn d1<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {
-    aot::decision(x, frames, 1, 1, |x, f, deeper| loop {
+    aot::decision(x, frames, 1, 1, |x, f, deeper| {
+        // Iteration 1.
         f.iteration(100)?;
         f.keep(KeepPolicy::None, usize::MAX);
         f.need_alternatives()?;
-        f.fetch(&[], true, usize::MAX);
-        f.need_cues()?;
-        f.assess(x, cues, &D1_CUES)?;
+        f.set_w(&[0], 0, &[true]);
+        f.clear_m();
+        f.assess_meta(&D1_CUES[0])?;
         f.identity();
         f.order(x, Order::Lexicographic, true, Some(Take::TakeBest { n: TakeCount::One, random_ties: true }));
         f.take(x, Take::TakeBest { n: TakeCount::One, random_ties: true });
@@ -98,5 +132,9 @@ fn d1<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        // Iteration 2.
+        f.iteration(100)?;
+        f.keep(KeepPolicy::None, usize::MAX);
+        return Err(RejectReason::NoAlternatives);
     })
 }

@@ -1,7 +1,9 @@
 //! Runs one of the paper's decisions as the `decisions` bench does, `RUNS` times, for
 //! callgrind (which counts instructions, steady where the clock is not):
 //! `cargo build --release --example profile_decisions`, then
-//! `valgrind --tool=callgrind target/release/examples/profile_decisions objects|room|fixed RUNS`.
+//! `valgrind --tool=callgrind target/release/examples/profile_decisions objects|room|fixed RUNS`
+//! (`aot-objects|aot-room|aot-fixed`: the modules compiled ahead of time; `hand-...`: the
+//! hand-written baselines).
 //! The difference between two run counts, divided by the difference, is the instructions one
 //! decision takes.
 
@@ -15,6 +17,9 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+#[path = "../aot.rs"]
+mod aot;
+
 use common::WorldCues;
 use satisfice::engine::Machine;
 
@@ -25,7 +30,34 @@ fn main() {
     let (objects, room, fixed) = common::programs();
     let mut machine = Machine::new();
     let mut chosen = 0usize;
-    if which == "objects" {
+    let mut state = satisfice::engine::aot::State::new();
+    if let Some(hand) = which.strip_prefix("hand-") {
+        // The hand-written baselines (the floor).
+        let mut written = common::Hand::default();
+        for seed in 0..runs {
+            let mut rng = satisfice::engine::Rng::new(seed);
+            chosen += match hand {
+                "objects" => written.objects(&mut rng).len(),
+                "room" => written.room(&mut rng, false).map_or(0, |_| 1),
+                _ => written.room(&mut rng, true).map_or(0, |_| 1),
+            };
+        }
+    } else if let Some(aot) = which.strip_prefix("aot-") {
+        // The same decisions compiled ahead of time (`benches/generated`).
+        let mut world = if aot == "objects" {
+            WorldCues::objects()
+        } else {
+            WorldCues::rooms()
+        };
+        for seed in 0..runs {
+            let d = match aot {
+                "objects" => aot::objects::decide(&mut state, &mut world, seed),
+                "room" => aot::room::decide(&mut state, &mut world, seed),
+                _ => aot::fixed_room::decide(&mut state, &mut world, seed),
+            };
+            chosen += d.choice.len();
+        }
+    } else if which == "objects" {
         let mut world = WorldCues::objects();
         let mut cues = world.as_dyn();
         for seed in 0..runs {

@@ -17,10 +17,12 @@
 use std::path::{Path, PathBuf};
 
 use satisfice_engine::ValidProgram;
+use satisfice_engine::components::{self, Scratch};
 use satisfice_engine::program::{
     Accept, Aggregate, AlternativesSpec, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy,
-    EliminateCount, KeepPolicy, Limit, Order, Program, QualityRel, SignedPolicy, SizeRel, Step,
-    SubProgram, SubProgramId, Take, TakeCount, Transition, UpdateAlternatives, UpdateCues,
+    EliminateCount, EmptyReason, KeepPolicy, Limit, Order, Program, QualityRel, SignedPolicy,
+    SizeRel, Step, SubProgram, SubProgramId, Take, TakeCount, Transition, UpdateAlternatives,
+    UpdateCues,
 };
 
 use crate::diagnostic::{Code, Diagnostic};
@@ -429,106 +431,154 @@ impl Writer<'_> {
         ));
         self.line("");
         self.line(&format!(
-            "#[allow(unused_variables, clippy::diverging_sub_expression)]\n#[inline]\nfn d{i}<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {{"
+            "#[allow(unused_variables, unreachable_code, clippy::all)]\n#[inline]\nfn d{i}<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues: &mut C) -> Result<(), RejectReason> {{"
         ));
         self.line(&format!(
-            "    aot::decision(x, frames, {i}, {k}, |x, f, deeper| loop {{"
+            "    aot::decision(x, frames, {i}, {k}, |x, f, deeper| {{"
         ));
-        self.line(&format!("        f.iteration({})?;", sub.max_iterations));
-        let fused = self.program.fused_take(SubProgramId(i as u32));
-        let fused_expr = match fused {
+        let steps = loop_of(sub)?;
+        // The first iterations, unrolled while the compiler knows the choice set or the
+        // cues used; then the loop, which knows nothing.
+        let mut known = Known::start(sub);
+        for _ in 0..UNROLL {
+            if !known.worth_unrolling() {
+                break;
+            }
+            if self.iteration(i, sub, &steps, &mut known, "        ")? {
+                self.line("    })");
+                self.line("}");
+                return Ok(());
+            }
+        }
+        self.line("        loop {");
+        self.iteration(i, sub, &steps, &mut Known::nothing(), "            ")?;
+        self.line("        }");
+        self.line("    })");
+        self.line("}");
+        Ok(())
+    }
+
+    /// Writes one iteration of sub-program `i` with what is `known` at its start (updated to
+    /// what is known at its end). Returns whether the code returns whatever happens (so
+    /// nothing after it runs).
+    fn iteration(
+        &mut self,
+        i: usize,
+        sub: &SubProgram,
+        steps: &[(Step, Transition)],
+        known: &mut Known,
+        pad: &str,
+    ) -> Result<bool, Box<Diagnostic>> {
+        let id = SubProgramId(i as u32);
+        let fused_expr = match self.program.fused_take(id) {
             Some(t) => format!("Some({})", take(t)?),
             None => "None".to_owned(),
         };
+        match known.iterations {
+            Some(done) if done >= sub.max_iterations => {
+                self.line(&format!("{pad}return Err(RejectReason::IterationLimit);"));
+                return Ok(true);
+            }
+            Some(done) => {
+                self.line(&format!("{pad}// Iteration {}.", done + 1));
+                known.iterations = Some(done + 1);
+            }
+            None => {}
+        }
+        self.line(&format!("{pad}f.iteration({})?;", sub.max_iterations));
         let mut e_is_m = false;
-        let mut at = sub.start;
-        let mut steps = 0usize;
-        loop {
-            steps += 1;
-            let state = sub
-                .states
-                .get(at.index())
-                .filter(|_| steps <= sub.states.len() + 1)
-                .ok_or_else(|| {
-                    unsupported("loop of a decision whose states do not reach ACCEPT")
-                })?;
-            match state.step {
-                Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) => {
-                    self.line(&format!(
-                        "        f.keep({}, {});",
-                        keep_policy(policy),
-                        limit(capacity)
-                    ));
+        let mut always = false;
+        for &(step, next) in steps {
+            match step {
+                Step::UpdateAlternatives(ua) => match known.update_alternatives(ua) {
+                    Some((c, next_unfetched)) => {
+                        self.line(&format!("{pad}f.set_c(&{}, {next_unfetched});", list(&c)));
+                    }
+                    None => match ua {
+                        UpdateAlternatives::Keep { policy, capacity } => self.line(&format!(
+                            "{pad}f.keep({}, {});",
+                            keep_policy(policy),
+                            limit(capacity)
+                        )),
+                        UpdateAlternatives::KeepUntaken { capacity } => {
+                            self.line(&format!("{pad}f.keep_untaken({});", limit(capacity)));
+                        }
+                        _ => return Err(unsupported("UPDATE_ALTERNATIVES component")),
+                    },
+                },
+                Step::UpdateCues(uc) => {
+                    match known.update_cues(uc, self.program.validity_order(id)) {
+                        Some((w, fresh, used)) => {
+                            let used: Vec<String> = used.iter().map(|u| u.to_string()).collect();
+                            self.line(&format!(
+                                "{pad}f.set_w(&{}, {fresh}, &[{}]);",
+                                list(&w),
+                                used.join(", ")
+                            ));
+                        }
+                        None => self.update_cues(i, uc, pad)?,
+                    }
                 }
-                Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { capacity }) => {
-                    self.line(&format!("        f.keep_untaken({});", limit(capacity)));
-                }
-                Step::UpdateCues(UpdateCues::Fetch { reuse, iter_add }) => {
-                    self.line(&format!(
-                        "        f.fetch(&[], {reuse}, {});",
-                        limit(iter_add)
-                    ));
-                }
-                Step::UpdateCues(UpdateCues::FetchOrdered {
-                    order: CueOrder::Validity,
-                    reuse,
-                    iter_add,
-                }) => {
-                    self.line(&format!(
-                        "        f.fetch(&D{i}_BY_VALIDITY, {reuse}, {});",
-                        limit(iter_add)
-                    ));
-                }
-                Step::UpdateCues(UpdateCues::FetchOrdered {
-                    order,
-                    reuse,
-                    iter_add,
-                }) => {
-                    let order = match order {
-                        CueOrder::Random => "CueOrder::Random",
-                        CueOrder::Last => "CueOrder::Last",
-                        _ => return Err(unsupported("cue order")),
-                    };
-                    self.line(&format!(
-                        "        f.fetch_ordered(x, {i}, {order}, {reuse}, {});",
-                        limit(iter_add)
-                    ));
-                }
-                Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
-                    let d = decision.0;
-                    self.line(&format!(
-                        "        f.meta_begin(x, deeper, depth, MAX_DEPTH, &D{i}_VALIDITIES, &D{i}_NAMES)?;"
-                    ));
-                    self.line(&format!(
-                        "        let nested = d{d}(x, deeper, depth + 1, &mut NoCues);"
-                    ));
-                    self.line("        f.meta_end(deeper, nested)?;");
-                }
-                Step::Assess(_) => {
-                    self.line(&format!("        f.assess(x, cues, &D{i}_CUES)?;"));
-                }
+                Step::Assess(_) => match &known.w {
+                    Some(w) => {
+                        self.line(&format!("{pad}f.clear_m();"));
+                        for &j in w {
+                            let meta = sub
+                                .gap
+                                .cues
+                                .get(j as usize)
+                                .is_some_and(|c| c.meta.is_some());
+                            let line = match &known.c {
+                                _ if meta => format!("f.assess_meta(&D{i}_CUES[{j}])?;"),
+                                Some(c) => format!(
+                                    "f.assess_cue_on(x, cues, {j}, &D{i}_CUES[{j}], &{})?;",
+                                    list(c)
+                                ),
+                                None => format!("f.assess_cue(x, cues, {j}, &D{i}_CUES[{j}])?;"),
+                            };
+                            self.line(&format!("{pad}{line}"));
+                        }
+                    }
+                    None => self.line(&format!("{pad}f.assess(x, cues, &D{i}_CUES)?;")),
+                },
                 Step::Aggregate(Aggregate::Identity) => {
                     e_is_m = true;
-                    self.line("        f.identity();");
+                    self.line(&format!("{pad}f.identity();"));
+                }
+                Step::Aggregate(Aggregate::Signed(policy))
+                    if known
+                        .c
+                        .as_ref()
+                        .is_some_and(|c| (1..=SMALL).contains(&c.len())) =>
+                {
+                    e_is_m = false;
+                    let n = known.c.as_ref().map_or(0, Vec::len);
+                    let policy = match policy {
+                        SignedPolicy::Tallying => "Tallying",
+                        SignedPolicy::Dawes => "Dawes",
+                    };
+                    self.line(&format!("{pad}f.signed::<{n}>(SignedPolicy::{policy});"));
                 }
                 Step::Aggregate(a) => {
                     e_is_m = false;
                     self.line(&format!(
-                        "        f.aggregate({}, &D{i}_VALIDITIES);",
+                        "{pad}f.aggregate({}, &D{i}_VALIDITIES);",
                         aggregate(a)?
                     ));
                 }
                 Step::Order(o) => {
                     self.line(&format!(
-                        "        f.order(x, {}, {e_is_m}, {fused_expr});",
+                        "{pad}f.order(x, {}, {e_is_m}, {fused_expr});",
                         order(o)?
                     ));
                 }
                 Step::Take(t) => {
-                    self.line(&format!("        f.take(x, {});", take(t)?));
+                    known.taken = None;
+                    self.line(&format!("{pad}f.take(x, {});", take(t)?));
                 }
                 Step::Accept(a) => {
-                    self.line(&format!("        f.accept({}, &D{i}_QUALITY);", accept(a)?));
+                    always = a == Accept::Always;
+                    self.line(&format!("{pad}f.accept({}, &D{i}_QUALITY);", accept(a)?));
                 }
                 Step::Host(_) => {
                     return Err(Box::new(Diagnostic::error(
@@ -541,30 +591,275 @@ impl Writer<'_> {
                 }
                 _ => return Err(unsupported("step")),
             }
-            match state.next {
-                Transition::Continue(next) => at = next,
-                Transition::ContinueUnlessEmpty { next, reason } => {
-                    match reason {
-                        satisfice_engine::program::EmptyReason::NoAlternatives => {
-                            self.line("        f.need_alternatives()?;");
+            match next {
+                Transition::Continue(_) => {}
+                Transition::ContinueUnlessEmpty { reason, .. } => {
+                    let (set, check, rejection) = match reason {
+                        EmptyReason::NoAlternatives => {
+                            (&known.c, "need_alternatives", "NoAlternatives")
                         }
-                        satisfice_engine::program::EmptyReason::NoCues => {
-                            self.line("        f.need_cues()?;");
+                        EmptyReason::NoCues => (&known.w, "need_cues", "NoCues"),
+                    };
+                    match set {
+                        Some(set) if set.is_empty() => {
+                            self.line(&format!("{pad}return Err(RejectReason::{rejection});"));
+                            return Ok(true);
                         }
+                        Some(_) => {}
+                        None => self.line(&format!("{pad}f.{check}()?;")),
                     }
-                    at = next;
+                }
+                Transition::AcceptOrLoop { .. } if always => {
+                    self.line(&format!("{pad}return Ok(());"));
+                    return Ok(true);
                 }
                 Transition::AcceptOrLoop { .. } => {
-                    self.line("        if f.accepted() {");
-                    self.line("            return Ok(());");
-                    self.line("        }");
-                    break;
+                    self.line(&format!("{pad}if f.accepted() {{"));
+                    self.line(&format!("{pad}    return Ok(());"));
+                    self.line(&format!("{pad}}}"));
                 }
             }
         }
-        self.line("    })");
-        self.line("}");
+        Ok(false)
+    }
+
+    /// An UPDATE_CUES step whose result is known only at run time.
+    fn update_cues(&mut self, i: usize, uc: UpdateCues, pad: &str) -> Result<(), Box<Diagnostic>> {
+        match uc {
+            UpdateCues::Fetch { reuse, iter_add } => {
+                self.line(&format!("{pad}f.fetch(&[], {reuse}, {});", limit(iter_add)));
+            }
+            UpdateCues::FetchOrdered {
+                order: CueOrder::Validity,
+                reuse,
+                iter_add,
+            } => {
+                self.line(&format!(
+                    "{pad}f.fetch(&D{i}_BY_VALIDITY, {reuse}, {});",
+                    limit(iter_add)
+                ));
+            }
+            UpdateCues::FetchOrdered {
+                order,
+                reuse,
+                iter_add,
+            } => {
+                let order = match order {
+                    CueOrder::Random => "CueOrder::Random",
+                    CueOrder::Last => "CueOrder::Last",
+                    _ => return Err(unsupported("cue order")),
+                };
+                self.line(&format!(
+                    "{pad}f.fetch_ordered(x, {i}, {order}, {reuse}, {});",
+                    limit(iter_add)
+                ));
+            }
+            UpdateCues::TakeTheBest { decision } => {
+                let d = decision.0;
+                self.line(&format!(
+                    "{pad}f.meta_begin(x, deeper, depth, MAX_DEPTH, &D{i}_VALIDITIES, &D{i}_NAMES)?;"
+                ));
+                self.line(&format!(
+                    "{pad}let nested = d{d}(x, deeper, depth + 1, &mut NoCues);"
+                ));
+                self.line(&format!("{pad}f.meta_end(deeper, nested)?;"));
+            }
+            _ => return Err(unsupported("UPDATE_CUES component")),
+        }
         Ok(())
+    }
+}
+
+/// The largest choice set a step is written for with its size fixed (in arrays on the stack).
+const SMALL: usize = 64;
+
+/// The most iterations written out before the loop.
+const UNROLL: usize = 8;
+
+/// A list of indices as a Rust array expression.
+fn list(items: &[u32]) -> String {
+    let items: Vec<String> = items.iter().map(|v| v.to_string()).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// A sub-program's loop: its states from `start`, in the order the transitions take them, up
+/// to the one that accepts or loops.
+fn loop_of(sub: &SubProgram) -> Result<Vec<(Step, Transition)>, Box<Diagnostic>> {
+    let mut steps = Vec::new();
+    let mut at = sub.start;
+    loop {
+        let state = sub
+            .states
+            .get(at.index())
+            .filter(|_| steps.len() <= sub.states.len())
+            .ok_or_else(|| unsupported("loop of a decision whose states do not reach ACCEPT"))?;
+        steps.push((state.step, state.next));
+        match state.next {
+            Transition::Continue(next) | Transition::ContinueUnlessEmpty { next, .. } => at = next,
+            Transition::AcceptOrLoop { .. } => return Ok(steps),
+        }
+    }
+}
+
+/// What the compiler knows of a decision's state before a step runs: a part is `Some` when
+/// it is the same on every run (it depends on no cue value, draw or nested decision).
+#[derive(Clone, Debug)]
+struct Known {
+    /// The gap's alternatives (named ones).
+    alternatives: Option<usize>,
+    c: Option<Vec<u32>>,
+    next_unfetched: Option<usize>,
+    taken: Option<Vec<u32>>,
+    /// Whether every alternative has been fetched (known even when their number is not).
+    all_fetched: bool,
+    w: Option<Vec<u32>>,
+    used: Option<Vec<bool>>,
+    /// The iterations run so far.
+    iterations: Option<u32>,
+}
+
+impl Known {
+    /// A decision about to start: everything empty, nothing used.
+    fn start(sub: &SubProgram) -> Known {
+        Known {
+            alternatives: match &sub.gap.alternatives {
+                AlternativesSpec::Named(names) => Some(names.len()),
+                _ => None,
+            },
+            c: Some(Vec::new()),
+            next_unfetched: Some(0),
+            taken: Some(Vec::new()),
+            all_fetched: false,
+            w: Some(Vec::new()),
+            used: Some(vec![false; sub.gap.cues.len()]),
+            iterations: Some(0),
+        }
+    }
+
+    /// Nothing known: the loop.
+    fn nothing() -> Known {
+        Known {
+            alternatives: None,
+            c: None,
+            next_unfetched: None,
+            taken: None,
+            all_fetched: false,
+            w: None,
+            used: None,
+            iterations: None,
+        }
+    }
+
+    /// Whether an iteration written out would know more than the loop.
+    fn worth_unrolling(&self) -> bool {
+        (self.alternatives.is_some() && self.next_unfetched.is_some()) || self.used.is_some()
+    }
+
+    /// UPDATE_ALTERNATIVES on what is known: the new C and next unfetched alternative, when
+    /// they are known (else forgets them).
+    fn update_alternatives(&mut self, ua: UpdateAlternatives) -> Option<(Vec<u32>, usize)> {
+        let result = (|| {
+            let alternatives = self.alternatives?;
+            let mut next = self.next_unfetched?;
+            let mut out = Vec::new();
+            match ua {
+                UpdateAlternatives::Keep { policy, capacity } => {
+                    let empty = Vec::new();
+                    let prev_c = match policy {
+                        KeepPolicy::All => self.c.as_ref()?,
+                        _ => &empty,
+                    };
+                    let prev_taken = match policy {
+                        KeepPolicy::Taken => self.taken.as_ref()?,
+                        _ => &empty,
+                    };
+                    components::keep(
+                        policy,
+                        capacity.get(),
+                        prev_c,
+                        prev_taken,
+                        &mut next,
+                        alternatives,
+                        &mut out,
+                    );
+                }
+                UpdateAlternatives::KeepUntaken { capacity } => {
+                    components::keep_untaken(
+                        capacity.get(),
+                        self.c.as_ref()?,
+                        self.taken.as_ref()?,
+                        &mut next,
+                        alternatives,
+                        &mut out,
+                        &mut Scratch::default(),
+                    );
+                }
+                _ => return None,
+            }
+            Some((out, next))
+        })();
+        let (policy, capacity) = match ua {
+            UpdateAlternatives::Keep { policy, capacity } => (Some(policy), capacity),
+            UpdateAlternatives::KeepUntaken { capacity } => (None, capacity),
+            _ => (None, Limit::AtMost(0)),
+        };
+        match &result {
+            Some((c, next)) => {
+                self.c = Some(c.clone());
+                self.next_unfetched = Some(*next);
+            }
+            // Keeping nothing once everything was fetched leaves nothing.
+            None if self.all_fetched && policy == Some(KeepPolicy::None) => {
+                self.c = Some(Vec::new());
+                self.next_unfetched = None;
+            }
+            None => {
+                self.c = None;
+                self.next_unfetched = None;
+            }
+        }
+        // With unlimited room, the refill fetches everything left.
+        self.all_fetched |= capacity == Limit::Unlimited;
+        result
+    }
+
+    /// UPDATE_CUES on what is known: the new W, where its new cues start, and the used cues,
+    /// when they are known (else forgets them).
+    fn update_cues(
+        &mut self,
+        uc: UpdateCues,
+        by_validity: &[u32],
+    ) -> Option<(Vec<u32>, usize, Vec<bool>)> {
+        let result = (|| {
+            let mut used = self.used.clone()?;
+            let (order, reuse, iter_add) = match uc {
+                UpdateCues::Fetch { reuse, iter_add } => {
+                    ((0..used.len() as u32).collect(), reuse, iter_add)
+                }
+                UpdateCues::FetchOrdered {
+                    order: CueOrder::Validity,
+                    reuse,
+                    iter_add,
+                } => (by_validity.to_vec(), reuse, iter_add),
+                _ => return None,
+            };
+            let empty = Vec::new();
+            let prev = if reuse { self.w.as_ref()? } else { &empty };
+            let mut out = Vec::new();
+            components::fetch_in_order(order, reuse, iter_add.get(), prev, &mut used, &mut out);
+            Some((out, prev.len(), used))
+        })();
+        match &result {
+            Some((w, _, used)) => {
+                self.w = Some(w.clone());
+                self.used = Some(used.clone());
+            }
+            None => {
+                self.w = None;
+                self.used = None;
+            }
+        }
+        result
     }
 }
 

@@ -25,7 +25,7 @@ use crate::components::{self, Scratch};
 use crate::cue::{Cue, CueError};
 use crate::machine::{Decision, Memory, Options, entry_alternatives};
 use crate::program::{
-    Accept, Aggregate, CueOrder, KeepPolicy, Order, QualityBound, SubProgramId, Take,
+    Accept, Aggregate, CueOrder, KeepPolicy, Order, QualityBound, SignedPolicy, SubProgramId, Take,
 };
 use crate::rng::Rng;
 use crate::special;
@@ -222,7 +222,7 @@ pub struct CueInfo {
 /// (the generated loop) and finishes as the machine does (Take-The-Last remembers the cues
 /// that decided; a decision that faulted or never had a choice reports none).
 #[doc(hidden)]
-#[inline]
+#[inline(always)]
 pub fn decision<F>(
     x: &mut Ctx<'_>,
     frames: &mut [Frame],
@@ -306,8 +306,12 @@ impl Frame {
         self.w_prev.clear();
         self.w_fresh = 0;
         self.remembers = false;
-        self.used.clear();
-        self.used.resize(cues, false);
+        if self.used.len() == cues {
+            self.used.fill(false);
+        } else {
+            self.used.clear();
+            self.used.resize(cues, false);
+        }
         self.m.clear();
         self.e.clear();
         self.e_cols = 0;
@@ -318,7 +322,7 @@ impl Frame {
     }
 
     /// Starts an iteration, or rejects when `max` have run.
-    #[inline]
+    #[inline(always)]
     pub fn iteration(&mut self, max: u32) -> Result<(), RejectReason> {
         if self.iterations >= max {
             return Err(RejectReason::IterationLimit);
@@ -328,7 +332,7 @@ impl Frame {
     }
 
     /// Rejects when the choice set is empty.
-    #[inline]
+    #[inline(always)]
     pub fn need_alternatives(&self) -> Result<(), RejectReason> {
         if self.c.is_empty() {
             Err(RejectReason::NoAlternatives)
@@ -338,7 +342,7 @@ impl Frame {
     }
 
     /// Rejects when the working set is empty.
-    #[inline]
+    #[inline(always)]
     pub fn need_cues(&self) -> Result<(), RejectReason> {
         if self.w.is_empty() {
             Err(RejectReason::NoCues)
@@ -347,8 +351,126 @@ impl Frame {
         }
     }
 
+    /// UPDATE_ALTERNATIVES whose result the compiler worked out: C and the next unfetched
+    /// alternative.
+    #[inline(always)]
+    pub fn set_c(&mut self, c: &[u32], next_unfetched: usize) {
+        self.c.clear();
+        self.c.extend_from_slice(c);
+        self.next_unfetched = next_unfetched;
+    }
+
+    /// UPDATE_CUES whose result the compiler worked out: W, where its new cues start, and
+    /// the used cues.
+    #[inline(always)]
+    pub fn set_w(&mut self, w: &[u32], w_fresh: usize, used: &[bool]) {
+        self.w.clear();
+        self.w.extend_from_slice(w);
+        self.w_fresh = w_fresh;
+        self.used.clear();
+        self.used.extend_from_slice(used);
+    }
+
+    /// ASSESS over a working set the compiler knows: starts M ...
+    #[inline(always)]
+    pub fn clear_m(&mut self) {
+        self.m.clear();
+        self.weights.clear();
+    }
+
+    /// ... then appends meta cue `info`'s column on C: the validities of the calling
+    /// decision's cues that are the alternatives.
+    #[inline(always)]
+    pub fn assess_meta(&mut self, info: &CueInfo) -> Result<(), RejectReason> {
+        for &a in &self.c {
+            let v = self
+                .meta_validity
+                .get(a as usize)
+                .copied()
+                .unwrap_or(f64::NAN);
+            if v.is_nan() {
+                return Err(self.no_validity(a, info));
+            }
+            self.m.push(v);
+        }
+        self.weights.push(info.weight);
+        Ok(())
+    }
+
+    /// The error of a meta cue on alternative `a`, whose cue declares no validity.
+    #[cold]
+    fn no_validity(&self, a: u32, info: &CueInfo) -> RejectReason {
+        let parent_cue = self
+            .alt_map
+            .get(a as usize)
+            .and_then(|&cue| self.parent_names.get(cue as usize))
+            .copied()
+            .unwrap_or("?");
+        RejectReason::CueFailed {
+            cue: info.name.to_owned(),
+            message: format!("cue `{parent_cue}` declares no validity"),
+        }
+    }
+
+    /// ... then appends host cue `j`'s column on C, checked.
+    #[inline(always)]
+    pub fn assess_cue<C: Cues + ?Sized>(
+        &mut self,
+        x: &mut Ctx<'_>,
+        cues: &mut C,
+        j: usize,
+        info: &CueInfo,
+    ) -> Result<(), RejectReason> {
+        let start = self.m.len();
+        let finite = cues.always_finite(j);
+        let checked = match cues.evaluate(j, &self.c, &mut x.rng, &mut self.m) {
+            Ok(()) if finite => components::check_length(&self.m, start, &self.c),
+            Ok(()) => components::check_column(&self.m, start, &self.c),
+            Err(e) => Err(e),
+        };
+        self.assessed(checked, info)
+    }
+
+    /// ... or on a choice set the compiler knows (`choice` equals C).
+    #[inline(always)]
+    pub fn assess_cue_on<C: Cues + ?Sized>(
+        &mut self,
+        x: &mut Ctx<'_>,
+        cues: &mut C,
+        j: usize,
+        info: &CueInfo,
+        choice: &[u32],
+    ) -> Result<(), RejectReason> {
+        let start = self.m.len();
+        let finite = cues.always_finite(j);
+        let checked = match cues.evaluate(j, choice, &mut x.rng, &mut self.m) {
+            Ok(()) if finite => components::check_length(&self.m, start, choice),
+            Ok(()) => components::check_column(&self.m, start, choice),
+            Err(e) => Err(e),
+        };
+        self.assessed(checked, info)
+    }
+
+    #[inline(always)]
+    fn assessed(
+        &mut self,
+        checked: Result<(), CueError>,
+        info: &CueInfo,
+    ) -> Result<(), RejectReason> {
+        match checked {
+            Ok(()) => {
+                self.weights.push(info.weight);
+                Ok(())
+            }
+            Err(e) => Err(RejectReason::CueFailed {
+                cue: info.name.to_owned(),
+                message: e.message,
+            }),
+        }
+    }
+
     /// `keep`.
-    #[inline]
+    #[inline(always)]
     pub fn keep(&mut self, policy: KeepPolicy, capacity: usize) {
         // `keep all` with every alternative fetched and room for C leaves C as it is.
         if policy == KeepPolicy::All
@@ -376,7 +498,7 @@ impl Frame {
     }
 
     /// `keep_untaken`.
-    #[inline]
+    #[inline(always)]
     pub fn keep_untaken(&mut self, capacity: usize) {
         self.c_prev.clear();
         self.c_prev.extend_from_slice(&self.c);
@@ -393,7 +515,7 @@ impl Frame {
 
     /// `fetch` in gap order, or (`order` not empty) in the order given: `by_validity`'s,
     /// worked out by the compiler.
-    #[inline]
+    #[inline(always)]
     pub fn fetch(&mut self, order: &[u32], reuse: bool, iter_add: usize) {
         let prev = previous(&self.w, &mut self.w_prev, reuse);
         self.w_fresh = prev.len();
@@ -413,7 +535,7 @@ impl Frame {
 
     /// The ordered fetches drawn at run time: `random_order` and `take_the_last` (decision
     /// `id`'s remembered order).
-    #[inline]
+    #[inline(always)]
     pub fn fetch_ordered(
         &mut self,
         x: &mut Ctx<'_>,
@@ -448,7 +570,7 @@ impl Frame {
     /// `take_the_best`, before the meta-decision runs in `deeper[0]`: clears W, checks the
     /// depth, and gives the meta-decision the unused cues with their `validities` (NaN for
     /// none; `names` for errors).
-    #[inline]
+    #[inline(always)]
     pub fn meta_begin(
         &mut self,
         x: &mut Ctx<'_>,
@@ -484,7 +606,7 @@ impl Frame {
 
     /// `take_the_best`, after the meta-decision: its choice becomes W. A fault is reported;
     /// any other rejection leaves no cues.
-    #[inline]
+    #[inline(always)]
     pub fn meta_end(
         &mut self,
         deeper: &[Frame],
@@ -510,7 +632,7 @@ impl Frame {
     }
 
     /// ASSESS (`all_cues`): every cue of W on C into M, each answer checked.
-    #[inline]
+    #[inline(always)]
     pub fn assess<C: Cues + ?Sized>(
         &mut self,
         x: &mut Ctx<'_>,
@@ -533,16 +655,7 @@ impl Frame {
                         .copied()
                         .unwrap_or(f64::NAN);
                     if v.is_nan() {
-                        let parent_cue = self
-                            .alt_map
-                            .get(a as usize)
-                            .and_then(|&cue| self.parent_names.get(cue as usize))
-                            .copied()
-                            .unwrap_or("?");
-                        return Err(RejectReason::CueFailed {
-                            cue: info.name.to_owned(),
-                            message: format!("cue `{parent_cue}` declares no validity"),
-                        });
+                        return Err(self.no_validity(a, info));
                     }
                     self.m.push(v);
                 }
@@ -568,14 +681,14 @@ impl Frame {
     }
 
     /// AGGREGATE `identity`: E is M (the steps after read M).
-    #[inline]
+    #[inline(always)]
     pub fn identity(&mut self) {
         self.e_cols = self.m.len().checked_div(self.c.len()).unwrap_or(0);
     }
 
     /// AGGREGATE, every component but `identity`; Franklin's rule and log-odds weigh by the
     /// working set's `validities` (per gap cue, NaN for none).
-    #[inline]
+    #[inline(always)]
     pub fn aggregate(&mut self, agg: Aggregate, validities: &[f64]) {
         let weights = if matches!(agg, Aggregate::Franklin | Aggregate::LogOdds) {
             self.validities.clear();
@@ -598,9 +711,29 @@ impl Frame {
         );
     }
 
+    /// AGGREGATE `signed` on a choice set of `N` alternatives the compiler knows (small):
+    /// [`components::aggregate`]'s sums, in the same order, in a fixed-size array.
+    #[inline(always)]
+    pub fn signed<const N: usize>(&mut self, policy: SignedPolicy) {
+        let rest = if policy == SignedPolicy::Dawes {
+            -1.0
+        } else {
+            0.0
+        };
+        let mut e = [0.0f64; N];
+        for column in self.m.chunks_exact(N) {
+            for (slot, v) in e.iter_mut().zip(column) {
+                *slot += if *v > 0.0 { 1.0 } else { rest };
+            }
+        }
+        self.e.clear();
+        self.e.extend_from_slice(&e);
+        self.e_cols = 1;
+    }
+
     /// ORDER; `e_is_m` after `identity`. With `fused`, a one-column evaluation goes straight
     /// to the choice that TAKE would make ([`special::take_by_value`]).
-    #[inline]
+    #[inline(always)]
     pub fn order(&mut self, x: &mut Ctx<'_>, order: Order, e_is_m: bool, fused: Option<Take>) {
         let n = self.c.len();
         let e = if e_is_m { &self.m } else { &self.e };
@@ -623,7 +756,7 @@ impl Frame {
     }
 
     /// TAKE (from the ranks, unless ORDER already took).
-    #[inline]
+    #[inline(always)]
     pub fn take(&mut self, x: &mut Ctx<'_>, take: Take) {
         if self.taken_early {
             self.taken_early = false;
@@ -653,7 +786,7 @@ impl Frame {
     }
 
     /// ACCEPT.
-    #[inline]
+    #[inline(always)]
     pub fn accept(&mut self, accept: Accept, quality: &[QualityBound]) {
         self.accepted = components::accept(
             accept,
@@ -666,7 +799,7 @@ impl Frame {
     }
 
     /// Whether ACCEPT accepted the choice.
-    #[inline]
+    #[inline(always)]
     pub fn accepted(&self) -> bool {
         self.accepted
     }

@@ -37,6 +37,7 @@ pub struct Scratch {
 /// to `capacity`, then refilled in gap order with alternatives not fetched before, up to
 /// `capacity` in total. `next_unfetched` is the first alternative never fetched in this decision
 /// (fetching is always in gap order, so everything before it has been fetched).
+#[inline]
 pub fn keep(
     policy: KeepPolicy,
     capacity: usize,
@@ -186,6 +187,7 @@ pub fn fetch_in_order(
 
 /// `fetch`: the new working set is the previous one (when `reuse`) or nothing, then up to
 /// `iter_add` cues of the gap not used before, in gap order. Newly added cues are marked used.
+#[inline]
 pub fn fetch(reuse: bool, iter_add: usize, prev_w: &[u32], used: &mut [bool], out: &mut Vec<u32>) {
     fetch_in_order(0..used.len() as u32, reuse, iter_add, prev_w, used, out);
 }
@@ -248,6 +250,7 @@ pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 /// number of columns. `weights` holds one value per column of `M` (per cue of W): the cues'
 /// weights, except for Franklin's rule and log-odds, which weigh by validity and take the
 /// cues' validities here instead (NaN for a cue that declares none).
+#[inline]
 pub fn aggregate(
     agg: Aggregate,
     m: &[f64],
@@ -1080,6 +1083,7 @@ fn rank_of(ranks: &[u32], p: u32) -> u32 {
 /// are the cues `w` (gap cue indices); `quality` are the gap's thresholds. `satisficing` accepts
 /// a non-empty choice whose every member meets every threshold on that cue's column; a
 /// threshold on a cue that is not in the working set cannot be confirmed, so it does not accept.
+#[inline]
 pub fn accept(
     accept: Accept,
     taken: &[u32],

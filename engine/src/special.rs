@@ -57,6 +57,7 @@ fn push_positions(column: &[f64], keep: impl Fn(f64) -> bool, out: &mut Vec<u32>
 /// By value, rank 0 is the maximum and the worst rank the minimum. Under majority rule rank
 /// 0 is the maximum and every other value has rank 1; strict majority rule gives everyone
 /// rank 0 when the maximum is shared. Either way all ranks are 0 when every value is equal.
+#[inline]
 pub(crate) fn take_by_value(
     order: Order,
     take: Take,
