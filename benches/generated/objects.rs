@@ -21,7 +21,9 @@ pub const ALTERNATIVES: &[&str] = &["object_1", "object_2", "object_3", "object_
 /// engine computes, are never asked for).
 pub const CUES: &[&str] = &["/distance", "/visited", "/in_doorway", "/is_book"];
 /// The program's identity, under which Take-The-Last remembers its cue orders.
+#[allow(dead_code)]
 const PROGRAM: u64 = 0xd055fd7c72c9f077;
+#[allow(dead_code)]
 const MAX_DEPTH: u32 = 0;
 
 /// Runs the decision: `cues` in gap order ([`CUES`]), the seed and (for a gap whose
@@ -38,15 +40,20 @@ pub fn decide<'s, C: Cues + ?Sized>(state: &'s mut aot::State, cues: &mut C, see
 
 // ---- d0: `decide_on_objects` ----
 
+#[allow(dead_code)]
 static D0_CUES: [CueInfo; 4] = [
     CueInfo { name: "/distance", weight: 1.0, meta: false },
     CueInfo { name: "/visited", weight: 1.0, meta: false },
     CueInfo { name: "/in_doorway", weight: 1.0, meta: false },
     CueInfo { name: "/is_book", weight: 1.0, meta: false },
 ];
+#[allow(dead_code)]
 static D0_NAMES: [&str; 4] = ["/distance", "/visited", "/in_doorway", "/is_book"];
+#[allow(dead_code)]
 static D0_VALIDITIES: [f64; 4] = [f64::NAN, f64::NAN, f64::NAN, f64::NAN];
+#[allow(dead_code)]
 static D0_QUALITY: [QualityBound; 0] = [];
+#[allow(dead_code)]
 static D0_BY_VALIDITY: [u32; 4] = [0, 1, 2, 3];
 
 #[allow(unused_variables, unreachable_code, clippy::all)]

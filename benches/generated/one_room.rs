@@ -21,7 +21,9 @@ pub const ALTERNATIVES: &[&str] = &["bedroom"];
 /// engine computes, are never asked for).
 pub const CUES: &[&str] = &["/visited", "/habits", "/doorway_status", "/distance"];
 /// The program's identity, under which Take-The-Last remembers its cue orders.
+#[allow(dead_code)]
 const PROGRAM: u64 = 0xd489f48221d092e9;
+#[allow(dead_code)]
 const MAX_DEPTH: u32 = 1;
 
 /// Runs the decision: `cues` in gap order ([`CUES`]), the seed and (for a gap whose
@@ -38,15 +40,20 @@ pub fn decide<'s, C: Cues + ?Sized>(state: &'s mut aot::State, cues: &mut C, see
 
 // ---- d0: `decide_on_room` ----
 
+#[allow(dead_code)]
 static D0_CUES: [CueInfo; 4] = [
     CueInfo { name: "/visited", weight: 1.0, meta: false },
     CueInfo { name: "/habits", weight: 1.0, meta: false },
     CueInfo { name: "/doorway_status", weight: 1.0, meta: false },
     CueInfo { name: "/distance", weight: 1.0, meta: false },
 ];
+#[allow(dead_code)]
 static D0_NAMES: [&str; 4] = ["/visited", "/habits", "/doorway_status", "/distance"];
+#[allow(dead_code)]
 static D0_VALIDITIES: [f64; 4] = [0.8, 0.7, 0.6, 0.6];
+#[allow(dead_code)]
 static D0_QUALITY: [QualityBound; 0] = [];
+#[allow(dead_code)]
 static D0_BY_VALIDITY: [u32; 4] = [0, 1, 2, 3];
 
 #[allow(unused_variables, unreachable_code, clippy::all)]
@@ -106,12 +113,17 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
 
 // ---- d1: `take_the_best` ----
 
+#[allow(dead_code)]
 static D1_CUES: [CueInfo; 1] = [
     CueInfo { name: "/validity", weight: 1.0, meta: true },
 ];
+#[allow(dead_code)]
 static D1_NAMES: [&str; 1] = ["/validity"];
+#[allow(dead_code)]
 static D1_VALIDITIES: [f64; 1] = [f64::NAN];
+#[allow(dead_code)]
 static D1_QUALITY: [QualityBound; 1] = [QualityBound { cue: 0, rel: QualityRel::AtLeast, value: 0.5 }];
+#[allow(dead_code)]
 static D1_BY_VALIDITY: [u32; 1] = [0];
 
 #[allow(unused_variables, unreachable_code, clippy::all)]

@@ -335,10 +335,13 @@ impl Writer<'_> {
             cues.join(", ")
         ));
         self.line(&format!(
-            "/// The program's identity, under which Take-The-Last remembers its cue orders.\nconst PROGRAM: u64 = {:#018x};",
+            "/// The program's identity, under which Take-The-Last remembers its cue orders.\n#[allow(dead_code)]\nconst PROGRAM: u64 = {:#018x};",
             fnv1a(&program.to_json())
         ));
-        self.line(&format!("const MAX_DEPTH: u32 = {};", program.max_depth));
+        self.line(&format!(
+            "#[allow(dead_code)]\nconst MAX_DEPTH: u32 = {};",
+            program.max_depth
+        ));
         self.line("");
         let named_count = named
             .as_ref()
@@ -375,14 +378,16 @@ impl Writer<'_> {
                 )
             })
             .collect();
-        self.line(&format!("static D{i}_CUES: [CueInfo; {k}] = ["));
+        self.line(&format!(
+            "#[allow(dead_code)]\nstatic D{i}_CUES: [CueInfo; {k}] = ["
+        ));
         for l in infos {
             self.line(&l);
         }
         self.line("];");
         let names: Vec<String> = sub.gap.cues.iter().map(|c| string(&c.name)).collect();
         self.line(&format!(
-            "static D{i}_NAMES: [&str; {k}] = [{}];",
+            "#[allow(dead_code)]\nstatic D{i}_NAMES: [&str; {k}] = [{}];",
             names.join(", ")
         ));
         let validities: Vec<String> = sub
@@ -392,7 +397,7 @@ impl Writer<'_> {
             .map(|c| real(c.validity.unwrap_or(f64::NAN)))
             .collect();
         self.line(&format!(
-            "static D{i}_VALIDITIES: [f64; {k}] = [{}];",
+            "#[allow(dead_code)]\nstatic D{i}_VALIDITIES: [f64; {k}] = [{}];",
             validities.join(", ")
         ));
         let quality: Vec<String> = sub
@@ -414,7 +419,7 @@ impl Writer<'_> {
             })
             .collect();
         self.line(&format!(
-            "static D{i}_QUALITY: [QualityBound; {}] = [{}];",
+            "#[allow(dead_code)]\nstatic D{i}_QUALITY: [QualityBound; {}] = [{}];",
             quality.len(),
             quality.join(", ")
         ));
@@ -425,7 +430,7 @@ impl Writer<'_> {
             .map(|j| j.to_string())
             .collect();
         self.line(&format!(
-            "static D{i}_BY_VALIDITY: [u32; {}] = [{}];",
+            "#[allow(dead_code)]\nstatic D{i}_BY_VALIDITY: [u32; {}] = [{}];",
             by_validity.len(),
             by_validity.join(", ")
         ));

@@ -73,3 +73,10 @@ pub mod source;
 pub mod syntax;
 
 pub use catalog::{AssembleError, Catalog, Compiled, Lowered, RegisterError};
+
+// A catalog is shared between threads (its cache of candidates is behind a mutex), checked
+// when the crate compiles.
+const _: () = {
+    const fn shared<T: Send + Sync>() {}
+    shared::<Catalog>();
+};

@@ -250,7 +250,6 @@ pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 /// number of columns. `weights` holds one value per column of `M` (per cue of W): the cues'
 /// weights, except for Franklin's rule and log-odds, which weigh by validity and take the
 /// cues' validities here instead (NaN for a cue that declares none).
-#[inline]
 pub fn aggregate(
     agg: Aggregate,
     m: &[f64],

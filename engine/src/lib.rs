@@ -180,3 +180,16 @@ impl std::fmt::Display for RejectReason {
         }
     }
 }
+
+// What may be shared between threads, checked when the crate compiles: programs and
+// bindings are shared (`Send + Sync`); a machine or an ahead-of-time state is used by one
+// thread at a time and may move between threads (`Send`).
+const _: () = {
+    const fn shared<T: Send + Sync>() {}
+    const fn movable<T: Send>() {}
+    shared::<ValidProgram>();
+    shared::<Binding>();
+    shared::<Program>();
+    movable::<Machine>();
+    movable::<aot::State>();
+};

@@ -93,6 +93,8 @@ impl Cx<'_> {
             "cue",
         );
         let gap_cues: Vec<&str> = gap.cues.iter().map(|c| c.id.as_str()).collect();
+        // Looked up once per value: a set, so checking n values is linear, not quadratic.
+        let known: HashSet<&str> = alternatives.iter().copied().collect();
         for (i, cue) in data.cues.iter().enumerate() {
             let path = Path::root().key("cues").index(i);
             if !gap_cues.contains(&cue.id.as_str()) {
@@ -115,7 +117,7 @@ impl Cx<'_> {
             match (&cue.values, &cue.uniform) {
                 (Some(values), None) => {
                     for name in values.keys() {
-                        if !alternatives.contains(&name.as_str()) {
+                        if !known.contains(name.as_str()) {
                             let diag = Diagnostic::error(
                                 Code::UnknownAlternative,
                                 format!(
