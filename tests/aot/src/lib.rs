@@ -1,6 +1,6 @@
 //! Ahead-of-time compiled programs, for the differential tests in `tests/`: the build script
 //! (`build.rs`) samples assemblies of both shipped libraries on random gaps and writes each
-//! as a Rust module ([`satisfice_compiler::aot`]) together with its program artifact, so a
+//! as a Rust module (`satisfice_compiler::aot`) together with its program artifact, so a
 //! test can run the module and the machine on the same problems.
 //!
 //! `SATISFICE_AOT_CASES=N` (read by the build script) changes the number of programs.
