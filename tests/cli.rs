@@ -138,6 +138,23 @@ fn schema_writes_byte_identical_files() {
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::cli::stale-schema"), "{err}");
     assert!(err.contains("library.schema.json") && err.contains("cargo run -- schema"));
+    // A file of the same name that is not a schema satisfice wrote is kept without --force.
+    let (code, _, err) = run(&["schema", "--dir", &dir_s]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("satisfice::cli::output-exists"), "{err}");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("library.schema.json")).expect("read"),
+        "{}"
+    );
+    let (code, _, err) = run(&["schema", "--dir", &dir_s, "--force"]);
+    assert_eq!(code, 0, "{err}");
+    // An older schema of ours (same `$id`, other text) is replaced.
+    let older = std::fs::read_to_string(dir.join("data.schema.json"))
+        .expect("read")
+        .replace("\"title\"", "\"x-old\": true,\n  \"title\"");
+    std::fs::write(dir.join("data.schema.json"), older).expect("write");
+    let (code, _, err) = run(&["schema", "--dir", &dir_s]);
+    assert_eq!(code, 0, "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 

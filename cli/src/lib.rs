@@ -288,6 +288,9 @@ pub struct SchemaArgs {
     /// Write nothing; exit 1 if any file differs from what would be written.
     #[arg(long)]
     pub check: bool,
+    /// Overwrite files of the same names even if they are not satisfice's schemas.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// What `satisfice compile` writes.
@@ -943,19 +946,22 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
             .help("check that the parent folder exists and is writable"),
         );
     }
+    // A schema satisfice wrote names itself by its `$id` (any version of it may be replaced).
+    let id_prefix = format!("\"$id\": \"{}", satisfice_compiler::schema::schema_id(""));
+    let ours = |t: &str| t.contains(&id_prefix);
     for f in &files {
         let path = args.dir.join(f.file_name);
         if std::fs::read_to_string(&path).ok().as_deref() == Some(f.text.as_str()) {
             continue;
         }
-        if let Err(e) = satisfice_compiler::output::write_atomically(&path, &f.text) {
-            return io.fail(
-                Diagnostic::error(
-                    Code::WriteFailed,
-                    format!("cannot write `{}`: {e}", path.display()),
-                )
-                .help("check that the folder is writable"),
-            );
+        if let Err(d) = write_output(
+            &path,
+            &f.text,
+            args.force,
+            ours,
+            "is not a satisfice schema",
+        ) {
+            return io.fail(d);
         }
         let _ = writeln!(io.err, "wrote {}", path.display());
     }

@@ -4,18 +4,47 @@
 
 use std::path::Path;
 
-/// Writes `text` to `path` through `.NAME.tmp-satisfice` beside it and a rename. On failure
+/// Writes `text` to `path` through `.NAME.tmp-satisfice` beside it, flushed to the disk
+/// (`sync_all`) and renamed over `path`: a reader sees the old file or the whole new one,
+/// never part of it, even if satisfice is killed or the machine stops half way. On failure
 /// the temporary file is removed and whatever `path` held stays.
 pub fn write_atomically(path: &Path, text: &str) -> std::io::Result<()> {
+    write_through(path, text, |tmp| std::fs::File::create(tmp))
+}
+
+/// [`write_atomically`] with the temporary file opened by `open` (tests give it a writer
+/// that fails half way).
+fn write_through<W, F>(path: &Path, text: &str, open: F) -> std::io::Result<()>
+where
+    W: std::io::Write + Durable,
+    F: FnOnce(&Path) -> std::io::Result<W>,
+{
     let name = path
         .file_name()
         .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
     let tmp = path.with_file_name(format!(".{name}.tmp-satisfice"));
-    let written = std::fs::write(&tmp, text).and_then(|()| std::fs::rename(&tmp, path));
+    let written = open(&tmp)
+        .and_then(|mut file| {
+            file.write_all(text.as_bytes())?;
+            file.flush()?;
+            file.sync()
+        })
+        .and_then(|()| std::fs::rename(&tmp, path));
     if written.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
     written
+}
+
+/// A writer whose bytes can be made durable before the rename.
+trait Durable {
+    fn sync(&self) -> std::io::Result<()>;
+}
+
+impl Durable for std::fs::File {
+    fn sync(&self) -> std::io::Result<()> {
+        self.sync_all()
+    }
 }
 
 /// Whether a command may write `path`: it is forced, the file does not exist, or `ours` says
@@ -63,6 +92,58 @@ mod tests {
         std::fs::create_dir_all(&blocker).unwrap_or_default();
         assert!(write_atomically(&path, "new").is_err());
         assert_eq!(std::fs::read_to_string(&path).unwrap_or_default(), "old");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    /// A temporary file that takes `limit` bytes and then fails, as a full disk would.
+    struct FailsHalfWay {
+        file: std::fs::File,
+        limit: usize,
+    }
+
+    impl std::io::Write for FailsHalfWay {
+        fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+            if self.limit == 0 {
+                return Err(std::io::Error::other("no space left on device"));
+            }
+            let n = buf.len().min(self.limit);
+            self.limit -= n;
+            self.file.write(&buf[..n])
+        }
+
+        fn flush(&mut self) -> std::io::Result<()> {
+            self.file.flush()
+        }
+    }
+
+    impl Durable for FailsHalfWay {
+        fn sync(&self) -> std::io::Result<()> {
+            self.file.sync_all()
+        }
+    }
+
+    #[test]
+    fn a_write_that_fails_half_way_leaves_the_old_file_and_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("satisfice-half-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let path = dir.join("program.json");
+        std::fs::write(&path, "the previous program").unwrap_or_default();
+        let text = "x".repeat(10_000);
+        let result = write_through(&path, &text, |tmp| {
+            Ok(FailsHalfWay {
+                file: std::fs::File::create(tmp)?,
+                limit: 5_000,
+            })
+        });
+        assert!(result.is_err());
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap_or_default(),
+            "the previous program"
+        );
+        assert!(!dir.join(".program.json.tmp-satisfice").exists());
+        // And a whole write replaces it.
+        assert!(write_atomically(&path, &text).is_ok());
+        assert_eq!(std::fs::read_to_string(&path).unwrap_or_default(), text);
         let _ = std::fs::remove_dir_all(&dir);
     }
 

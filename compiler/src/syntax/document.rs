@@ -83,7 +83,9 @@ fn value_node(span: std::ops::Range<usize>, value: &toml::de::DeValue<'_>) -> No
 
 /// The document as JSON for the schema check. Non-finite floats have no JSON form: they are
 /// reported here and replaced by `null`, which the schema then reports as the wrong type only
-/// if no better message exists (the caller drops those duplicates).
+/// if no better message exists (the caller drops those duplicates). The path so far is kept
+/// as borrowed segments and made a [`Path`] only for a value that needs one, so converting
+/// allocates nothing per node beyond the JSON itself.
 pub(super) fn to_json(
     node: &Node,
     id: FileId,
@@ -91,34 +93,74 @@ pub(super) fn to_json(
     diags: &mut Vec<Diagnostic>,
     nonfinite: &mut Vec<Path>,
 ) -> Value {
+    let mut at: Vec<SegRef<'_>> = path
+        .0
+        .iter()
+        .map(|s| match s {
+            Seg::Key(k) => SegRef::Key(k),
+            Seg::Index(i) => SegRef::Index(*i),
+        })
+        .collect();
+    json_of(node, id, &mut at, diags, nonfinite)
+}
+
+/// A path segment that borrows its key.
+#[derive(Clone, Copy)]
+enum SegRef<'a> {
+    Key(&'a str),
+    Index(usize),
+}
+
+fn owned_path(at: &[SegRef<'_>]) -> Path {
+    Path(
+        at.iter()
+            .map(|s| match s {
+                SegRef::Key(k) => Seg::Key((*k).to_owned()),
+                SegRef::Index(i) => Seg::Index(*i),
+            })
+            .collect(),
+    )
+}
+
+fn json_of<'a>(
+    node: &'a Node,
+    id: FileId,
+    at: &mut Vec<SegRef<'a>>,
+    diags: &mut Vec<Diagnostic>,
+    nonfinite: &mut Vec<Path>,
+) -> Value {
     match &node.value {
-        NodeValue::Table(entries) => Value::Object(
-            entries
-                .iter()
-                .map(|e| {
-                    let p = path.key(&e.key);
-                    (e.key.clone(), to_json(&e.value, id, &p, diags, nonfinite))
-                })
-                .collect(),
-        ),
-        NodeValue::Array(items) => Value::Array(
-            items
-                .iter()
-                .enumerate()
-                .map(|(i, v)| to_json(v, id, &path.index(i), diags, nonfinite))
-                .collect(),
-        ),
+        NodeValue::Table(entries) => {
+            let mut map = serde_json::Map::with_capacity(entries.len());
+            for e in entries {
+                at.push(SegRef::Key(&e.key));
+                let v = json_of(&e.value, id, at, diags, nonfinite);
+                at.pop();
+                map.insert(e.key.clone(), v);
+            }
+            Value::Object(map)
+        }
+        NodeValue::Array(items) => {
+            let mut out = Vec::with_capacity(items.len());
+            for (i, v) in items.iter().enumerate() {
+                at.push(SegRef::Index(i));
+                out.push(json_of(v, id, at, diags, nonfinite));
+                at.pop();
+            }
+            Value::Array(out)
+        }
         NodeValue::String(s) | NodeValue::Datetime(s) => Value::String(s.clone()),
         NodeValue::Integer(n) => Value::from(*n),
         NodeValue::Float(f) => match serde_json::Number::from_f64(*f) {
             Some(n) => Value::Number(n),
             None => {
+                let path = owned_path(at);
                 diags.push(
                     Diagnostic::error(Code::NonFinite, format!("`{path}` is not a finite number"))
                         .at(id, node.span.clone(), "infinite or not a number")
                         .help("use a finite number"),
                 );
-                nonfinite.push(path.clone());
+                nonfinite.push(path);
                 Value::Null
             }
         },
