@@ -257,6 +257,8 @@ fn every_code_has_a_test() {
         Code::StaleSchema,
         Code::HostComponentRun,
         Code::AotHostComponent,
+        // Exercised by cli/tests/binary.rs (an environment variable sets the limit).
+        Code::TooLarge,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -107,3 +107,37 @@ values = { a = 0, b = 1, c = 1 }
     assert!(stdout.contains("choice: b"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue #17: a file over the limit on what satisfice reads is refused with a diagnostic
+/// before it is read whole; the limit is `SATISFICE_MAX_FILE_BYTES` (default 256 MiB), and a
+/// file of exactly the limit is read.
+#[test]
+fn files_over_the_size_limit_are_refused() {
+    let file = "heuristics/decisions/decide_on_objects.toml";
+    let size = std::fs::metadata(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../heuristics/decisions/decide_on_objects.toml"
+    ))
+    .unwrap()
+    .len();
+    let with_limit = |limit: u64| {
+        Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .args(["check", file])
+            .env("SATISFICE_MAX_FILE_BYTES", limit.to_string())
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .output()
+            .expect("run satisfice")
+    };
+    let at = with_limit(size);
+    assert_eq!(
+        at.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&at.stderr)
+    );
+    let over = with_limit(size - 1);
+    let stderr = String::from_utf8_lossy(&over.stderr);
+    assert_eq!(over.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("satisfice::io::too-large"), "{stderr}");
+    assert!(stderr.contains("SATISFICE_MAX_FILE_BYTES"), "{stderr}");
+}

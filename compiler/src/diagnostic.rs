@@ -54,6 +54,8 @@ codes! {
     WriteFailed => "io::write",
     /// A file is not valid UTF-8.
     NotUtf8 => "io::not-utf8",
+    /// A file larger than the limit on what satisfice reads (`SATISFICE_MAX_FILE_BYTES`).
+    TooLarge => "io::too-large",
     /// A folder holds no `.toml` files.
     NoManifests => "io::no-manifests",
     /// The text is not valid TOML.

@@ -86,8 +86,9 @@ impl Loaded {
         validators: &Validators,
     ) {
         let name = path.display().to_string();
-        match std::fs::read(path) {
-            Ok(bytes) => {
+        match read_bounded(path) {
+            Ok(Err(size)) => self.diagnostics.push(too_large(&name, size)),
+            Ok(Ok(bytes)) => {
                 let id = self.load_bytes(&name, bytes, validators);
                 if let Some(c) = canonical {
                     self.sources.set_path(id, c);
@@ -353,18 +354,89 @@ pub fn read_text(
     path: &FsPath,
 ) -> Result<(FileId, String), Box<Diagnostic>> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| {
-        let code = if e.kind() == std::io::ErrorKind::NotFound {
-            Code::NotFound
-        } else {
-            Code::ReadFailed
-        };
-        Box::new(
-            Diagnostic::error(code, format!("cannot read `{name}`: {e}"))
-                .help("check the path and the file's permissions"),
-        )
-    })?;
+    let bytes = read_bounded(path)
+        .map_err(|e| {
+            let code = if e.kind() == std::io::ErrorKind::NotFound {
+                Code::NotFound
+            } else {
+                Code::ReadFailed
+            };
+            Box::new(
+                Diagnostic::error(code, format!("cannot read `{name}`: {e}"))
+                    .help("check the path and the file's permissions"),
+            )
+        })?
+        .map_err(|size| Box::new(too_large(&name, size)))?;
     let text = utf8(sources, &name, bytes).map_err(|(_, d)| d)?;
     let id = sources.add(SourceFile::new(name, text.as_str()));
     Ok((id, text))
+}
+
+/// The most bytes satisfice reads from one file (256 MiB), unless the environment variable
+/// `SATISFICE_MAX_FILE_BYTES` says otherwise: a limit that keeps a stray or hostile input
+/// from taking the machine's memory before anything is said about it (a manifest takes about
+/// 35 times its size in memory while it is checked).
+pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
+
+/// The limit in force: `SATISFICE_MAX_FILE_BYTES` when it is a number, else [`MAX_FILE_BYTES`].
+pub fn max_file_bytes() -> u64 {
+    std::env::var("SATISFICE_MAX_FILE_BYTES")
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(MAX_FILE_BYTES)
+}
+
+/// Reads a file, but never more than the limit: its bytes, or (`Err`) at least how large it
+/// is when it is over. Reading stops at the limit, so a file that grows, or a device that
+/// never ends, is refused too.
+fn read_bounded(path: &FsPath) -> std::io::Result<Result<Vec<u8>, u64>> {
+    read_at_most(path, max_file_bytes())
+}
+
+fn read_at_most(path: &FsPath, limit: u64) -> std::io::Result<Result<Vec<u8>, u64>> {
+    use std::io::Read as _;
+    let file = std::fs::File::open(path)?;
+    let declared = file.metadata().map(|m| m.len()).unwrap_or(0);
+    if declared > limit {
+        return Ok(Err(declared));
+    }
+    let mut bytes = Vec::with_capacity(declared as usize);
+    file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > limit {
+        return Ok(Err(bytes.len() as u64));
+    }
+    Ok(Ok(bytes))
+}
+
+fn too_large(name: &str, size: u64) -> Diagnostic {
+    let limit = max_file_bytes();
+    let size = if size > limit.saturating_add(1) {
+        format!("{size} bytes")
+    } else {
+        "more bytes".to_owned()
+    };
+    Diagnostic::error(
+        Code::TooLarge,
+        format!("`{name}` has {size} than the {limit} satisfice reads from a file"),
+    )
+    .help("check that it is the file you meant; to read larger files, set SATISFICE_MAX_FILE_BYTES to a number of bytes")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_file_is_read_up_to_the_limit_and_refused_beyond_it() {
+        let dir = std::env::temp_dir().join(format!("satisfice-limit-{}", std::process::id()));
+        let _ = std::fs::create_dir_all(&dir);
+        let path = dir.join("ten.toml");
+        let _ = std::fs::write(&path, "0123456789");
+        assert_eq!(
+            read_at_most(&path, 10).ok(),
+            Some(Ok(b"0123456789".to_vec()))
+        );
+        assert_eq!(read_at_most(&path, 9).ok(), Some(Err(10)));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
