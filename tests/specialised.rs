@@ -25,14 +25,17 @@
 use std::collections::BTreeSet;
 
 use satisfice::compiler::Catalog;
-use satisfice::compiler::manifest::{
-    Alternatives, CueDecl, Gap, QualityRelation, QualityRequirement, Requirements,
-};
+use satisfice::compiler::manifest::{Alternatives, Gap};
 use satisfice::engine::{
     Cue, CueError, Event, Machine, NoObserver, Observer, Options, Rng, TableCue, Trace,
     ValidProgram,
 };
 use satisfice::tournament::Tournament;
+
+#[path = "aot/src/random_gap.rs"]
+mod random_gap;
+
+use random_gap::{pick, random_gap};
 
 thread_local! {
     /// How many runs observed by a skipping tally skipped repeated iterations.
@@ -41,21 +44,6 @@ thread_local! {
 
 /// Values with many ties, signed zeros, negatives and large magnitudes.
 const VALUES: [f64; 10] = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, 2.0, 0.0, 1e300, -1e300];
-const VALIDITIES: [Option<f64>; 7] = [
-    None,
-    Some(0.3),
-    Some(0.5),
-    Some(0.6),
-    Some(0.6),
-    Some(0.8),
-    Some(1.0),
-];
-const WEIGHTS: [f64; 5] = [1.0, 0.5, 2.0, -1.0, 0.0];
-
-fn pick<T: Copy>(rng: &mut Rng, items: &[T]) -> T {
-    items[rng.below(items.len() as u64) as usize]
-}
-
 /// A cue that draws one value per alternative from the run's generator.
 struct Drawn;
 
@@ -107,47 +95,12 @@ impl Cue for Host {
 
 /// A random problem: the gap, and a table per cue (`None`: a drawn cue).
 fn problem(rng: &mut Rng) -> (Gap, Vec<Option<Vec<f64>>>) {
-    let alternatives = if rng.below(2) == 0 {
-        2
-    } else {
-        1 + rng.below(6) as usize
+    let gap = random_gap(rng);
+    let alternatives = match &gap.alternatives {
+        Alternatives::List(names) => names.len(),
+        Alternatives::From(_) => 0,
     };
-    let cues = 1 + rng.below(5) as usize;
-    let decls: Vec<CueDecl> = (0..cues)
-        .map(|j| CueDecl {
-            id: format!("/c{j}"),
-            about: None,
-            validity: pick(rng, &VALIDITIES),
-            weight: Some(pick(rng, &WEIGHTS)),
-            meta: None,
-        })
-        .collect();
-    let quality = if rng.below(5) == 0 {
-        vec![QualityRequirement {
-            cue: format!("/c{}", rng.below(cues as u64)),
-            rel: pick(
-                rng,
-                &[
-                    QualityRelation::Above,
-                    QualityRelation::AtLeast,
-                    QualityRelation::Below,
-                    QualityRelation::AtMost,
-                ],
-            ),
-            value: pick(rng, &[0.0, 0.5, 1.0]),
-        }]
-    } else {
-        Vec::new()
-    };
-    let gap = Gap {
-        alternatives: Alternatives::List((0..alternatives).map(|i| format!("a{i}")).collect()),
-        cues: decls,
-        requirements: Requirements {
-            size: None,
-            quality,
-        },
-    };
-    let tables = (0..cues)
+    let tables = (0..gap.cues.len())
         .map(|_| {
             (rng.below(8) != 0).then(|| (0..alternatives).map(|_| pick(rng, &VALUES)).collect())
         })

@@ -46,6 +46,24 @@ fn gap(n: usize) -> Gap {
     }
 }
 
+/// A heuristic with every slot left to the compiler.
+fn open_heuristic() -> &'static Heuristic {
+    static OPEN: std::sync::OnceLock<Heuristic> = std::sync::OnceLock::new();
+    OPEN.get_or_init(|| {
+        let slots = [
+            "update_alternatives",
+            "update_cues",
+            "assess",
+            "aggregate",
+            "order",
+            "take",
+            "accept",
+        ];
+        let text: String = slots.iter().map(|s| format!("{s} = \"?\"\n")).collect();
+        toml::from_str(&text).unwrap()
+    })
+}
+
 /// Everything one seed decides, as JSON: the room decision by the machine and ahead of
 /// time, the objects decision, and a decision assembled for a fresh gap of the seed's size.
 fn decide(
@@ -68,11 +86,9 @@ fn decide(
         .run(objects, &objects_binding, &mut world.as_dyn(), seed)
         .owned();
     let n = 2 + (seed % 5) as usize;
-    let heuristic: Heuristic = toml::from_str(
-        "update_alternatives = \"?\"\nupdate_cues = \"?\"\nassess = \"?\"\naggregate = \"?\"\norder = \"?\"\ntake = \"?\"\naccept = \"?\"\n",
-    )
-    .unwrap();
-    let fresh = catalog.assemble("fresh", &gap(n), &heuristic).unwrap();
+    let fresh = catalog
+        .assemble("fresh", &gap(n), open_heuristic())
+        .unwrap();
     let binding = fresh.bind(["/x", "/y"]).unwrap();
     let mut x = TableCue::new(
         (0..n)

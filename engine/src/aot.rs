@@ -23,7 +23,9 @@
 use crate::RejectReason;
 use crate::components::{self, Scratch};
 use crate::cue::{Cue, CueError};
-use crate::machine::{Decision, Memory, Options, entry_alternatives};
+use crate::machine::{
+    Decision, Memory, Options, chosen_cues, entry_alternatives, previous_working_set, unused_cues,
+};
 use crate::program::{
     Accept, Aggregate, CueOrder, KeepPolicy, Order, QualityBound, SignedPolicy, SubProgramId, Take,
 };
@@ -282,16 +284,20 @@ pub struct Frame {
     iterations: u32,
 }
 
-/// The previous working set for an UPDATE_CUES that reuses it, or nothing.
-#[inline]
-fn previous<'a>(w: &[u32], w_prev: &'a mut Vec<u32>, reuse: bool) -> &'a [u32] {
-    if reuse {
-        w_prev.clear();
-        w_prev.extend_from_slice(w);
-        w_prev
-    } else {
-        &[]
-    }
+/// Host cue `j`'s column on `choice`, appended to `m` and checked as the machine checks it
+/// ([`components::check_answer`]).
+#[inline(always)]
+fn host_column<C: Cues + ?Sized>(
+    cues: &mut C,
+    j: usize,
+    choice: &[u32],
+    rng: &mut Rng,
+    m: &mut Vec<f64>,
+) -> Result<(), CueError> {
+    let start = m.len();
+    let finite = cues.always_finite(j);
+    cues.evaluate(j, choice, rng, m)?;
+    components::check_answer(finite, m, start, choice)
 }
 
 #[doc(hidden)]
@@ -421,13 +427,7 @@ impl Frame {
         j: usize,
         info: &CueInfo,
     ) -> Result<(), RejectReason> {
-        let start = self.m.len();
-        let finite = cues.always_finite(j);
-        let checked = match cues.evaluate(j, &self.c, &mut x.rng, &mut self.m) {
-            Ok(()) if finite => components::check_length(&self.m, start, &self.c),
-            Ok(()) => components::check_column(&self.m, start, &self.c),
-            Err(e) => Err(e),
-        };
+        let checked = host_column(cues, j, &self.c, &mut x.rng, &mut self.m);
         self.assessed(checked, info)
     }
 
@@ -441,13 +441,7 @@ impl Frame {
         info: &CueInfo,
         choice: &[u32],
     ) -> Result<(), RejectReason> {
-        let start = self.m.len();
-        let finite = cues.always_finite(j);
-        let checked = match cues.evaluate(j, choice, &mut x.rng, &mut self.m) {
-            Ok(()) if finite => components::check_length(&self.m, start, choice),
-            Ok(()) => components::check_column(&self.m, start, choice),
-            Err(e) => Err(e),
-        };
+        let checked = host_column(cues, j, choice, &mut x.rng, &mut self.m);
         self.assessed(checked, info)
     }
 
@@ -517,7 +511,7 @@ impl Frame {
     /// worked out by the compiler.
     #[inline(always)]
     pub fn fetch(&mut self, order: &[u32], reuse: bool, iter_add: usize) {
-        let prev = previous(&self.w, &mut self.w_prev, reuse);
+        let prev = previous_working_set(&self.w, &mut self.w_prev, reuse);
         self.w_fresh = prev.len();
         if order.is_empty() {
             components::fetch(reuse, iter_add, prev, &mut self.used, &mut self.w);
@@ -544,7 +538,7 @@ impl Frame {
         reuse: bool,
         iter_add: usize,
     ) {
-        let prev = previous(&self.w, &mut self.w_prev, reuse);
+        let prev = previous_working_set(&self.w, &mut self.w_prev, reuse);
         self.w_fresh = prev.len();
         let memory = if order == CueOrder::Last {
             self.remembers = true;
@@ -588,16 +582,12 @@ impl Frame {
         let Some(child) = deeper.first_mut() else {
             return Err(RejectReason::NestingTooDeep);
         };
-        child.alt_map.clear();
-        child.meta_validity.clear();
-        for (j, used) in self.used.iter().enumerate() {
-            if !used {
-                child.alt_map.push(j as u32);
-                child
-                    .meta_validity
-                    .push(validities.get(j).copied().unwrap_or(f64::NAN));
-            }
-        }
+        unused_cues(
+            &self.used,
+            |j| validities.get(j).copied().unwrap_or(f64::NAN),
+            &mut child.alt_map,
+            &mut child.meta_validity,
+        );
         child.alternatives = child.alt_map.len();
         child.parent_names = names;
         x.nested_runs += 1;
@@ -615,14 +605,7 @@ impl Frame {
         match result {
             Ok(()) => {
                 if let Some(child) = deeper.first() {
-                    for &a in &child.taken {
-                        if let Some(&cue) = child.alt_map.get(a as usize) {
-                            self.w.push(cue);
-                            if let Some(flag) = self.used.get_mut(cue as usize) {
-                                *flag = true;
-                            }
-                        }
-                    }
+                    chosen_cues(&child.taken, &child.alt_map, &mut self.w, &mut self.used);
                 }
                 Ok(())
             }
@@ -639,43 +622,22 @@ impl Frame {
         cues: &mut C,
         gap: &[CueInfo],
     ) -> Result<(), RejectReason> {
-        self.m.clear();
-        self.weights.clear();
-        for &j in &self.w {
-            let Some(info) = gap.get(j as usize) else {
+        self.clear_m();
+        // By index: each cue's step borrows the frame.
+        for k in 0..self.w.len() {
+            let Some(j) = self.w.get(k).map(|&j| j as usize) else {
+                break;
+            };
+            let Some(info) = gap.get(j) else {
                 return Err(RejectReason::Malformed {
                     message: "a cue index is out of range".to_owned(),
                 });
             };
-            let evaluated = if info.meta {
-                for &a in &self.c {
-                    let v = self
-                        .meta_validity
-                        .get(a as usize)
-                        .copied()
-                        .unwrap_or(f64::NAN);
-                    if v.is_nan() {
-                        return Err(self.no_validity(a, info));
-                    }
-                    self.m.push(v);
-                }
-                Ok(())
+            if info.meta {
+                self.assess_meta(info)?;
             } else {
-                let start = self.m.len();
-                let finite = cues.always_finite(j as usize);
-                match cues.evaluate(j as usize, &self.c, &mut x.rng, &mut self.m) {
-                    Ok(()) if finite => components::check_length(&self.m, start, &self.c),
-                    Ok(()) => components::check_column(&self.m, start, &self.c),
-                    Err(e) => Err(e),
-                }
-            };
-            if let Err(e) = evaluated {
-                return Err(RejectReason::CueFailed {
-                    cue: info.name.to_owned(),
-                    message: e.message,
-                });
+                self.assess_cue(x, cues, j, info)?;
             }
-            self.weights.push(info.weight);
         }
         Ok(())
     }

@@ -204,6 +204,14 @@ pub fn assess_column(
     let start = m.len();
     let finite = cue.always_finite();
     cue.evaluate(choice, rng, m)?;
+    check_answer(finite, m, start, choice)
+}
+
+/// The check of a cue's answer appended to `m` from `start`: its length only when the cue
+/// says its values are always finite ([`check_length`]), else every value too
+/// ([`check_column`]).
+#[inline]
+pub fn check_answer(finite: bool, m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueError> {
     if finite {
         check_length(m, start, choice)
     } else {

@@ -238,7 +238,11 @@ impl Frame {
 /// The previous working set for an UPDATE_CUES that reuses it (copied into `w_prev`, since
 /// the step rewrites `w`), or nothing.
 #[inline]
-fn previous_working_set<'a>(w: &[u32], w_prev: &'a mut Vec<u32>, reuse: bool) -> &'a [u32] {
+pub(crate) fn previous_working_set<'a>(
+    w: &[u32],
+    w_prev: &'a mut Vec<u32>,
+    reuse: bool,
+) -> &'a [u32] {
     if reuse {
         w_prev.clear();
         w_prev.extend_from_slice(w);
@@ -942,6 +946,40 @@ fn extended_step<O: Observer>(
     Ok(())
 }
 
+/// `take_the_best`'s alternatives: the caller's cues not `used` yet (into `alt_map`), with
+/// their validities (NaN for none).
+#[inline(always)]
+pub(crate) fn unused_cues(
+    used: &[bool],
+    validity: impl Fn(usize) -> f64,
+    alt_map: &mut Vec<u32>,
+    meta_validity: &mut Vec<f64>,
+) {
+    alt_map.clear();
+    meta_validity.clear();
+    for (j, used) in used.iter().enumerate() {
+        if !used {
+            alt_map.push(j as u32);
+            meta_validity.push(validity(j));
+        }
+    }
+}
+
+/// `take_the_best`'s choice (alternatives of the meta-decision, which are the caller's cues
+/// `alt_map`) appended to the caller's working set `w`, each marked used. (Generated code
+/// calls it; the machine's `take_the_best` writes the same loop in place.)
+#[inline(always)]
+pub(crate) fn chosen_cues(taken: &[u32], alt_map: &[u32], w: &mut Vec<u32>, used: &mut [bool]) {
+    for &a in taken {
+        if let Some(&cue) = alt_map.get(a as usize) {
+            w.push(cue);
+            if let Some(flag) = used.get_mut(cue as usize) {
+                *flag = true;
+            }
+        }
+    }
+}
+
 /// UPDATE_CUES (`take_the_best`): runs the meta-decision over the unused cues in the next
 /// frame and takes its choice as W.
 fn take_the_best<O: Observer>(
@@ -961,15 +999,15 @@ fn take_the_best<O: Observer>(
     let Some(child) = deeper.first_mut() else {
         return Err(RejectReason::NestingTooDeep);
     };
-    child.alt_map.clear();
-    child.meta_validity.clear();
-    for (j, used) in frame.used.iter().enumerate() {
-        if !used {
-            child.alt_map.push(j as u32);
+    unused_cues(
+        &frame.used,
+        |j| {
             let validity = sub.gap.cues.get(j).and_then(|c| c.validity);
-            child.meta_validity.push(validity.unwrap_or(f64::NAN));
-        }
-    }
+            validity.unwrap_or(f64::NAN)
+        },
+        &mut child.alt_map,
+        &mut child.meta_validity,
+    );
     child.alternatives = child.alt_map.len();
     child.parent = Some(id);
     run.nested_runs += 1;
@@ -981,6 +1019,8 @@ fn take_the_best<O: Observer>(
     match result {
         Ok(()) => {
             if let Some(child) = deeper.first() {
+                // `chosen_cues`, written in place: calling it here cost Decide-On-Room 2.5%
+                // more instructions (6474 -> 6640 per decision, callgrind).
                 for &a in &child.taken {
                     if let Some(&cue) = child.alt_map.get(a as usize) {
                         frame.w.push(cue);

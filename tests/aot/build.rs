@@ -17,90 +17,19 @@ use std::path::PathBuf;
 
 use satisfice_compiler::Catalog;
 use satisfice_compiler::aot::{RustOptions, rust_module};
-use satisfice_compiler::manifest::{
-    Alternatives, CueDecl, Gap, QualityRelation, QualityRequirement, Requirements,
-};
+use satisfice_compiler::manifest::{Alternatives, Gap};
 use satisfice_compiler::model::Candidate;
 use satisfice_compiler::search::{Flow, full_domains, search};
 use satisfice_compiler::select::{Selection, Why};
 use satisfice_engine::Rng;
-use satisfice_engine::program::{Step, SubProgramId, UpdateCues};
 
-const VALIDITIES: [Option<f64>; 7] = [
-    None,
-    Some(0.3),
-    Some(0.5),
-    Some(0.6),
-    Some(0.6),
-    Some(0.8),
-    Some(1.0),
-];
-const WEIGHTS: [f64; 5] = [1.0, 0.5, 2.0, -1.0, 0.0];
-
-fn pick<T: Copy>(rng: &mut Rng, items: &[T]) -> T {
-    items[rng.below(items.len() as u64) as usize]
-}
-
-/// A random gap: one to six alternatives (two half the time, as in the tournament), one to
-/// five cues with validities and weights, now and then a quality requirement.
-fn gap(rng: &mut Rng) -> Gap {
-    let alternatives = if rng.below(2) == 0 {
-        2
-    } else {
-        1 + rng.below(6) as usize
-    };
-    let cues = 1 + rng.below(5) as usize;
-    let quality = if rng.below(5) == 0 {
-        vec![QualityRequirement {
-            cue: format!("/c{}", rng.below(cues as u64)),
-            rel: pick(
-                rng,
-                &[
-                    QualityRelation::Above,
-                    QualityRelation::AtLeast,
-                    QualityRelation::Below,
-                    QualityRelation::AtMost,
-                ],
-            ),
-            value: pick(rng, &[0.0, 0.5, 1.0]),
-        }]
-    } else {
-        Vec::new()
-    };
-    Gap {
-        alternatives: Alternatives::List((0..alternatives).map(|i| format!("a{i}")).collect()),
-        cues: (0..cues)
-            .map(|j| CueDecl {
-                id: format!("/c{j}"),
-                about: None,
-                validity: pick(rng, &VALIDITIES),
-                weight: Some(pick(rng, &WEIGHTS)),
-                meta: None,
-            })
-            .collect(),
-        requirements: Requirements {
-            size: None,
-            quality,
-        },
-    }
-}
-
-/// A step as the coverage lists name it (a meta-decision's sub-program as 0, as the library
-/// model lowers it).
-fn step_name(step: Step) -> String {
-    match step {
-        Step::UpdateCues(UpdateCues::TakeTheBest { .. }) => format!(
-            "{:?}",
-            Step::UpdateCues(UpdateCues::TakeTheBest {
-                decision: SubProgramId(0)
-            })
-        ),
-        s => format!("{s:?}"),
-    }
-}
+include!("src/random_gap.rs");
+include!("src/step_name.rs");
 
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
+    println!("cargo:rerun-if-changed=src/step_name.rs");
+    println!("cargo:rerun-if-changed=src/random_gap.rs");
     println!("cargo:rerun-if-env-changed=SATISFICE_AOT_CASES");
     let cases: usize = std::env::var("SATISFICE_AOT_CASES")
         .ok()
@@ -125,7 +54,7 @@ fn main() {
         .collect();
     let mut rng = Rng::new(0x0A07_0000_0016);
     let mut covered = BTreeSet::new();
-    let mut chosen: Vec<(usize, Gap, u32)> = Vec::new();
+    let mut chosen: Vec<(usize, Gap)> = Vec::new();
     let mut attempts = 0usize;
     // Random draws first, then the first assembly with each step not seen yet.
     let mut wanted = every.iter();
@@ -152,7 +81,7 @@ fn main() {
         // A gap the assembly compiles for (some need, say, validities or a second cue).
         let mut assembled = None;
         for _ in 0..20 {
-            let g = gap(&mut rng);
+            let g = random_gap(&mut rng);
             let bound = 1 + rng.below(12) as u32;
             let selection = Selection {
                 slots: field[index].clone(),
@@ -183,7 +112,7 @@ fn main() {
         .unwrap();
         std::fs::write(out.join(format!("c{i}.rs")), module).unwrap();
         std::fs::write(out.join(format!("c{i}.json")), program.to_json()).unwrap();
-        chosen.push((index, g, 0));
+        chosen.push((index, g));
     }
     let mut text = String::new();
     for i in 0..chosen.len() {
@@ -196,7 +125,7 @@ fn main() {
         .unwrap();
     }
     text.push_str("/// Every generated program.\npub static CASES: &[Case] = &[\n");
-    for (i, (index, g, _)) in chosen.iter().enumerate() {
+    for (i, (index, g)) in chosen.iter().enumerate() {
         let Alternatives::List(names) = &g.alternatives else {
             unreachable!()
         };

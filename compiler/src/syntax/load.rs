@@ -410,14 +410,15 @@ fn read_at_most(path: &FsPath, limit: u64) -> std::io::Result<Result<Vec<u8>, u6
 
 fn too_large(name: &str, size: u64) -> Diagnostic {
     let limit = max_file_bytes();
+    // Past the limit, reading stops at limit + 1 bytes: the size is known only from metadata.
     let size = if size > limit.saturating_add(1) {
-        format!("{size} bytes")
+        format!(" ({size} bytes)")
     } else {
-        "more bytes".to_owned()
+        String::new()
     };
     Diagnostic::error(
         Code::TooLarge,
-        format!("`{name}` has {size} than the {limit} satisfice reads from a file"),
+        format!("`{name}` is larger{size} than the {limit} bytes satisfice reads from a file"),
     )
     .help("check that it is the file you meant; to read larger files, set SATISFICE_MAX_FILE_BYTES to a number of bytes")
 }

@@ -64,4 +64,6 @@ impl satisfice_engine::aot::Cues for Problem {
     }
 }
 
+include!("step_name.rs");
+
 include!(concat!(env!("OUT_DIR"), "/cases.rs"));

@@ -15,9 +15,8 @@
 
 use std::collections::BTreeSet;
 
-use satisfice_aot_tests::{CASES, EVERY_STEP, Problem};
+use satisfice_aot_tests::{CASES, EVERY_STEP, Problem, step_name};
 use satisfice_engine::aot::State;
-use satisfice_engine::program::{Step, SubProgramId, UpdateCues};
 use satisfice_engine::{Cue, CueError, Machine, Options, Rng, TableCue, ValidProgram};
 
 const VALUES: [f64; 10] = [0.0, -0.0, 1.0, 1.0, -1.0, 0.5, 2.0, 0.0, 1e300, -1e300];
@@ -54,18 +53,6 @@ fn tables(rng: &mut Rng, alternatives: usize, cues: usize) -> Vec<Option<Vec<f64
             ),
         })
         .collect()
-}
-
-fn step_name(step: Step) -> String {
-    match step {
-        Step::UpdateCues(UpdateCues::TakeTheBest { .. }) => format!(
-            "{:?}",
-            Step::UpdateCues(UpdateCues::TakeTheBest {
-                decision: SubProgramId(0)
-            })
-        ),
-        s => format!("{s:?}"),
-    }
 }
 
 #[test]
