@@ -8,8 +8,8 @@ Usage: python3 scripts/environments.py [DATA_DIR] [OUT_DIR]
 Cells written as NumPy reprs (`np.float64(1.5)`) are cleaned into OUT_DIR first (the
 tournament itself rejects them with a diagnostic). Every run uses --binarize median (the
 study's coding) and --shuffle (some files are sorted by the criterion). Fitting runs the whole
-field; cross-validation runs 100 repeats, the field too except for the environments listed in
-FIELD_CV_REPEATS, whose field is cross-validated over fewer repeats (named heuristics: 100).
+field; cross-validation runs 100 repeats, of the named heuristics and of the field. Reports
+already in OUT_DIR are reused, so an interrupted run picks up where it stopped.
 """
 import json
 import os
@@ -21,8 +21,6 @@ import tomllib
 DATA = sys.argv[1] if len(sys.argv) > 1 else "../shared/data/environments"
 OUT = sys.argv[2] if len(sys.argv) > 2 else "target/environments"
 BIN = os.environ.get("SATISFICE", "target/release/satisfice")
-# Environments whose field is too large to cross-validate 100 times in one sitting here.
-FIELD_CV_REPEATS = {"bodyfat": 10, "obesity": 10}
 NAMED = ["take_the_best", "minimalist", "dawes", "franklin", "regression"]
 
 
@@ -61,10 +59,8 @@ def main():
         fit = run(env, csv, [], os.path.join(OUT, f"{name}.fit.json"))
         cv_named = run(env, csv, ["--cv", "--repeats", "100", "--named-only"],
                        os.path.join(OUT, f"{name}.cv-named.json"))
-        field_repeats = FIELD_CV_REPEATS.get(name, 100)
-        cv = run(env, csv, ["--cv", "--repeats", str(field_repeats)],
-                 os.path.join(OUT, f"{name}.cv.json"))
-        rows.append((env, fit, cv_named, cv, field_repeats))
+        cv = run(env, csv, ["--cv", "--repeats", "100"], os.path.join(OUT, f"{name}.cv.json"))
+        rows.append((env, fit, cv_named, cv))
     print_tables(rows)
 
 
@@ -76,7 +72,7 @@ def print_tables(rows):
     print("| environment | objects | cues | " + " | ".join(NAMED) + " | field best | TTB rank | seconds |")
     print("|---|---:|---:|" + "---:|" * (len(NAMED) + 3))
     sums = {k: [0.0, 0.0] for k in NAMED + ["best"]}
-    for env, fit, cv_named, cv, field_repeats in rows:
+    for env, fit, cv_named, cv in rows:
         f, c = named(fit), named(cv_named)
         cells = []
         for k in NAMED:
@@ -88,11 +84,10 @@ def print_tables(rows):
         sums["best"][0] += best_fit
         sums["best"][1] += best_cv
         rank = named(cv)["take_the_best"]["rank"]
-        star = "" if field_repeats == 100 else f" ({field_repeats} rep.)"
         seconds = fit["seconds"] + cv_named["seconds"] + cv["seconds"]
         print(f"| {env['name']} | {fit['environment']['objects']} | {len(fit['environment']['cues'])} | "
               + " | ".join(cells)
-              + f" | {best_fit:.1f} / {best_cv:.1f}{star} | {named(fit)['take_the_best']['rank']} / {rank} | {seconds:.0f} |")
+              + f" | {best_fit:.1f} / {best_cv:.1f} | {named(fit)['take_the_best']['rank']} / {rank} | {seconds:.0f} |")
     n = len(rows)
     print("| **mean** | | | " + " | ".join(f"**{sums[k][0]/n:.1f} / {sums[k][1]/n:.1f}**" for k in NAMED)
           + f" | **{sums['best'][0]/n:.1f} / {sums['best'][1]/n:.1f}** | | |")
@@ -100,7 +95,7 @@ def print_tables(rows):
     print("| environment | " + " | ".join(NAMED) + " |")
     print("|---|" + "---:|" * len(NAMED))
     fr = {k: 0.0 for k in NAMED}
-    for env, fit, cv_named, cv, _ in rows:
+    for env, fit, cv_named, cv in rows:
         c = named(cv_named)
         for k in NAMED:
             fr[k] += c[k]["frugality"]

@@ -4,8 +4,9 @@
 //! run on random problems (random numbers of alternatives, cue values with many ties, zeros
 //! and negatives). An assembly the compiler calls admissible must never accept a choice that
 //! breaks the requirement; one whose sizes are empty ("can never accept") must never accept.
-//! CI runs a sample; `SATISFICE_SOUNDNESS_ALL=1 cargo test --release --test soundness` runs
-//! every one of the 15552 assemblies for every gap.
+//! `cargo test` runs every 53rd assembly; `SATISFICE_SOUNDNESS_ALL=1 cargo test --release --test
+//! soundness` runs every assembly of every shipped library (the union's 208896) for every gap,
+//! on all cores, in about 7 s on two; `.ci/run` runs it that way.
 
 #![allow(
     clippy::unwrap_used,
@@ -91,9 +92,61 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
         ),
         (None, Some((QualityRelation::Below, 1.0))),
     ];
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
+    let totals: Vec<[u64; 3]> = std::thread::scope(|scope| {
+        let workers: Vec<_> = (0..threads as u64)
+            .map(|worker| {
+                let (lib, gaps, ttb, ttb_selection) = (lib, &gaps, &ttb, &ttb_selection);
+                scope.spawn(move || {
+                    sweep(
+                        lib,
+                        gaps,
+                        ttb,
+                        ttb_selection,
+                        stride,
+                        problems,
+                        worker,
+                        threads as u64,
+                    )
+                })
+            })
+            .collect();
+        workers.into_iter().map(|w| w.join().unwrap()).collect()
+    });
+    let [checked_admissible, checked_never, accepted] = totals
+        .iter()
+        .fold([0u64; 3], |a, t| [a[0] + t[0], a[1] + t[1], a[2] + t[2]]);
+    eprintln!(
+        "soundness: one assembly in {stride} of {} gaps on {problems} problems each: \
+         {checked_admissible} admissible and {checked_never} never-accepting assemblies checked, \
+         {accepted} accepted runs held to their requirement ({threads} threads)",
+        gaps.len()
+    );
+    assert!(checked_admissible > 100, "{checked_admissible}");
+    assert!(checked_never > 10, "{checked_never}");
+    // The promises were put to the test: many admissible runs accepted a choice.
+    assert!(accepted > 1000, "{accepted}");
+}
+
+type GapSpec = (Option<(SizeRelation, u32)>, Option<(QualityRelation, f64)>);
+
+/// Runs this worker's share (every `workers`-th sampled assembly) of every gap's assemblies;
+/// returns how many admissible and never-accepting assemblies it checked and how many runs
+/// of admissible ones accepted.
+#[allow(clippy::too_many_arguments, reason = "a test's plumbing")]
+fn sweep(
+    lib: &satisfice::compiler::model::Library,
+    gaps: &[GapSpec],
+    ttb: &satisfice::compiler::manifest::DecisionManifest,
+    ttb_selection: &Selection,
+    stride: u64,
+    problems: u64,
+    worker: u64,
+    workers: u64,
+) -> [u64; 3] {
     let mut machine = Machine::new();
     let (mut checked_admissible, mut checked_never, mut accepted) = (0u64, 0u64, 0u64);
-    for (size, quality) in gaps {
+    for &(size, quality) in gaps {
         let gap = gap(size, quality);
         let requirement = Requirement::of(&gap).unwrap();
         let options = lib
@@ -105,9 +158,12 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
             index += 1;
             let admissible = requirement.admits(assembly);
             let never = sizes_of(assembly).is_empty();
-            if index % stride != 0 || !(admissible || never) {
+            if index % stride != 0 || (index / stride) % workers != worker || !(admissible || never)
+            {
                 return Flow::Continue;
             }
+            // Each program has its own Take-The-Last memory; drop the last one's.
+            machine.forget();
             let slots: [Candidate; 7] = std::array::from_fn(|s| Candidate {
                 choice: assembly[s].clone(),
                 nested: lib.components[assembly[s].component]
@@ -131,7 +187,7 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
                 Lowerable {
                     name: "take_the_best",
                     gap: &ttb.gap,
-                    selection: &ttb_selection,
+                    selection: ttb_selection,
                     max_iterations: None,
                 },
             ];
@@ -194,8 +250,5 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
             Flow::Continue
         });
     }
-    assert!(checked_admissible > 100, "{checked_admissible}");
-    assert!(checked_never > 10, "{checked_never}");
-    // The promises were put to the test: many admissible runs accepted a choice.
-    assert!(accepted > 1000, "{accepted}");
+    [checked_admissible, checked_never, accepted]
 }

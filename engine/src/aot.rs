@@ -134,7 +134,7 @@ impl State {
 
     /// Forgets every cue order Take-The-Last remembered ([`crate::Machine::forget`]).
     pub fn forget(&mut self) {
-        self.memory.orders.clear();
+        self.memory.clear();
     }
 
     /// Runs a generated program's entry decision `entry` with `frames` nesting depths; the

@@ -26,6 +26,7 @@ use crate::program::{
 use crate::rng::Rng;
 use crate::special;
 use crate::valid::{Binding, ValidProgram};
+use std::collections::HashMap;
 
 /// The outcome of a run, borrowing the machine's buffers.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -102,25 +103,18 @@ pub struct Machine {
 }
 
 /// What Take-The-Last remembers between runs: for each validated program and decision, the
-/// cue order its next run starts from.
+/// cue order its next run starts from. Keyed by hash, so a machine that has run many programs
+/// (a tournament, a soundness sweep) finds each order in constant time; `forget` empties it.
 #[derive(Debug, Default)]
 pub(crate) struct Memory {
-    pub(crate) orders: Vec<Remembered>,
-}
-
-#[derive(Debug)]
-pub(crate) struct Remembered {
-    program: u64,
-    decision: u32,
-    order: Vec<u32>,
+    orders: HashMap<(u64, u32), Vec<u32>>,
 }
 
 impl Memory {
     pub(crate) fn order(&self, program: u64, decision: SubProgramId) -> &[u32] {
         self.orders
-            .iter()
-            .find(|r| r.program == program && r.decision == decision.0)
-            .map_or(&[], |r| r.order.as_slice())
+            .get(&(program, decision.0))
+            .map_or(&[], |order| order.as_slice())
     }
 
     /// Moves the cues that decided to the front of the remembered order (which starts as gap
@@ -132,27 +126,19 @@ impl Memory {
         cues: usize,
         deciding: &[u32],
     ) {
-        let index = match self
+        let order = self
             .orders
-            .iter()
-            .position(|r| r.program == program && r.decision == decision.0)
-        {
-            Some(i) => i,
-            None => {
-                self.orders.push(Remembered {
-                    program,
-                    decision: decision.0,
-                    order: (0..cues as u32).collect(),
-                });
-                self.orders.len() - 1
-            }
-        };
-        if let Some(r) = self.orders.get_mut(index) {
-            r.order.retain(|j| !deciding.contains(j));
-            for (k, &j) in deciding.iter().enumerate() {
-                r.order.insert(k.min(r.order.len()), j);
-            }
+            .entry((program, decision.0))
+            .or_insert_with(|| (0..cues as u32).collect());
+        order.retain(|j| !deciding.contains(j));
+        for (k, &j) in deciding.iter().enumerate() {
+            order.insert(k.min(order.len()), j);
         }
+    }
+
+    /// Forgets every remembered order.
+    pub(crate) fn clear(&mut self) {
+        self.orders.clear();
     }
 }
 
@@ -349,7 +335,7 @@ impl Machine {
     /// Forgets every cue order Take-The-Last remembered, so the next run of each decision
     /// starts from gap order again.
     pub fn forget(&mut self) {
-        self.memory.orders.clear();
+        self.memory.clear();
     }
 
     /// Runs `program` with `seed`. `cues` are the host's cues in the order `binding` (from
