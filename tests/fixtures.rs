@@ -259,6 +259,12 @@ fn every_code_has_a_test() {
         Code::AotHostComponent,
         // Exercised by cli/tests/binary.rs (an environment variable sets the limit).
         Code::TooLarge,
+        // Exercised by tests/limits.rs at their edges (a fixture past the default limits
+        // would be megabytes) and by cli/tests/binary.rs through their variables.
+        Code::TooManyAlternatives,
+        Code::TooManyCues,
+        Code::TooManyCueValues,
+        Code::TooManyDecisions,
     ] {
         covered.push(code.as_str().to_owned());
     }

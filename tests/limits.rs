@@ -1,7 +1,8 @@
 //! Limits at their edges (ERRORS.md, "Limits"): how deep TOML and JSON documents may nest
 //! (the parsers' own bounds, reported as syntax errors with the place, never a stack
-//! overflow). The file-size limit is tested on the binary (`cli/tests/binary.rs`), since an
-//! environment variable sets it.
+//! overflow), and how many alternatives, cues, cue values and decisions one check reads. The
+//! file-size limit and the environment variables that set the count limits are tested on the
+//! binary (`cli/tests/binary.rs`).
 
 #![allow(
     clippy::unwrap_used,
@@ -10,7 +11,8 @@
     reason = "tests fail by panicking"
 )]
 
-use satisfice::compiler::check::check_texts;
+use satisfice::compiler::check::{check_texts, check_texts_with};
+use satisfice::compiler::syntax::limits::Limits;
 
 /// The codes a decision whose `extra` key nests arrays `depth` deep gets, as TOML or JSON.
 fn codes(depth: usize, json: bool) -> Vec<String> {
@@ -58,4 +60,180 @@ fn json_nests_a_hundred_and_twenty_six_deep_and_no_deeper() {
     assert!(!refused(126, true));
     assert!(refused(127, true));
     assert!(refused(100_000, true));
+}
+
+/// Every slot left to the compiler.
+const HEURISTIC: &str = "[heuristic]\nupdate_alternatives = \"?\"\nupdate_cues = \"?\"\n\
+    assess = \"?\"\naggregate = \"?\"\norder = \"?\"\ntake = \"?\"\naccept = \"?\"\n";
+
+/// A decision over `alternatives` named alternatives and `cues` cues, and its data file.
+fn decision_and_data(alternatives: usize, cues: usize) -> (String, String) {
+    let names: Vec<String> = (0..alternatives).map(|i| format!("\"a{i}\"")).collect();
+    let cue_decls: String = (0..cues)
+        .map(|c| format!("[[gap.cues]]\nid = \"/c{c}\"\nvalidity = 0.9\n"))
+        .collect();
+    let decision = format!(
+        "kind = \"decision\"\nid = \"pick\"\n[gap]\nalternatives = [{}]\n{cue_decls}\
+         {HEURISTIC}",
+        names.join(", ")
+    );
+    let values: String = (0..alternatives)
+        .map(|i| format!("a{i} = {}", i % 3))
+        .collect::<Vec<_>>()
+        .join(", ");
+    let data: String = (0..cues)
+        .map(|c| format!("[[cues]]\nid = \"/c{c}\"\nvalues = {{ {values} }}\n"))
+        .collect();
+    (
+        decision,
+        format!("kind = \"data\"\ndecision = \"pick\"\n{data}"),
+    )
+}
+
+/// The codes of a check of `texts` under `limits`.
+fn limit_codes(texts: &[(&str, &str)], limits: Limits) -> Vec<String> {
+    check_texts_with(texts, limits)
+        .diagnostics
+        .iter()
+        .map(|d| d.code.as_str().to_owned())
+        .filter(|c| c.starts_with("satisfice::limit::"))
+        .collect()
+}
+
+const LOOSE: Limits = Limits {
+    alternatives: usize::MAX,
+    cues: usize::MAX,
+    cue_values: usize::MAX,
+    decisions: usize::MAX,
+};
+
+#[test]
+fn alternatives_cues_and_cue_values_are_read_up_to_their_limits() {
+    let (decision, data) = decision_and_data(5, 3);
+    let texts = [
+        ("pick.toml", decision.as_str()),
+        ("data.toml", data.as_str()),
+    ];
+    // Without limits the pair checks clean.
+    let clean = check_texts_with(&texts, LOOSE);
+    assert!(clean.diagnostics.is_empty(), "{:?}", clean.diagnostics);
+    // At each limit: nothing said.
+    let at = Limits {
+        alternatives: 5,
+        cues: 3,
+        cue_values: 15,
+        decisions: 1,
+    };
+    assert!(limit_codes(&texts, at).is_empty());
+    // One under: the gap's and the data's alternatives (its `values` tables) are refused.
+    let alternatives = limit_codes(
+        &texts,
+        Limits {
+            alternatives: 4,
+            ..LOOSE
+        },
+    );
+    assert_eq!(
+        alternatives, ["satisfice::limit::alternatives"; 4],
+        "the gap's array and the data's three value tables"
+    );
+    let cues = limit_codes(&texts, Limits { cues: 2, ..LOOSE });
+    assert_eq!(
+        cues, ["satisfice::limit::cues"; 2],
+        "the gap's and the data's"
+    );
+    let values = limit_codes(
+        &texts,
+        Limits {
+            cue_values: 14,
+            ..LOOSE
+        },
+    );
+    assert_eq!(values, ["satisfice::limit::cue-values"]);
+}
+
+#[test]
+fn a_limit_is_reported_at_the_array_that_is_too_long_with_what_to_set() {
+    let (decision, _) = decision_and_data(5, 1);
+    let checked = check_texts_with(
+        &[("pick.toml", decision.as_str())],
+        Limits {
+            alternatives: 4,
+            ..LOOSE
+        },
+    );
+    let d = checked
+        .diagnostics
+        .iter()
+        .find(|d| d.code.as_str() == "satisfice::limit::alternatives")
+        .expect("the limit is reported");
+    let span = d.primary.as_ref().expect("at a place").span.clone();
+    assert!(decision[span].starts_with("[\"a0\""));
+    assert!(
+        d.help
+            .as_deref()
+            .unwrap_or("")
+            .contains("SATISFICE_MAX_ALTERNATIVES")
+    );
+    // Refused before the schema check: nothing else is said about the file.
+    assert_eq!(checked.diagnostics.len(), 1, "{:?}", checked.diagnostics);
+}
+
+#[test]
+fn decisions_are_loaded_up_to_the_limit_and_said_once_beyond_it() {
+    let texts: Vec<(String, String)> = (0..4)
+        .map(|i| {
+            (
+                format!("d{i}.toml"),
+                format!(
+                    "kind = \"decision\"\nid = \"d{i}\"\n[gap]\nalternatives = [\"a\", \"b\"]\n\
+                     [[gap.cues]]\nid = \"/c\"\nvalidity = 0.9\n{HEURISTIC}"
+                ),
+            )
+        })
+        .collect();
+    let texts: Vec<(&str, &str)> = texts
+        .iter()
+        .map(|(a, b)| (a.as_str(), b.as_str()))
+        .collect();
+    let at = |decisions| limit_codes(&texts, Limits { decisions, ..LOOSE });
+    assert!(at(4).is_empty());
+    // The built-in decisions (take_the_best) do not count against it.
+    assert!(
+        check_texts_with(
+            &texts,
+            Limits {
+                decisions: 4,
+                ..LOOSE
+            }
+        )
+        .diagnostics
+        .iter()
+        .all(|d| !d.code.as_str().starts_with("satisfice::limit"))
+    );
+    assert_eq!(at(3), ["satisfice::limit::decisions"]);
+    assert_eq!(at(1), ["satisfice::limit::decisions"], "said once");
+}
+
+#[test]
+fn the_default_limits_are_the_documented_ones() {
+    let d = Limits::DEFAULT;
+    assert_eq!(
+        (d.alternatives, d.cues, d.cue_values, d.decisions),
+        (1_048_576, 4096, 16_777_216, 65536)
+    );
+    let errors =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/ERRORS.md")).unwrap();
+    for (var, value) in [
+        ("SATISFICE_MAX_ALTERNATIVES", "1048576"),
+        ("SATISFICE_MAX_CUES", "4096"),
+        ("SATISFICE_MAX_CUE_VALUES", "16777216"),
+        ("SATISFICE_MAX_DECISIONS", "65536"),
+    ] {
+        let row = errors
+            .lines()
+            .find(|l| l.starts_with('|') && l.contains(var))
+            .unwrap_or_else(|| panic!("ERRORS.md's limits table has no row for {var}"));
+        assert!(row.contains(value), "{row}");
+    }
 }

@@ -141,3 +141,50 @@ fn files_over_the_size_limit_are_refused() {
     assert!(stderr.contains("satisfice::io::too-large"), "{stderr}");
     assert!(stderr.contains("SATISFICE_MAX_FILE_BYTES"), "{stderr}");
 }
+
+/// Issue #17: the count limits are set by environment variables; at each the shipped
+/// manifests check clean, one under it they are refused with the limit's code.
+#[test]
+fn count_limits_are_set_by_their_environment_variables() {
+    // decide_on_objects: 6 alternatives and 4 cues; the kitchen data gives 4 x 4 values.
+    let files = [
+        "heuristics/decisions/decide_on_objects.toml",
+        "examples/data/kitchen_objects.toml",
+    ];
+    let check = |var: &str, value: usize| {
+        Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .arg("check")
+            .args(files)
+            .env(var, value.to_string())
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .output()
+            .expect("run satisfice")
+    };
+    for (var, at, code) in [
+        (
+            "SATISFICE_MAX_ALTERNATIVES",
+            6,
+            "satisfice::limit::alternatives",
+        ),
+        ("SATISFICE_MAX_CUES", 4, "satisfice::limit::cues"),
+        (
+            "SATISFICE_MAX_CUE_VALUES",
+            16,
+            "satisfice::limit::cue-values",
+        ),
+        ("SATISFICE_MAX_DECISIONS", 1, "satisfice::limit::decisions"),
+    ] {
+        let ok = check(var, at);
+        assert_eq!(
+            ok.status.code(),
+            Some(0),
+            "{var}={at}: {}",
+            String::from_utf8_lossy(&ok.stderr)
+        );
+        let over = check(var, at - 1);
+        let stderr = String::from_utf8_lossy(&over.stderr);
+        assert_eq!(over.status.code(), Some(1), "{var}={}: {stderr}", at - 1);
+        assert!(stderr.contains(code), "{stderr}");
+        assert!(stderr.contains(var), "{stderr}");
+    }
+}

@@ -13,6 +13,7 @@ use crate::diagnostic::{self, Code, Diagnostic, Severity};
 use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
 use crate::source::Sources;
+use crate::syntax::limits::Limits;
 use crate::syntax::load::{Loaded, Manifest, SchemaError, Validators};
 
 /// The outcome of checking a set of paths.
@@ -118,11 +119,16 @@ pub fn check_paths(paths: &[PathBuf]) -> Checked {
 
 /// Checks manifests given as `(name, text)` pairs, as if they were files.
 pub fn check_texts(texts: &[(&str, &str)]) -> Checked {
+    check_texts_with(texts, Limits::from_env())
+}
+
+/// [`check_texts`] under the given count limits instead of the environment's.
+pub fn check_texts_with(texts: &[(&str, &str)], limits: Limits) -> Checked {
     let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
     };
-    let mut loaded = Loaded::default();
+    let mut loaded = Loaded::with_limits(limits);
     for (name, text) in texts {
         loaded.load_text(name, (*text).to_owned(), validators);
     }
@@ -138,6 +144,11 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
     // The built-in manifests are kept apart: the library only fills in when no library was
     // given, and the built-in decisions only when one is run but not declared.
     let before = loaded.manifests.len();
+    // The limits are the user's files': built-ins never count against them.
+    loaded.limits = Limits {
+        decisions: usize::MAX,
+        ..loaded.limits
+    };
     if !has_library {
         for (name, text) in shipped::LIBRARY {
             loaded.load_text(name, (*text).to_owned(), validators);

@@ -56,6 +56,14 @@ codes! {
     NotUtf8 => "io::not-utf8",
     /// A file larger than the limit on what satisfice reads (`SATISFICE_MAX_FILE_BYTES`).
     TooLarge => "io::too-large",
+    /// A gap or data file names more alternatives than the limit (`SATISFICE_MAX_ALTERNATIVES`).
+    TooManyAlternatives => "limit::alternatives",
+    /// A gap or data file lists more cues than the limit (`SATISFICE_MAX_CUES`).
+    TooManyCues => "limit::cues",
+    /// A data file gives more cue values than the limit (`SATISFICE_MAX_CUE_VALUES`).
+    TooManyCueValues => "limit::cue-values",
+    /// A check loads more decisions than the limit (`SATISFICE_MAX_DECISIONS`).
+    TooManyDecisions => "limit::decisions",
     /// A folder holds no `.toml` files.
     NoManifests => "io::no-manifests",
     /// The text is not valid TOML.

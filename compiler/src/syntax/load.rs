@@ -7,6 +7,9 @@
 //! jsonschema, mapping each violation's JSON path back to the TOML span of the key or value.
 //! Step four: deserialize the document into the manifest types.
 //!
+//! Before step three, a document longer than the count limits (alternatives, cues, cue values,
+//! decisions per check: [`super::limits`]) is refused.
+//!
 //! Steps two and three live in `document.rs` and `schema_check.rs`; cross-file checks (names,
 //! slots, domains, cycles) come after, in [`crate::resolve`].
 
@@ -15,6 +18,7 @@ use std::path::{Path as FsPath, PathBuf};
 use serde_json::Value;
 
 use super::document::{json_node, offset_of, table_node, to_json};
+use super::limits::{self, Limits};
 use super::schema_check::deserialize;
 pub use super::schema_check::{SchemaError, Validators};
 use crate::diagnostic::{Code, Diagnostic, unknown_name_help};
@@ -44,9 +48,21 @@ pub struct Loaded {
     pub diagnostics: Vec<Diagnostic>,
     /// Decisions, by id, whose files failed their schema: they exist, but have no types.
     pub unloaded_decisions: Vec<(FileId, String)>,
+    /// The count limits in force (by default the environment's, see [`Limits::from_env`]).
+    pub limits: Limits,
+    /// Decision files seen so far, for the limit on decisions per check.
+    decisions_seen: usize,
 }
 
 impl Loaded {
+    /// Nothing loaded yet, under the given count limits.
+    pub fn with_limits(limits: Limits) -> Loaded {
+        Loaded {
+            limits,
+            ..Loaded::default()
+        }
+    }
+
     /// Loads every `.toml` file at or below each path (folders are walked in name order).
     /// A file reached twice (named twice, or through overlapping folders, or by two spellings
     /// of its path) is loaded once, under the name it was first reached by.
@@ -148,8 +164,22 @@ impl Loaded {
         let Some(doc) = file.doc() else {
             return;
         };
+        if doc.get("kind").and_then(Node::as_str) == Some("decision") {
+            self.decisions_seen += 1;
+            if self.decisions_seen > self.limits.decisions {
+                // Said once, at the first decision past the limit; later ones are dropped.
+                if self.decisions_seen == self.limits.decisions + 1 {
+                    self.diagnostics.push(limits::too_many_decisions(
+                        id,
+                        doc,
+                        self.limits.decisions,
+                    ));
+                }
+                return;
+            }
+        }
         let mut diags = Vec::new();
-        let manifest = check_document(id, file, doc, validators, &mut diags);
+        let manifest = check_document(id, file, doc, validators, &self.limits, &mut diags);
         self.diagnostics.extend(diags);
         match manifest {
             Some(m) => self.manifests.push(m),
@@ -243,6 +273,7 @@ fn check_document(
     file: &SourceFile,
     doc: &Node,
     validators: &Validators,
+    limits: &Limits,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Manifest> {
     let kinds = ManifestKind::ALL.map(ManifestKind::as_str);
@@ -285,6 +316,9 @@ fn check_document(
         }
     };
 
+    if !limits::check(kind, id, doc, limits, diags) {
+        return None;
+    }
     let mut own = Vec::new();
     let mut nonfinite = Vec::new();
     let json = to_json(doc, id, &Path::root(), &mut own, &mut nonfinite);

@@ -3,9 +3,11 @@
 //! [`load`] reads files (each once) into [`crate::source::SourceFile`]s, builds each document
 //! from TOML (recovering, so several syntax errors show at once) or JSON, checks it against
 //! the schema of its `kind`, mapping each violation back to the key or value it is about, and
-//! deserializes it into the [`crate::manifest`] types. Cross-file checks come after, in
+//! deserializes it into the [`crate::manifest`] types; [`limits`] refuses documents that
+//! are too long before the schema check. Cross-file checks come after, in
 //! [`crate::resolve`].
 
 mod document;
+pub mod limits;
 pub mod load;
 mod schema_check;

@@ -1,0 +1,191 @@
+//! Count limits on what one check reads: alternatives and cues per gap or data file, cue
+//! values per data file and decisions per check.
+//!
+//! They are checked on the parsed document, before the schema check, deserializing and
+//! resolving (the stages that take most of the memory), so an input past a limit is refused
+//! with a diagnostic at the array or table that is too long instead of taking the machine's
+//! memory. Each limit has an environment variable that sets another value; ERRORS.md lists
+//! them.
+
+use crate::diagnostic::{Code, Diagnostic};
+use crate::schema::ManifestKind;
+use crate::source::{FileId, Node, NodeValue};
+
+/// The count limits in force for one load.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Limits {
+    /// Alternatives a decision's gap or a data file may name (`SATISFICE_MAX_ALTERNATIVES`).
+    pub alternatives: usize,
+    /// Cues a decision's gap or a data file may list (`SATISFICE_MAX_CUES`).
+    pub cues: usize,
+    /// Cue values one data file may give, over all its cues (`SATISFICE_MAX_CUE_VALUES`).
+    pub cue_values: usize,
+    /// Decisions one check may load (`SATISFICE_MAX_DECISIONS`).
+    pub decisions: usize,
+}
+
+impl Limits {
+    /// The defaults: 2^20 alternatives, 4096 cues, 2^24 cue values (2^20 alternatives x 16
+    /// cues), 65536 decisions.
+    pub const DEFAULT: Limits = Limits {
+        alternatives: 1 << 20,
+        cues: 4096,
+        cue_values: 1 << 24,
+        decisions: 65536,
+    };
+
+    /// The defaults, each replaced by its environment variable when that holds a number.
+    pub fn from_env() -> Limits {
+        let var = |name: &str, default: usize| {
+            std::env::var(name)
+                .ok()
+                .and_then(|v| v.trim().parse().ok())
+                .unwrap_or(default)
+        };
+        let d = Limits::DEFAULT;
+        Limits {
+            alternatives: var("SATISFICE_MAX_ALTERNATIVES", d.alternatives),
+            cues: var("SATISFICE_MAX_CUES", d.cues),
+            cue_values: var("SATISFICE_MAX_CUE_VALUES", d.cue_values),
+            decisions: var("SATISFICE_MAX_DECISIONS", d.decisions),
+        }
+    }
+}
+
+impl Default for Limits {
+    /// [`Limits::from_env`].
+    fn default() -> Limits {
+        Limits::from_env()
+    }
+}
+
+/// Reports every array or table of `doc` that is longer than its limit; true when none is.
+pub(super) fn check(
+    kind: ManifestKind,
+    id: FileId,
+    doc: &Node,
+    limits: &Limits,
+    diags: &mut Vec<Diagnostic>,
+) -> bool {
+    let before = diags.len();
+    let mut report = |node: &Node, code: Code, what: &str, limit: usize, var: &str| {
+        diags.push(
+            Diagnostic::error(
+                code,
+                format!(
+                    "{} {what}, more than the {limit} satisfice reads",
+                    len(node)
+                ),
+            )
+            .at(id, node.span.clone(), format!("more than {limit} {what}"))
+            .help(format!(
+                "check that it is the input you meant; to read more, set {var} to a larger number"
+            )),
+        );
+    };
+    let (alternatives, cues) = match kind {
+        ManifestKind::Library => return true,
+        ManifestKind::Decision => {
+            let gap = doc.get("gap");
+            (
+                gap.and_then(|g| g.get("alternatives")),
+                gap.and_then(|g| g.get("cues")),
+            )
+        }
+        ManifestKind::Data => (doc.get("alternatives"), doc.get("cues")),
+    };
+    if let Some(node) = over(alternatives, limits.alternatives) {
+        report(
+            node,
+            Code::TooManyAlternatives,
+            "alternatives",
+            limits.alternatives,
+            "SATISFICE_MAX_ALTERNATIVES",
+        );
+    }
+    if let Some(node) = over(cues, limits.cues) {
+        report(
+            node,
+            Code::TooManyCues,
+            "cues",
+            limits.cues,
+            "SATISFICE_MAX_CUES",
+        );
+    }
+    if kind == ManifestKind::Data {
+        let mut total = 0usize;
+        for cue in cues.map(items).unwrap_or_default() {
+            let Some(values) = cue.get("values") else {
+                continue;
+            };
+            if len(values) > limits.alternatives {
+                report(
+                    values,
+                    Code::TooManyAlternatives,
+                    "values (one per alternative)",
+                    limits.alternatives,
+                    "SATISFICE_MAX_ALTERNATIVES",
+                );
+                continue;
+            }
+            total = total.saturating_add(len(values));
+            if total > limits.cue_values {
+                diags.push(
+                    Diagnostic::error(
+                        Code::TooManyCueValues,
+                        format!(
+                            "more than the {} cue values satisfice reads from one data file",
+                            limits.cue_values
+                        ),
+                    )
+                    .at(id, values.span.clone(), "the values reach the limit here")
+                    .help(
+                        "check that it is the input you meant; to read more, set \
+                         SATISFICE_MAX_CUE_VALUES to a larger number",
+                    ),
+                );
+                break;
+            }
+        }
+    }
+    diags.len() == before
+}
+
+/// The diagnostic for the first decision past the limit on decisions per check.
+pub(super) fn too_many_decisions(id: FileId, doc: &Node, limit: usize) -> Diagnostic {
+    let span = doc.get("id").map_or(0..0, |n| n.span.clone());
+    Diagnostic::error(
+        Code::TooManyDecisions,
+        format!("more than the {limit} decisions satisfice loads in one check"),
+    )
+    .at(
+        id,
+        span,
+        format!("decision number {}", limit.saturating_add(1)),
+    )
+    .help(
+        "check fewer files at once, or set SATISFICE_MAX_DECISIONS to a larger number; \
+         this and later decisions were not loaded",
+    )
+}
+
+/// `node` when it is an array longer than `limit`.
+fn over(node: Option<&Node>, limit: usize) -> Option<&Node> {
+    node.filter(|n| matches!(n.value, NodeValue::Array(_)) && len(n) > limit)
+}
+
+/// How many items an array or entries a table holds; 0 for anything else.
+fn len(node: &Node) -> usize {
+    match &node.value {
+        NodeValue::Array(items) => items.len(),
+        NodeValue::Table(entries) => entries.len(),
+        _ => 0,
+    }
+}
+
+fn items(node: &Node) -> Vec<&Node> {
+    match &node.value {
+        NodeValue::Array(items) => items.iter().collect(),
+        _ => Vec::new(),
+    }
+}
