@@ -12,7 +12,7 @@ use crate::catalog::Catalog;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
 use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
-use crate::source::Sources;
+use crate::source::{SourceFile, Sources};
 use crate::syntax::limits::Limits;
 use crate::syntax::load::{Loaded, Manifest, SchemaError, Validators};
 
@@ -149,13 +149,25 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         decisions: usize::MAX,
         ..loaded.limits
     };
-    if !has_library {
-        for (name, text) in shipped::LIBRARY {
-            loaded.load_text(name, (*text).to_owned(), validators);
+    match builtins(validators) {
+        Some(b) => {
+            if !has_library {
+                b.library.add_to(&mut loaded);
+            }
+            b.decisions.add_to(&mut loaded);
         }
-    }
-    for (name, text) in shipped::FALLBACK_DECISIONS {
-        loaded.load_text(name, (*text).to_owned(), validators);
+        // Unreachable while the shipped manifests check clean (tests/shipped.rs); loading
+        // them here again reports whatever is wrong with them.
+        None => {
+            if !has_library {
+                for (name, text) in shipped::LIBRARY {
+                    loaded.load_text(name, (*text).to_owned(), validators);
+                }
+            }
+            for (name, text) in shipped::FALLBACK_DECISIONS {
+                loaded.load_text(name, (*text).to_owned(), validators);
+            }
+        }
     }
     let mut fallback_library = Vec::new();
     let mut fallback_decisions = Vec::new();
@@ -182,6 +194,59 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         diagnostics,
         user_files,
     }
+}
+
+/// The built-in manifests, parsed, schema-checked and deserialized once per process: each
+/// check then adds them as cheap copies instead of loading them again (most of the cost of
+/// checking a small file used to be loading the shipped library).
+struct Builtins {
+    library: Parsed,
+    decisions: Parsed,
+}
+
+/// Files loaded on their own: each source file with the manifest it holds.
+struct Parsed(Vec<(SourceFile, Manifest)>);
+
+impl Parsed {
+    /// Loads `files`; `None` unless every one loads without a diagnostic.
+    fn load(files: &[(&str, &str)], validators: &Validators) -> Option<Parsed> {
+        let mut loaded = Loaded::with_limits(Limits::DEFAULT);
+        let mut out = Vec::new();
+        for (name, text) in files {
+            let before = loaded.manifests.len();
+            let id = loaded.load_text(name, (*text).to_owned(), validators);
+            let file = loaded.sources.get(id)?.clone();
+            if loaded.manifests.len() != before + 1 {
+                return None;
+            }
+            out.push((file, loaded.manifests.pop()?));
+        }
+        loaded.diagnostics.is_empty().then_some(Parsed(out))
+    }
+
+    /// Adds the files to `loaded`, each manifest pointing at its new file id.
+    fn add_to(&self, loaded: &mut Loaded) {
+        for (file, manifest) in &self.0 {
+            let id = loaded.sources.add(file.clone());
+            loaded.manifests.push(match manifest {
+                Manifest::Library(_, m) => Manifest::Library(id, m.clone()),
+                Manifest::Decision(_, m) => Manifest::Decision(id, m.clone()),
+                Manifest::Data(_, m) => Manifest::Data(id, m.clone()),
+            });
+        }
+    }
+}
+
+fn builtins(validators: &Validators) -> Option<&'static Builtins> {
+    static BUILTINS: std::sync::OnceLock<Option<Builtins>> = std::sync::OnceLock::new();
+    BUILTINS
+        .get_or_init(|| {
+            Some(Builtins {
+                library: Parsed::load(shipped::LIBRARY, validators)?,
+                decisions: Parsed::load(shipped::FALLBACK_DECISIONS, validators)?,
+            })
+        })
+        .as_ref()
 }
 
 fn internal(message: String) -> Checked {

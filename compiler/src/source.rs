@@ -66,11 +66,12 @@ pub enum Part {
 
 /// A source file: its display name, its text, its parsed document if it parsed at all, and
 /// for a file read from disk its canonical path.
-#[derive(Debug)]
+/// Cloning is cheap: the text and the document are shared.
+#[derive(Clone, Debug)]
 pub struct SourceFile {
     name: String,
     text: Arc<str>,
-    doc: Option<Node>,
+    doc: Option<Arc<Node>>,
     path: Option<std::path::PathBuf>,
 }
 
@@ -157,7 +158,7 @@ impl SourceFile {
 
     /// Attaches the parsed document.
     pub fn with_doc(mut self, doc: Node) -> SourceFile {
-        self.doc = Some(doc);
+        self.doc = Some(Arc::new(doc));
         self
     }
 
@@ -173,13 +174,13 @@ impl SourceFile {
 
     /// The parsed document, if the file parsed.
     pub fn doc(&self) -> Option<&Node> {
-        self.doc.as_ref()
+        self.doc.as_deref()
     }
 
     /// The span of the value (or key) at `path`. Falls back to the nearest ancestor that
     /// exists, and to the start of the file when nothing does.
     pub fn span(&self, path: &Path, part: Part) -> Range<usize> {
-        let Some(doc) = &self.doc else {
+        let Some(doc) = self.doc.as_deref() else {
             return 0..0;
         };
         let mut best: Range<usize> = 0..0;
