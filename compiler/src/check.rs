@@ -10,9 +10,10 @@ use std::path::PathBuf;
 
 use crate::catalog::Catalog;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
+use crate::manifest::{DecisionManifest, LibraryManifest};
 use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
-use crate::source::{SourceFile, Sources};
+use crate::source::{FileId, SourceFile, Sources};
 use crate::syntax::limits::Limits;
 use crate::syntax::load::{Loaded, Manifest, SchemaError, Validators};
 
@@ -149,12 +150,19 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         decisions: usize::MAX,
         ..loaded.limits
     };
+    let mut fallback_library: Vec<(FileId, &LibraryManifest)> = Vec::new();
+    let mut fallback_decisions: Vec<(FileId, &DecisionManifest)> = Vec::new();
+    let (mut owned_library, mut owned_decisions) = (Vec::new(), Vec::new());
     match builtins(validators) {
         Some(b) => {
             if !has_library {
-                b.library.add_to(&mut loaded);
+                for (file, library) in &b.library {
+                    fallback_library.push((loaded.sources.add(file.clone()), library));
+                }
             }
-            b.decisions.add_to(&mut loaded);
+            for (file, decision) in &b.decisions {
+                fallback_decisions.push((loaded.sources.add(file.clone()), decision));
+            }
         }
         // Unreachable while the shipped manifests check clean (tests/shipped.rs); loading
         // them here again reports whatever is wrong with them.
@@ -167,15 +175,15 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
             for (name, text) in shipped::FALLBACK_DECISIONS {
                 loaded.load_text(name, (*text).to_owned(), validators);
             }
-        }
-    }
-    let mut fallback_library = Vec::new();
-    let mut fallback_decisions = Vec::new();
-    for m in loaded.manifests.drain(before..) {
-        match m {
-            Manifest::Library(f, l) => fallback_library.push((f, l)),
-            Manifest::Decision(f, d) => fallback_decisions.push((f, *d)),
-            Manifest::Data(..) => {}
+            for m in loaded.manifests.drain(before..) {
+                match m {
+                    Manifest::Library(f, l) => owned_library.push((f, l)),
+                    Manifest::Decision(f, d) => owned_decisions.push((f, *d)),
+                    Manifest::Data(..) => {}
+                }
+            }
+            fallback_library.extend(owned_library.iter().map(|(f, l)| (*f, l)));
+            fallback_decisions.extend(owned_decisions.iter().map(|(f, d)| (*f, d)));
         }
     }
     let mut diagnostics = loaded.diagnostics;
@@ -197,54 +205,35 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
 }
 
 /// The built-in manifests, parsed, schema-checked and deserialized once per process: each
-/// check then adds them as cheap copies instead of loading them again (most of the cost of
-/// checking a small file used to be loading the shipped library).
+/// check then adds their source files (cheap copies) and borrows the manifests instead of
+/// loading them again (loading the shipped library used to be most of the cost of checking a
+/// small file).
 struct Builtins {
-    library: Parsed,
-    decisions: Parsed,
-}
-
-/// Files loaded on their own: each source file with the manifest it holds.
-struct Parsed(Vec<(SourceFile, Manifest)>);
-
-impl Parsed {
-    /// Loads `files`; `None` unless every one loads without a diagnostic.
-    fn load(files: &[(&str, &str)], validators: &Validators) -> Option<Parsed> {
-        let mut loaded = Loaded::with_limits(Limits::DEFAULT);
-        let mut out = Vec::new();
-        for (name, text) in files {
-            let before = loaded.manifests.len();
-            let id = loaded.load_text(name, (*text).to_owned(), validators);
-            let file = loaded.sources.get(id)?.clone();
-            if loaded.manifests.len() != before + 1 {
-                return None;
-            }
-            out.push((file, loaded.manifests.pop()?));
-        }
-        loaded.diagnostics.is_empty().then_some(Parsed(out))
-    }
-
-    /// Adds the files to `loaded`, each manifest pointing at its new file id.
-    fn add_to(&self, loaded: &mut Loaded) {
-        for (file, manifest) in &self.0 {
-            let id = loaded.sources.add(file.clone());
-            loaded.manifests.push(match manifest {
-                Manifest::Library(_, m) => Manifest::Library(id, m.clone()),
-                Manifest::Decision(_, m) => Manifest::Decision(id, m.clone()),
-                Manifest::Data(_, m) => Manifest::Data(id, m.clone()),
-            });
-        }
-    }
+    library: Vec<(SourceFile, LibraryManifest)>,
+    decisions: Vec<(SourceFile, DecisionManifest)>,
 }
 
 fn builtins(validators: &Validators) -> Option<&'static Builtins> {
     static BUILTINS: std::sync::OnceLock<Option<Builtins>> = std::sync::OnceLock::new();
     BUILTINS
         .get_or_init(|| {
-            Some(Builtins {
-                library: Parsed::load(shipped::LIBRARY, validators)?,
-                decisions: Parsed::load(shipped::FALLBACK_DECISIONS, validators)?,
-            })
+            let mut b = Builtins {
+                library: Vec::new(),
+                decisions: Vec::new(),
+            };
+            let mut loaded = Loaded::with_limits(Limits::DEFAULT);
+            for (name, text) in shipped::LIBRARY.iter().chain(shipped::FALLBACK_DECISIONS) {
+                let id = loaded.load_text(name, (*text).to_owned(), validators);
+                let file = loaded.sources.get(id)?.clone();
+                match loaded.manifests.pop()? {
+                    Manifest::Library(_, l) => b.library.push((file, l)),
+                    Manifest::Decision(_, d) => b.decisions.push((file, *d)),
+                    Manifest::Data(..) => return None,
+                }
+            }
+            let complete = b.library.len() == shipped::LIBRARY.len()
+                && b.decisions.len() == shipped::FALLBACK_DECISIONS.len();
+            (complete && loaded.diagnostics.is_empty()).then_some(b)
         })
         .as_ref()
 }

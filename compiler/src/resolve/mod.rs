@@ -82,10 +82,10 @@ pub struct Input<'a> {
     /// The manifests that loaded.
     pub manifests: &'a [Manifest],
     /// The library used when `manifests` holds none (the shipped paper and literature libraries).
-    pub fallback_library: &'a [(FileId, LibraryManifest)],
+    pub fallback_library: &'a [(FileId, &'a LibraryManifest)],
     /// Built-in decisions (the paper's take-the-best), used when some component or pin runs a
     /// decision of that id and no manifest declares one.
-    pub fallback_decisions: &'a [(FileId, DecisionManifest)],
+    pub fallback_decisions: &'a [(FileId, &'a DecisionManifest)],
     /// Decisions whose files failed their schema, by id: they are declared, but have no types.
     pub unloaded_decisions: &'a [(FileId, String)],
 }
@@ -107,7 +107,7 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
         libraries = input
             .fallback_library
             .iter()
-            .map(|(f, l)| (*f, l))
+            .map(|(f, l)| (*f, *l))
             .collect();
     }
     // Stable: equal orders keep load order.
@@ -179,7 +179,7 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
         let located = Located {
             file: *file,
             path: Path::root(),
-            item: d.clone(),
+            item: (*d).clone(),
         };
         let mut scratch = Vec::new();
         let mut quiet = Cx {

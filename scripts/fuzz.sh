@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Runs every fuzz target for SECONDS (default 60) each, on a stable toolchain, and prints
+# per target the executions, executions per second and coverage libFuzzer reports.
+# Fails on the first finding; libFuzzer writes the input to fuzz/artifacts/TARGET/, and it
+# becomes a regression fixture (ERRORS.md, "Fuzzing").
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]
+#
+# Needs cargo-fuzz (`cargo install cargo-fuzz --locked`). The committed seed corpora under
+# fuzz/corpus/ are read, never written: new inputs go to a temporary folder.
+set -euo pipefail
+cd "$(dirname "$0")/../fuzz"
+
+seconds="${1:-60}"
+shift || true
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  targets=(manifest decision program problem)
+fi
+# cargo-fuzz passes nightly-only flags to rustc; RUSTC_BOOTSTRAP lets a stable toolchain
+# accept them.
+export RUSTC_BOOTSTRAP=1
+# Release code with debug assertions and overflow checks (-O -a), without AddressSanitizer
+# (-s none): the fuzzed crates have no unsafe code, so ASan finds nothing Rust's own checks
+# miss, and without it the targets run about four times faster.
+flags=(-O -a -s none)
+cargo fuzz build "${flags[@]}"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+for t in "${targets[@]}"; do
+  mkdir -p "$work/$t"
+  seeds=()
+  [ -d "corpus/$t" ] && seeds+=("corpus/$t")
+  dict=()
+  case "$t" in manifest | decision) dict=("-dict=manifest.dict") ;; esac
+  log="$work/$t.log"
+  if ! cargo fuzz run "${flags[@]}" "$t" "$work/$t" "${seeds[@]}" -- \
+      -max_total_time="$seconds" -print_final_stats=1 "${dict[@]}" >"$log" 2>&1; then
+    tail -40 "$log"
+    echo "fuzz target $t found a problem: see fuzz/artifacts/$t/" >&2
+    exit 1
+  fi
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo '?')
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo '?')
+  corpus=$(ls "$work/$t" | wc -l)
+  echo "fuzz $t: ${seconds} s, $execs executions, $rate per second, cov $cov, ft $ft, $corpus new corpus inputs, no findings"
+done
