@@ -133,15 +133,21 @@ impl Loaded {
         if name.ends_with(".json") {
             return self.load_json(name, text, validators);
         }
-        let (doc, errors) = toml::de::DeTable::parse_recoverable(&text);
+        // The parser's tree is dropped as soon as the document is built from it, and the text
+        // moves into the source file, so a large file is not held three times over while it is
+        // checked.
+        let (node, errors) = {
+            let (doc, errors) = toml::de::DeTable::parse_recoverable(&text);
+            let node = table_node(doc.span(), doc.get_ref());
+            let errors: Vec<_> = errors
+                .iter()
+                .map(|e| (e.span().unwrap_or(0..0), e.message().trim().to_owned()))
+                .collect();
+            (node, errors)
+        };
         let syntax_ok = errors.is_empty();
-        let node = table_node(doc.span(), doc.get_ref());
-        let id = self
-            .sources
-            .add(SourceFile::new(name, text.as_str()).with_doc(node));
-        for err in errors {
-            let span = err.span().unwrap_or(0..0);
-            let message = err.message().trim().to_owned();
+        let id = self.sources.add(SourceFile::new(name, text).with_doc(node));
+        for (span, message) in errors {
             self.diagnostics.push(
                 Diagnostic::error(Code::Syntax, "invalid TOML")
                     .at(id, span, message)
@@ -201,9 +207,8 @@ impl Loaded {
         match serde_json::from_str::<Value>(&text) {
             Ok(value) => {
                 let node = json_node(&value);
-                let id = self
-                    .sources
-                    .add(SourceFile::new(name, text.as_str()).with_doc(node));
+                drop(value);
+                let id = self.sources.add(SourceFile::new(name, text).with_doc(node));
                 self.check_loaded(id, validators);
                 id
             }
