@@ -66,12 +66,16 @@ pub enum Part {
 
 /// A source file: its display name, its text, its parsed document if it parsed at all, and
 /// for a file read from disk its canonical path.
-/// Cloning is cheap: the text and the document are shared.
+/// Cloning is cheap: the text and the document are shared. A file loaded without building its
+/// document (cue data read straight into its manifest type) builds it from the text the first
+/// time a diagnostic asks for a span.
 #[derive(Clone, Debug)]
 pub struct SourceFile {
     name: String,
     text: Arc<str>,
-    doc: Option<Arc<Node>>,
+    doc: std::sync::OnceLock<Arc<Node>>,
+    /// Builds the document from the text when it was not built at load.
+    build: Option<fn(&str) -> Option<Node>>,
     path: Option<std::path::PathBuf>,
 }
 
@@ -146,7 +150,8 @@ impl SourceFile {
         SourceFile {
             name: name.into(),
             text: text.into(),
-            doc: None,
+            doc: std::sync::OnceLock::new(),
+            build: None,
             path: None,
         }
     }
@@ -157,8 +162,15 @@ impl SourceFile {
     }
 
     /// Attaches the parsed document.
-    pub fn with_doc(mut self, doc: Node) -> SourceFile {
-        self.doc = Some(Arc::new(doc));
+    pub fn with_doc(self, doc: Node) -> SourceFile {
+        // A fresh file's cell is empty, so this cannot fail.
+        let _ = self.doc.set(Arc::new(doc));
+        self
+    }
+
+    /// Builds the document with `build` from the text only when it is first asked for.
+    pub fn with_lazy_doc(mut self, build: fn(&str) -> Option<Node>) -> SourceFile {
+        self.build = Some(build);
         self
     }
 
@@ -174,13 +186,17 @@ impl SourceFile {
 
     /// The parsed document, if the file parsed.
     pub fn doc(&self) -> Option<&Node> {
-        self.doc.as_deref()
+        if let Some(doc) = self.doc.get() {
+            return Some(doc);
+        }
+        let node = (self.build?)(&self.text)?;
+        Some(self.doc.get_or_init(|| Arc::new(node)))
     }
 
     /// The span of the value (or key) at `path`. Falls back to the nearest ancestor that
     /// exists, and to the start of the file when nothing does.
     pub fn span(&self, path: &Path, part: Part) -> Range<usize> {
-        let Some(doc) = self.doc.as_deref() else {
+        let Some(doc) = self.doc() else {
             return 0..0;
         };
         let mut best: Range<usize> = 0..0;

@@ -40,6 +40,22 @@ pub(super) fn json_node(value: &Value) -> Node {
     Node { span: 0..0, value }
 }
 
+/// The document of a TOML text that parses without errors (for a file whose document was not
+/// built when it was loaded).
+pub(super) fn toml_doc(text: &str) -> Option<Node> {
+    let (doc, errors) = toml::de::DeTable::parse_recoverable(text);
+    errors
+        .is_empty()
+        .then(|| table_node(doc.span(), doc.get_ref()))
+}
+
+/// The document of a JSON text that parses.
+pub(super) fn json_doc(text: &str) -> Option<Node> {
+    serde_json::from_str::<Value>(text)
+        .ok()
+        .map(|v| json_node(&v))
+}
+
 pub(super) fn table_node(span: std::ops::Range<usize>, table: &toml::de::DeTable<'_>) -> Node {
     let mut entries: Vec<Entry> = table
         .iter()

@@ -17,7 +17,7 @@ use std::path::{Path as FsPath, PathBuf};
 
 use serde_json::Value;
 
-use super::document::{json_node, offset_of, table_node, to_json};
+use super::document::{self, json_node, offset_of, table_node, to_json};
 use super::limits::{self, Limits};
 use super::schema_check::deserialize;
 pub use super::schema_check::{SchemaError, Validators};
@@ -130,6 +130,10 @@ impl Loaded {
 
     /// Loads one file's text under a display name, returning the file's id.
     pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
+        let text = match self.load_data_directly(name, text) {
+            Ok(id) => return id,
+            Err(text) => text,
+        };
         if name.ends_with(".json") {
             return self.load_json(name, text, validators);
         }
@@ -201,6 +205,38 @@ impl Loaded {
 }
 
 impl Loaded {
+    /// The fast path for cue data, which can be millions of values: a file that says it is
+    /// data is deserialized straight into its manifest type, without the document, the JSON
+    /// copy and the schema check. It is taken only when that succeeds and everything the
+    /// general path checks holds (finite numbers, at least one cue, the count limits), so it
+    /// accepts exactly what the general path accepts; otherwise the text is handed back and
+    /// the general path says what is wrong. The document is built later, from the text, only
+    /// if a diagnostic needs a span in the file.
+    fn load_data_directly(&mut self, name: &str, text: String) -> Result<FileId, String> {
+        let json = name.ends_with(".json");
+        if !says_data(&text, json) {
+            return Err(text);
+        }
+        let parsed: Option<DataManifest> = if json {
+            serde_json::from_str(&text).ok()
+        } else {
+            toml::from_str(&text).ok()
+        };
+        let Some(manifest) = parsed.filter(|m| data_is_clean(m, &self.limits)) else {
+            return Err(text);
+        };
+        let build = if json {
+            document::json_doc
+        } else {
+            document::toml_doc
+        };
+        let id = self
+            .sources
+            .add(SourceFile::new(name, text).with_lazy_doc(build));
+        self.manifests.push(Manifest::Data(id, manifest));
+        Ok(id)
+    }
+
     /// Loads a manifest written as JSON (the same format; cue data is often generated). JSON
     /// keeps no spans here, so problems after parsing point at the start of the file.
     fn load_json(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
@@ -360,6 +396,41 @@ fn check_document(
             None
         }
     }
+}
+
+/// Whether a text declares itself cue data near its start (`kind = "data"`, or in JSON
+/// `"kind": "data"`); a cheap test, so that other manifests are not parsed twice.
+fn says_data(text: &str, json: bool) -> bool {
+    let head = text.get(..text.len().min(4096)).unwrap_or(text);
+    if json {
+        head.contains("\"kind\": \"data\"") || head.contains("\"kind\":\"data\"")
+    } else {
+        head.lines().any(|l| l.trim() == "kind = \"data\"")
+    }
+}
+
+/// Whether a deserialized data manifest passes everything the general path would check:
+/// the schema's at least one cue, finite numbers, and the count limits.
+fn data_is_clean(m: &DataManifest, limits: &Limits) -> bool {
+    let alternatives = m.alternatives.as_ref().map_or(0, Vec::len);
+    let mut values = 0usize;
+    for cue in &m.cues {
+        if let Some(v) = &cue.values {
+            if v.len() > limits.alternatives || v.values().any(|x| !x.is_finite()) {
+                return false;
+            }
+            values = values.saturating_add(v.len());
+        }
+        if let Some(u) = &cue.uniform {
+            if !(u.min.is_finite() && u.max.is_finite()) {
+                return false;
+            }
+        }
+    }
+    !m.cues.is_empty()
+        && m.cues.len() <= limits.cues
+        && alternatives <= limits.alternatives
+        && values <= limits.cue_values
 }
 
 /// A file's bytes as text, or (the file added to `sources` lossily, so that the diagnostic can
