@@ -3,8 +3,12 @@
 //! `satisfice run` goes: check the files (with the shipped libraries), compile, build the
 //! data's cues, bind, run. The files are generated into a temporary folder.
 //!
+//! Each stage is also measured on its own (check the files, compile, build the cues, run), so
+//! the growth of each shows.
+//!
 //! `cargo bench --bench frontend` (n = 10^3 to 10^5; `SATISFICE_FRONTEND_MAX=1000000` adds
-//! 10^6, about a minute of samples).
+//! 10^6, several minutes of samples). `SATISFICE_FRONTEND_ONCE=1000000 cargo bench --bench
+//! frontend` times each stage once at that size instead and prints a table row.
 
 #![allow(
     clippy::unwrap_used,
@@ -88,7 +92,65 @@ fn files_to_decision(decision: &Path, data: &Path) -> usize {
     d.choice.len()
 }
 
+/// The stages of `files_to_decision`, each timed once: check TOML, check JSON, compile, build
+/// the cues and bind, run.
+fn stages_once(n: usize) {
+    let dir = std::env::temp_dir().join(format!("satisfice-frontend-once-{}", std::process::id()));
+    write_files(&dir, n);
+    let time = |f: &mut dyn FnMut()| {
+        let t = std::time::Instant::now();
+        f();
+        t.elapsed()
+    };
+    let decision = dir.join("decision.toml");
+    let json = time(&mut || {
+        black_box(check_paths(&[decision.clone(), dir.join("data.json")]));
+    });
+    let mut checked = None;
+    let check =
+        time(&mut || checked = Some(check_paths(&[decision.clone(), dir.join("data.toml")])));
+    let checked = checked.unwrap();
+    assert!(!checked.failed(false), "{:?}", checked.diagnostics);
+    let mut program = None;
+    let compile = time(&mut || {
+        program = Some(
+            Catalog::new(&checked.workspace)
+                .compile("big")
+                .unwrap()
+                .program,
+        );
+    });
+    let program = program.unwrap();
+    let gap = &checked.workspace.decision("big").unwrap().item.gap;
+    let manifest = &checked.workspace.data.first().unwrap().item;
+    let mut bound = None;
+    let cues = time(&mut || {
+        let cues = DataCues::new(gap, manifest);
+        let binding = cues.bind(&program).unwrap();
+        bound = Some((cues, binding));
+    });
+    let (mut data_cues, binding) = bound.unwrap();
+    let mut machine = Machine::new();
+    let run = time(&mut || {
+        let d = machine.run(&program, &binding, &mut data_cues.as_dyn(), 0);
+        assert!(d.accepted);
+    });
+    println!(
+        "| {n} | check (TOML) {check:.2?} | check (JSON) {json:.2?} | compile {compile:.2?} | \
+         cues {cues:.2?} | run {run:.2?} | total (TOML) {:.2?} |",
+        check + compile + cues + run
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn frontend(c: &mut Criterion) {
+    if let Some(n) = std::env::var("SATISFICE_FRONTEND_ONCE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        stages_once(n);
+        return;
+    }
     let max: usize = std::env::var("SATISFICE_FRONTEND_MAX")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -100,14 +162,48 @@ fn frontend(c: &mut Criterion) {
     while n <= max {
         let dir: PathBuf = root.join(n.to_string());
         write_files(&dir, n);
+        let decision = dir.join("decision.toml");
         for format in ["toml", "json"] {
             let data = dir.join(format!("data.{format}"));
             g.bench_with_input(
                 BenchmarkId::new(format!("files_to_decision_{format}"), n),
                 &n,
-                |b, _| b.iter(|| black_box(files_to_decision(&dir.join("decision.toml"), &data))),
+                |b, _| b.iter(|| black_box(files_to_decision(&decision, &data))),
+            );
+            g.bench_with_input(
+                BenchmarkId::new(format!("check_{format}"), n),
+                &n,
+                |b, _| b.iter(|| black_box(check_paths(&[decision.clone(), data.clone()]))),
             );
         }
+        // The later stages, each from the earlier ones' result.
+        let checked = check_paths(&[decision.clone(), dir.join("data.toml")]);
+        let catalog = Catalog::new(&checked.workspace);
+        g.bench_with_input(BenchmarkId::new("compile", n), &n, |b, _| {
+            b.iter(|| black_box(Catalog::new(&checked.workspace).compile("big").unwrap()))
+        });
+        let program = catalog.compile("big").unwrap().program;
+        let gap = &checked.workspace.decision("big").unwrap().item.gap;
+        let manifest = &checked.workspace.data.first().unwrap().item;
+        g.bench_with_input(BenchmarkId::new("cues", n), &n, |b, _| {
+            b.iter(|| {
+                let cues = DataCues::new(gap, manifest);
+                black_box(cues.bind(&program).unwrap());
+                cues
+            })
+        });
+        let mut cues = DataCues::new(gap, manifest);
+        let binding = cues.bind(&program).unwrap();
+        let mut machine = Machine::new();
+        g.bench_with_input(BenchmarkId::new("run", n), &n, |b, _| {
+            b.iter(|| {
+                black_box(
+                    machine
+                        .run(&program, &binding, &mut cues.as_dyn(), 0)
+                        .accepted,
+                )
+            })
+        });
         n *= 10;
     }
     g.finish();

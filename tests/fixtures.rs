@@ -265,6 +265,7 @@ fn every_code_has_a_test() {
         Code::TooManyCues,
         Code::TooManyCueValues,
         Code::TooManyDecisions,
+        Code::TooManyPairValues,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -188,3 +188,41 @@ fn count_limits_are_set_by_their_environment_variables() {
         assert!(stderr.contains(var), "{stderr}");
     }
 }
+
+/// Issue #17: a tournament environment is refused past the limit on pair values (pairs of
+/// objects times cues); `SATISFICE_MAX_PAIR_VALUES` sets it. The cities are 10 objects and 5
+/// cues: 45 pairs x 5 = 225 pair values.
+#[test]
+fn the_pair_value_limit_is_set_by_its_environment_variable() {
+    let tournament = |limit: u64| {
+        Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .args([
+                "tournament",
+                "--csv",
+                "tests/data/tournament/cities.csv",
+                "--criterion",
+                "population",
+                "--object",
+                "city",
+                "--named-only",
+            ])
+            .env("SATISFICE_MAX_PAIR_VALUES", limit.to_string())
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .output()
+            .expect("run satisfice")
+    };
+    let at = tournament(225);
+    assert_eq!(
+        at.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&at.stderr)
+    );
+    let over = tournament(224);
+    let stderr = String::from_utf8_lossy(&over.stderr);
+    assert_eq!(over.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("satisfice::limit::pair-values"), "{stderr}");
+    assert!(stderr.contains("225 pair values"), "{stderr}");
+    assert!(stderr.contains("SATISFICE_MAX_PAIR_VALUES"), "{stderr}");
+    assert!(over.stdout.is_empty(), "no report on failure");
+}

@@ -64,6 +64,9 @@ codes! {
     TooManyCueValues => "limit::cue-values",
     /// A check loads more decisions than the limit (`SATISFICE_MAX_DECISIONS`).
     TooManyDecisions => "limit::decisions",
+    /// A tournament environment with more pair values than the limit
+    /// (`SATISFICE_MAX_PAIR_VALUES`).
+    TooManyPairValues => "limit::pair-values",
     /// A folder holds no `.toml` files.
     NoManifests => "io::no-manifests",
     /// The text is not valid TOML.

@@ -53,6 +53,15 @@ pub enum EnvError {
         /// The number of objects.
         objects: usize,
     },
+    /// More pair values (pairs of objects times cues) than the limit, [`max_pair_values`].
+    TooLarge {
+        /// The objects.
+        objects: usize,
+        /// The cues.
+        cues: usize,
+        /// The limit in force.
+        limit: u64,
+    },
     /// A value that is not finite.
     NonFinite {
         /// The column.
@@ -69,6 +78,16 @@ impl std::fmt::Display for EnvError {
             EnvError::ConstantCriterion => {
                 f.write_str("every object has the same criterion value: no pair to compare")
             }
+            EnvError::TooLarge {
+                objects,
+                cues,
+                limit,
+            } => write!(
+                f,
+                "{objects} objects and {cues} cues make {} pair values, more than the {limit} \
+                 the tournament holds (SATISFICE_MAX_PAIR_VALUES sets another limit)",
+                pair_values(*objects, *cues)
+            ),
             EnvError::NoCues => f.write_str("no cues"),
             EnvError::Length {
                 column,
@@ -89,6 +108,26 @@ impl std::fmt::Display for EnvError {
 }
 
 impl std::error::Error for EnvError {}
+
+/// The most pair values (pairs of objects times cues, about 16 bytes each in the tournament's
+/// pair table) an environment may have: 2^27 (2 GiB of pair table; 4096 objects with 16 cues
+/// is 2^27), unless `SATISFICE_MAX_PAIR_VALUES` gives another number.
+pub const MAX_PAIR_VALUES: u64 = 1 << 27;
+
+/// The limit in force: `SATISFICE_MAX_PAIR_VALUES` when it is a number, else
+/// [`MAX_PAIR_VALUES`].
+pub fn max_pair_values() -> u64 {
+    std::env::var("SATISFICE_MAX_PAIR_VALUES")
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(MAX_PAIR_VALUES)
+}
+
+/// Pairs of `objects` objects times `cues` cues.
+fn pair_values(objects: usize, cues: usize) -> u64 {
+    let n = objects as u64;
+    (n.saturating_mul(n.saturating_sub(1)) / 2).saturating_mul(cues as u64)
+}
 
 /// Which columns of a CSV are what.
 #[derive(Clone, Debug, Default)]
@@ -151,6 +190,14 @@ impl Environment {
         }
         if criterion.iter().all(|v| *v == criterion[0]) {
             return Err(EnvError::ConstantCriterion);
+        }
+        let limit = max_pair_values();
+        if pair_values(n, cues.len()) > limit {
+            return Err(EnvError::TooLarge {
+                objects: n,
+                cues: cues.len(),
+                limit,
+            });
         }
         Ok(Environment {
             name: name.into(),
@@ -456,6 +503,27 @@ impl Reader<'_> {
                     "this column is constant",
                 )
                 .help("name the column to predict with --criterion"),
+            );
+            return Err(errors);
+        }
+        let limit = max_pair_values();
+        if pair_values(n, cue_columns.len()) > limit {
+            errors.push(
+                Diagnostic::error(
+                    Code::TooManyPairValues,
+                    format!(
+                        "{n} objects and {} cues make {} pair values, more than the {limit} the \
+                         tournament holds",
+                        cue_columns.len(),
+                        pair_values(n, cue_columns.len())
+                    ),
+                )
+                .at(self.file, header_line, "the header")
+                .help(
+                    "run the tournament on a sample of the objects, or set \
+                     SATISFICE_MAX_PAIR_VALUES to a larger number (each pair value takes about \
+                     16 bytes)",
+                ),
             );
             return Err(errors);
         }
