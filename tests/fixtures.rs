@@ -266,6 +266,7 @@ fn every_code_has_a_test() {
         Code::TooManyCueValues,
         Code::TooManyDecisions,
         Code::TooManyPairValues,
+        Code::TooManyItems,
     ] {
         covered.push(code.as_str().to_owned());
     }

@@ -237,3 +237,23 @@ fn the_default_limits_are_the_documented_ones() {
         assert!(row.contains(value), "{row}");
     }
 }
+
+#[test]
+fn a_file_of_too_many_items_is_refused_before_it_is_parsed() {
+    let limits = Limits {
+        alternatives: 2,
+        cue_values: 3,
+        ..LOOSE
+    };
+    // 2 + 3 + 65536 items at most: `=` and `,` bytes are counted, two in the keys here.
+    let limit = 2 + 3 + 65536;
+    let text = |k: usize| format!("kind = \"decision\"\nid = \"x\"\n# {}\n", "=".repeat(k));
+    let at = text(limit - 2);
+    assert!(limit_codes(&[("x.toml", at.as_str())], limits).is_empty());
+    let over = text(limit - 1);
+    let codes = limit_codes(&[("x.toml", over.as_str())], limits);
+    assert_eq!(codes, ["satisfice::limit::items"]);
+    // Refused before parsing: nothing else is said about the file.
+    let checked = check_texts_with(&[("x.toml", over.as_str())], limits);
+    assert_eq!(checked.diagnostics.len(), 1, "{:?}", checked.diagnostics);
+}

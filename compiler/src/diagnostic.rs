@@ -64,6 +64,8 @@ codes! {
     TooManyCueValues => "limit::cue-values",
     /// A check loads more decisions than the limit (`SATISFICE_MAX_DECISIONS`).
     TooManyDecisions => "limit::decisions",
+    /// A file holds more items than the limits allow, counted before it is parsed.
+    TooManyItems => "limit::items",
     /// A tournament environment with more pair values than the limit
     /// (`SATISFICE_MAX_PAIR_VALUES`).
     TooManyPairValues => "limit::pair-values",

@@ -151,6 +151,50 @@ pub(super) fn check(
     diags.len() == before
 }
 
+/// The most items (values, keys, array elements) a file may hold before it is parsed: the
+/// alternatives and cue values the limits allow, and 65536 more for everything else.
+pub fn max_items(limits: &Limits) -> usize {
+    limits
+        .alternatives
+        .saturating_add(limits.cue_values)
+        .saturating_add(65536)
+}
+
+/// Counts, before parsing, an upper bound on the items of `text` (every `=` and `,` byte): the
+/// count when it is over [`max_items`], so that a file of millions of tiny values is refused
+/// before the parser builds a tree of them (several hundred bytes each).
+pub(super) fn too_many_items(text: &str, limits: &Limits) -> Option<usize> {
+    let limit = max_items(limits);
+    // A file no longer than the limit cannot be over it: skip the count.
+    if text.len() <= limit {
+        return None;
+    }
+    let count = text.bytes().filter(|&b| b == b'=' || b == b',').count();
+    (count > limit).then_some(count)
+}
+
+/// The diagnostic for a file refused by [`too_many_items`].
+pub(super) fn items_diagnostic(
+    id: FileId,
+    name: &str,
+    count: usize,
+    limits: &Limits,
+) -> Diagnostic {
+    Diagnostic::error(
+        Code::TooManyItems,
+        format!(
+            "`{name}` holds about {count} values, keys and array items, more than the {} \
+             satisfice reads from one file",
+            max_items(limits)
+        ),
+    )
+    .at(id, 0..0, "refused before parsing")
+    .help(
+        "check that it is the input you meant; the limit follows SATISFICE_MAX_ALTERNATIVES \
+         and SATISFICE_MAX_CUE_VALUES (their sum, and 65536 more)",
+    )
+}
+
 /// The diagnostic for the first decision past the limit on decisions per check.
 pub(super) fn too_many_decisions(id: FileId, doc: &Node, limit: usize) -> Diagnostic {
     let span = doc.get("id").map_or(0..0, |n| n.span.clone());

@@ -130,6 +130,12 @@ impl Loaded {
 
     /// Loads one file's text under a display name, returning the file's id.
     pub fn load_text(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
+        if let Some(count) = limits::too_many_items(&text, &self.limits) {
+            let id = self.sources.add(SourceFile::new(name, text));
+            self.diagnostics
+                .push(limits::items_diagnostic(id, name, count, &self.limits));
+            return id;
+        }
         let text = match self.load_data_directly(name, text) {
             Ok(id) => return id,
             Err(text) => text,
