@@ -9,7 +9,8 @@ Cells written as NumPy reprs (`np.float64(1.5)`) are cleaned into OUT_DIR first 
 tournament itself rejects them with a diagnostic). Every run uses --binarize median (the
 study's coding) and --shuffle (some files are sorted by the criterion). Fitting runs the whole
 field; cross-validation runs 100 repeats, of the named heuristics and of the field. Reports
-already in OUT_DIR are reused, so an interrupted run picks up where it stopped.
+already in OUT_DIR are reused, so an interrupted run picks up where it stopped; a field report
+made with fewer repeats is marked in the table with its count.
 """
 import json
 import os
@@ -74,6 +75,8 @@ def print_tables(rows):
     sums = {k: [0.0, 0.0] for k in NAMED + ["best"]}
     for env, fit, cv_named, cv in rows:
         f, c = named(fit), named(cv_named)
+        # A field report made with fewer repeats (reused from OUT_DIR) is marked.
+        field_repeats = cv["repeats"]
         cells = []
         for k in NAMED:
             cells.append(f"{f[k]['accuracy']:.1f} / {c[k]['accuracy']:.1f} ± {c[k]['accuracy_sd']:.1f}")
@@ -84,10 +87,11 @@ def print_tables(rows):
         sums["best"][0] += best_fit
         sums["best"][1] += best_cv
         rank = named(cv)["take_the_best"]["rank"]
+        star = "" if field_repeats >= 100 else f" ({field_repeats} rep.)"
         seconds = fit["seconds"] + cv_named["seconds"] + cv["seconds"]
         print(f"| {env['name']} | {fit['environment']['objects']} | {len(fit['environment']['cues'])} | "
               + " | ".join(cells)
-              + f" | {best_fit:.1f} / {best_cv:.1f} | {named(fit)['take_the_best']['rank']} / {rank} | {seconds:.0f} |")
+              + f" | {best_fit:.1f} / {best_cv:.1f}{star} | {named(fit)['take_the_best']['rank']} / {rank} | {seconds:.0f} |")
     n = len(rows)
     print("| **mean** | | | " + " | ".join(f"**{sums[k][0]/n:.1f} / {sums[k][1]/n:.1f}**" for k in NAMED)
           + f" | **{sums['best'][0]/n:.1f} / {sums['best'][1]/n:.1f}** | | |")
