@@ -144,17 +144,10 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         .any(|m| matches!(m, Manifest::Library(..)));
     // The built-in manifests are kept apart: the library only fills in when no library was
     // given, and the built-in decisions only when one is run but not declared.
-    let before = loaded.manifests.len();
-    // The limits are the user's files': built-ins never count against them.
-    loaded.limits = Limits {
-        decisions: usize::MAX,
-        ..loaded.limits
-    };
     let mut fallback_library: Vec<(FileId, &LibraryManifest)> = Vec::new();
     let mut fallback_decisions: Vec<(FileId, &DecisionManifest)> = Vec::new();
-    let (mut owned_library, mut owned_decisions) = (Vec::new(), Vec::new());
     match builtins(validators) {
-        Some(b) => {
+        Ok(b) => {
             if !has_library {
                 for (file, library) in &b.library {
                     fallback_library.push((loaded.sources.add(file.clone()), library));
@@ -164,27 +157,11 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
                 fallback_decisions.push((loaded.sources.add(file.clone()), decision));
             }
         }
-        // Unreachable while the shipped manifests check clean (tests/shipped.rs); loading
-        // them here again reports whatever is wrong with them.
-        None => {
-            if !has_library {
-                for (name, text) in shipped::LIBRARY {
-                    loaded.load_text(name, (*text).to_owned(), validators);
-                }
-            }
-            for (name, text) in shipped::FALLBACK_DECISIONS {
-                loaded.load_text(name, (*text).to_owned(), validators);
-            }
-            for m in loaded.manifests.drain(before..) {
-                match m {
-                    Manifest::Library(f, l) => owned_library.push((f, l)),
-                    Manifest::Decision(f, d) => owned_decisions.push((f, *d)),
-                    Manifest::Data(..) => {}
-                }
-            }
-            fallback_library.extend(owned_library.iter().map(|(f, l)| (*f, l)));
-            fallback_decisions.extend(owned_decisions.iter().map(|(f, d)| (*f, d)));
-        }
+        // Cannot happen while the shipped manifests check clean (tests/shipped.rs).
+        Err(message) => loaded.diagnostics.push(
+            Diagnostic::error(Code::Internal, message)
+                .help("this is a bug in satisfice; please report it"),
+        ),
     }
     let mut diagnostics = loaded.diagnostics;
     let input = Input {
@@ -213,8 +190,8 @@ struct Builtins {
     decisions: Vec<(SourceFile, DecisionManifest)>,
 }
 
-fn builtins(validators: &Validators) -> Option<&'static Builtins> {
-    static BUILTINS: std::sync::OnceLock<Option<Builtins>> = std::sync::OnceLock::new();
+fn builtins(validators: &Validators) -> Result<&'static Builtins, String> {
+    static BUILTINS: std::sync::OnceLock<Result<Builtins, String>> = std::sync::OnceLock::new();
     BUILTINS
         .get_or_init(|| {
             let mut b = Builtins {
@@ -224,18 +201,21 @@ fn builtins(validators: &Validators) -> Option<&'static Builtins> {
             let mut loaded = Loaded::with_limits(Limits::DEFAULT);
             for (name, text) in shipped::LIBRARY.iter().chain(shipped::FALLBACK_DECISIONS) {
                 let id = loaded.load_text(name, (*text).to_owned(), validators);
-                let file = loaded.sources.get(id)?.clone();
-                match loaded.manifests.pop()? {
-                    Manifest::Library(_, l) => b.library.push((file, l)),
-                    Manifest::Decision(_, d) => b.decisions.push((file, *d)),
-                    Manifest::Data(..) => return None,
+                let broken = || format!("the built-in manifest `{name}` does not load");
+                if let Some(d) = loaded.diagnostics.first() {
+                    return Err(format!("{}: {}", broken(), d.message));
+                }
+                let file = loaded.sources.get(id).ok_or_else(broken)?.clone();
+                match loaded.manifests.pop() {
+                    Some(Manifest::Library(_, l)) => b.library.push((file, l)),
+                    Some(Manifest::Decision(_, d)) => b.decisions.push((file, *d)),
+                    _ => return Err(broken()),
                 }
             }
-            let complete = b.library.len() == shipped::LIBRARY.len()
-                && b.decisions.len() == shipped::FALLBACK_DECISIONS.len();
-            (complete && loaded.diagnostics.is_empty()).then_some(b)
+            Ok(b)
         })
         .as_ref()
+        .map_err(Clone::clone)
 }
 
 fn internal(message: String) -> Checked {

@@ -13,20 +13,11 @@ use std::sync::OnceLock;
 
 use arbitrary::Arbitrary;
 use libfuzzer_sys::fuzz_target;
-use satisfice_compiler::manifest::{DomainItem, ParamValue};
+use satisfice_compiler::manifest::{DomainItem, ParamValue, Slot as ManifestSlot};
 
 const DECISIONS: [&str; 4] = ["pick", "take_the_best", "decide_on_room", "other"];
 const ALTERNATIVES: [&str; 6] = ["a", "b", "c", "object_1", "room_2", "a b"];
 const CUES: [&str; 5] = ["/a", "/b", "/c", "/distance", "/visited"];
-const SLOTS: [&str; 7] = [
-    "update_alternatives",
-    "update_cues",
-    "assess",
-    "aggregate",
-    "order",
-    "take",
-    "accept",
-];
 
 #[derive(Debug, Arbitrary)]
 struct Input {
@@ -258,7 +249,12 @@ fn decision(input: &Input) -> String {
     }
     out.push_str("\n[heuristic]\n");
     for (s, spec) in input.slots.iter().enumerate() {
-        let _ = writeln!(out, "{} = {}", SLOTS[s], slot_value(s, spec));
+        let _ = writeln!(
+            out,
+            "{} = {}",
+            ManifestSlot::ALL[s].as_str(),
+            slot_value(s, spec)
+        );
     }
     if let Some(n) = input.max_iterations {
         let _ = writeln!(out, "max_iterations = {n}");

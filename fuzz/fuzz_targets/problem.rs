@@ -63,7 +63,10 @@ fuzz_target!(|p: Problem| {
                 iter_add: limit(p.iter_add),
             }),
             o => Step::UpdateCues(UpdateCues::FetchOrdered {
-                order: pick(&[CueOrder::Validity, CueOrder::Random, CueOrder::Last], o - 1),
+                order: pick(
+                    &[CueOrder::Validity, CueOrder::Random, CueOrder::Last],
+                    o - 1,
+                ),
                 reuse: p.reuse,
                 iter_add: limit(p.iter_add),
             }),

@@ -117,10 +117,7 @@ pub const MAX_PAIR_VALUES: u64 = 1 << 27;
 /// The limit in force: `SATISFICE_MAX_PAIR_VALUES` when it is a number, else
 /// [`MAX_PAIR_VALUES`].
 pub fn max_pair_values() -> u64 {
-    std::env::var("SATISFICE_MAX_PAIR_VALUES")
-        .ok()
-        .and_then(|v| v.trim().parse().ok())
-        .unwrap_or(MAX_PAIR_VALUES)
+    satisfice_compiler::syntax::limits::env_limit("SATISFICE_MAX_PAIR_VALUES", MAX_PAIR_VALUES)
 }
 
 /// Pairs of `objects` objects times `cues` cues.

@@ -36,12 +36,7 @@ impl Limits {
 
     /// The defaults, each replaced by its environment variable when that holds a number.
     pub fn from_env() -> Limits {
-        let var = |name: &str, default: usize| {
-            std::env::var(name)
-                .ok()
-                .and_then(|v| v.trim().parse().ok())
-                .unwrap_or(default)
-        };
+        let var = env_limit::<usize>;
         let d = Limits::DEFAULT;
         Limits {
             alternatives: var("SATISFICE_MAX_ALTERNATIVES", d.alternatives),
@@ -50,6 +45,15 @@ impl Limits {
             decisions: var("SATISFICE_MAX_DECISIONS", d.decisions),
         }
     }
+}
+
+/// The number in the environment variable `name`, or `default` when it is unset or not a
+/// number: how every limit of satisfice is set.
+pub fn env_limit<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(default)
 }
 
 impl Default for Limits {
@@ -114,7 +118,7 @@ pub(super) fn check(
     }
     if kind == ManifestKind::Data {
         let mut total = 0usize;
-        for cue in cues.map(items).unwrap_or_default() {
+        for cue in cues.map_or(&[][..], items) {
             let Some(values) = cue.get("values") else {
                 continue;
             };
@@ -227,9 +231,9 @@ fn len(node: &Node) -> usize {
     }
 }
 
-fn items(node: &Node) -> Vec<&Node> {
+fn items(node: &Node) -> &[Node] {
     match &node.value {
-        NodeValue::Array(items) => items.iter().collect(),
-        _ => Vec::new(),
+        NodeValue::Array(items) => items,
+        _ => &[],
     }
 }

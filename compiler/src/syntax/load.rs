@@ -496,10 +496,7 @@ pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
 
 /// The limit in force: `SATISFICE_MAX_FILE_BYTES` when it is a number, else [`MAX_FILE_BYTES`].
 pub fn max_file_bytes() -> u64 {
-    std::env::var("SATISFICE_MAX_FILE_BYTES")
-        .ok()
-        .and_then(|v| v.trim().parse().ok())
-        .unwrap_or(MAX_FILE_BYTES)
+    limits::env_limit("SATISFICE_MAX_FILE_BYTES", MAX_FILE_BYTES)
 }
 
 /// Reads a file, but never more than the limit: its bytes, or (`Err`) at least how large it
