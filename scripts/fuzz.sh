@@ -15,7 +15,7 @@ seconds="${1:-60}"
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(manifest decision program problem)
+  targets=(manifest decision program problem data_reader)
 fi
 # cargo-fuzz passes nightly-only flags to rustc; RUSTC_BOOTSTRAP lets a stable toolchain
 # accept them.
@@ -31,8 +31,10 @@ for t in "${targets[@]}"; do
   mkdir -p "$work/$t"
   seeds=()
   [ -d "corpus/$t" ] && seeds+=("corpus/$t")
+  # The cue-data reader starts from the manifests' corpus (its data files among them).
+  [ "$t" = data_reader ] && seeds+=("corpus/manifest")
   dict=()
-  case "$t" in manifest | decision) dict=("-dict=manifest.dict") ;; esac
+  case "$t" in manifest | decision | data_reader) dict=("-dict=manifest.dict") ;; esac
   log="$work/$t.log"
   if ! cargo fuzz run "${flags[@]}" "$t" "$work/$t" "${seeds[@]}" -- \
       -max_total_time="$seconds" -print_final_stats=1 "${dict[@]}" >"$log" 2>&1; then

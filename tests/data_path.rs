@@ -124,3 +124,125 @@ fn json_data_loads_the_same_on_both_paths() {
     assert_eq!(fast, general);
     assert!(!fast.0.is_empty());
 }
+
+#[test]
+fn json_names_given_twice_keep_the_last_value_on_both_paths() {
+    // The fast path leaves a repeated name to the general path, which reads a JSON object
+    // as JSON does: the last value wins.
+    let body = r#""decision": "pick", "cues": [
+        {"id": "/x", "values": {"a": 1, "b": 0.5, "c": -2, "a": 7}},
+        {"id": "/y", "uniform": {"min": 0, "max": 2}}]}"#;
+    let fast = outcome(&format!("{{\"kind\": \"data\", {body}"), "data.json");
+    let general = outcome(&format!("{{\"kind\" : \"data\", {body}"), "data.json");
+    assert_eq!(fast, general);
+    assert!(fast.0.is_empty(), "{:?}", fast.0);
+    assert!(fast.1.contains("\"a\": 7.0"), "{}", fast.1);
+}
+
+#[test]
+fn data_far_off_its_decision_names_ten_and_counts_the_rest() {
+    // Data for another decision: every name unknown, every alternative missing. Ten unknown
+    // names are reported one by one (each with its "did you mean" search over the
+    // alternatives), the rest counted in one diagnostic, and the missing list is cut the same
+    // way, so the report and the time to make it stay linear in the file.
+    let names: Vec<String> = (0..25).map(|i| format!("other{i} = {i}")).collect();
+    let text = data("kind = \"data\"", &names.join(", "));
+    let (diagnostics, _) = outcome(&text, "data.toml");
+    let unknown: Vec<&String> = diagnostics
+        .iter()
+        .filter(|d| d.starts_with("satisfice::resolve::unknown-alternative"))
+        .collect();
+    assert_eq!(unknown.len(), 11, "{diagnostics:?}");
+    let checked = check_texts(&[("pick.toml", DECISION), ("data.toml", &text)]);
+    let messages: Vec<&str> = checked
+        .diagnostics
+        .iter()
+        .map(|d| d.message.as_str())
+        .collect();
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.starts_with("15 more names in cue `/x` are not alternatives")),
+        "{messages:?}"
+    );
+    assert!(
+        messages.contains(&"cue `/x` has no value for `a`, `b`, `c`"),
+        "{messages:?}"
+    );
+    // A long missing list is cut after ten names.
+    let decision = DECISION.replace(
+        "alternatives = [\"a\", \"b\", \"c\"]",
+        &format!(
+            "alternatives = [{}]",
+            (0..14)
+                .map(|i| format!("\"m{i}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    );
+    let checked = check_texts(&[("pick.toml", &decision), ("data.toml", &text)]);
+    let missing: Vec<&str> = checked
+        .diagnostics
+        .iter()
+        .map(|d| d.message.as_str())
+        .filter(|m| m.starts_with("cue `/x` has no value for"))
+        .collect();
+    assert_eq!(
+        missing,
+        [
+            "cue `/x` has no value for `m0`, `m1`, `m2`, `m3`, `m4`, `m5`, `m6`, `m7`, `m8`, `m9`, 4 more"
+        ]
+    );
+}
+
+#[test]
+fn a_name_given_twice_through_the_api_is_reported() {
+    use satisfice::compiler::manifest::CueValues;
+    use satisfice::compiler::resolve::{Input, resolve};
+    use satisfice::compiler::syntax::load::{Loaded, Manifest, Validators};
+
+    let validators = Validators::new().unwrap();
+    let mut loaded = Loaded::default();
+    for (name, text) in satisfice::compiler::shipped::LIBRARY {
+        loaded.load_text(name, (*text).to_owned(), &validators);
+    }
+    loaded.load_text("pick.toml", DECISION.to_owned(), &validators);
+    loaded.load_text(
+        "data.toml",
+        data("kind = \"data\"", "a = 1, b = 0.5, c = -2"),
+        &validators,
+    );
+    assert!(loaded.diagnostics.is_empty(), "{:?}", loaded.diagnostics);
+    // A host builds the values itself and gives `a` twice.
+    for m in &mut loaded.manifests {
+        if let Manifest::Data(_, data) = m {
+            data.cues[0].values = Some(CueValues::from_iter([
+                ("a", 1.0),
+                ("b", 0.5),
+                ("a", 2.0),
+                ("c", -2.0),
+            ]));
+        }
+    }
+    let mut diagnostics = Vec::new();
+    let ws = resolve(
+        Input {
+            manifests: &loaded.manifests,
+            ..Input::default()
+        },
+        &loaded.sources,
+        &mut diagnostics,
+    );
+    let codes: Vec<(&str, &str)> = diagnostics
+        .iter()
+        .map(|d| (d.code.as_str(), d.message.as_str()))
+        .collect();
+    assert_eq!(
+        codes,
+        [(
+            "satisfice::resolve::duplicate-id",
+            "alternative `a` is given two values"
+        )]
+    );
+    assert!(ws.data.is_empty());
+}

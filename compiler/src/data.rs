@@ -7,7 +7,9 @@
 
 use satisfice_engine::{BindError, Binding, Cue, TableCue, UniformCue, ValidProgram};
 
-use crate::manifest::{Alternatives, DataManifest, Gap};
+use std::collections::HashMap;
+
+use crate::manifest::{Alternatives, CueValues, DataManifest, Gap};
 
 /// The engine cues of a data manifest, one per cue of the gap the host supplies (meta cues
 /// are the engine's), with their names.
@@ -38,12 +40,9 @@ impl DataCues {
                 let entry = data.cues.iter().find(|c| c.id == decl.id);
                 let source = match entry {
                     Some(c) => match (&c.values, &c.uniform) {
-                        (Some(values), _) => Source::Table(TableCue::new(
-                            alternatives
-                                .iter()
-                                .map(|a| values.get(a).copied().unwrap_or(f64::NAN))
-                                .collect(),
-                        )),
+                        (Some(values), _) => {
+                            Source::Table(TableCue::new(column(&alternatives, values)))
+                        }
                         (None, Some(u)) => Source::Uniform(UniformCue::new(u.min, u.max)),
                         (None, None) => Source::Table(TableCue::new(Vec::new())),
                     },
@@ -70,4 +69,21 @@ impl DataCues {
             })
             .collect()
     }
+}
+
+/// A cue's values in the order of `alternatives` (NaN where one has none). Values given in
+/// that order (the usual case for generated data) are copied as they are; otherwise they are
+/// indexed by name once (the first value of a name given twice, as [`CueValues::get`]).
+fn column(alternatives: &[String], values: &CueValues) -> Vec<f64> {
+    if values.names_are(alternatives.iter().map(String::as_str)) {
+        return values.values().to_vec();
+    }
+    let mut by_name: HashMap<&str, f64> = HashMap::with_capacity(values.len());
+    for (name, value) in values.iter() {
+        by_name.entry(name).or_insert(value);
+    }
+    alternatives
+        .iter()
+        .map(|a| by_name.get(a.as_str()).copied().unwrap_or(f64::NAN))
+        .collect()
 }

@@ -655,7 +655,8 @@ pub struct CueData {
     pub id: String,
     /// A value per alternative name.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub values: Option<BTreeMap<String, f64>>,
+    #[schemars(with = "Option<BTreeMap<String, f64>>")]
+    pub values: Option<CueValues>,
     /// A seeded uniform draw in `[min, max)`, afresh for every alternative at every assessment.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub uniform: Option<Uniform>,
@@ -669,4 +670,165 @@ pub struct Uniform {
     pub min: f64,
     /// The upper bound (exclusive).
     pub max: f64,
+}
+
+/// The values of one cue: a number per alternative name, in the order they were given.
+///
+/// Written in a manifest as a table (TOML) or object (JSON) from names to numbers. Kept as
+/// columns (every name packed into one string, where each ends, the numbers), so a cue of a
+/// million values costs three allocations, not a million. A name given twice (possible only
+/// through JSON or the API; TOML refuses it) is for the resolver to report.
+#[derive(Clone, Default, PartialEq)]
+pub struct CueValues {
+    names: String,
+    ends: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl CueValues {
+    /// No values.
+    pub fn new() -> CueValues {
+        CueValues::default()
+    }
+
+    /// No values yet, with room for `n`.
+    pub fn with_capacity(n: usize) -> CueValues {
+        CueValues {
+            names: String::new(),
+            ends: Vec::with_capacity(n),
+            values: Vec::with_capacity(n),
+        }
+    }
+
+    /// Adds a value for `name` at the end.
+    pub fn push(&mut self, name: &str, value: f64) {
+        self.names.push_str(name);
+        self.ends.push(self.names.len());
+        self.values.push(value);
+    }
+
+    /// How many values there are.
+    pub fn len(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.values.is_empty()
+    }
+
+    /// The `i`th name.
+    pub fn name(&self, i: usize) -> Option<&str> {
+        let end = *self.ends.get(i)?;
+        let start = match i {
+            0 => 0,
+            _ => *self.ends.get(i - 1)?,
+        };
+        self.names.get(start..end)
+    }
+
+    /// The names, in order.
+    pub fn names(&self) -> impl ExactSizeIterator<Item = &str> + '_ {
+        (0..self.len()).map(|i| self.name(i).unwrap_or_default())
+    }
+
+    /// The numbers, in the order of the names.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// The (name, number) pairs, in order.
+    pub fn iter(&self) -> impl ExactSizeIterator<Item = (&str, f64)> + '_ {
+        self.names().zip(self.values.iter().copied())
+    }
+
+    /// The number given for `name` (the first, if it is given twice). A linear scan: to look
+    /// up many names, index them once (as [`crate::data::DataCues`] does).
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.iter().find(|(n, _)| *n == name).map(|(_, v)| v)
+    }
+
+    /// Whether `self` and `other` give the same names in the same order (a comparison of two
+    /// packed strings, so cheap even for millions of names).
+    pub fn same_names(&self, other: &CueValues) -> bool {
+        self.ends == other.ends && self.names == other.names
+    }
+
+    /// Whether the names are exactly `list`, in its order.
+    pub fn names_are<'a>(&self, list: impl ExactSizeIterator<Item = &'a str>) -> bool {
+        self.len() == list.len() && self.names().zip(list).all(|(a, b)| a == b)
+    }
+}
+
+impl fmt::Debug for CueValues {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.debug_map().entries(self.iter()).finish()
+    }
+}
+
+impl<S: AsRef<str>> FromIterator<(S, f64)> for CueValues {
+    fn from_iter<I: IntoIterator<Item = (S, f64)>>(iter: I) -> CueValues {
+        let mut values = CueValues::new();
+        for (name, value) in iter {
+            values.push(name.as_ref(), value);
+        }
+        values
+    }
+}
+
+impl Serialize for CueValues {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_map(self.iter())
+    }
+}
+
+impl<'de> Deserialize<'de> for CueValues {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<CueValues, D::Error> {
+        deserializer.deserialize_map(CueValuesVisitor)
+    }
+}
+
+/// Reads a map of names to numbers straight into the columns: each key is appended to the
+/// packed names as it is read, with no string of its own.
+struct CueValuesVisitor;
+
+impl<'de> serde::de::Visitor<'de> for CueValuesVisitor {
+    type Value = CueValues;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a table of alternative names to numbers")
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<CueValues, A::Error> {
+        let mut values = CueValues::with_capacity(map.size_hint().unwrap_or(0).min(1 << 16));
+        while map.next_key_seed(NameSeed(&mut values.names))?.is_some() {
+            values.ends.push(values.names.len());
+            values.values.push(map.next_value()?);
+        }
+        Ok(values)
+    }
+}
+
+/// A key appended to a string.
+struct NameSeed<'a>(&'a mut String);
+
+impl<'de> serde::de::DeserializeSeed<'de> for NameSeed<'_> {
+    type Value = ();
+
+    fn deserialize<D: serde::Deserializer<'de>>(self, deserializer: D) -> Result<(), D::Error> {
+        deserializer.deserialize_str(self)
+    }
+}
+
+impl<'de> serde::de::Visitor<'de> for NameSeed<'_> {
+    type Value = ();
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an alternative name")
+    }
+
+    fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<(), E> {
+        self.0.push_str(name);
+        Ok(())
+    }
 }

@@ -116,42 +116,7 @@ impl Cx<'_> {
             }
             match (&cue.values, &cue.uniform) {
                 (Some(values), None) => {
-                    for name in values.keys() {
-                        if !known.contains(name.as_str()) {
-                            let diag = Diagnostic::error(
-                                Code::UnknownAlternative,
-                                format!(
-                                    "`{name}` is not an alternative of decision `{}`",
-                                    data.decision
-                                ),
-                            )
-                            .at(
-                                file,
-                                self.key_span(file, &path.key("values").key(name)),
-                                "unknown alternative",
-                            )
-                            .help(unknown_name_help(
-                                "alternative",
-                                name,
-                                alternatives.iter().copied(),
-                            ));
-                            self.push(diag);
-                        }
-                    }
-                    let missing: Vec<String> = alternatives
-                        .iter()
-                        .filter(|a| !values.contains_key(**a))
-                        .map(|a| format!("`{a}`"))
-                        .collect();
-                    if !missing.is_empty() {
-                        let diag = Diagnostic::error(
-                            Code::BadCueData,
-                            format!("cue `{}` has no value for {}", cue.id, missing.join(", ")),
-                        )
-                        .at(file, self.key_span(file, &path.key("values")), "incomplete")
-                        .help("give a value for every alternative");
-                        self.push(diag);
-                    }
+                    self.check_values(file, &path, data, &alternatives, &known, (&cue.id, values));
                 }
                 (None, Some(u)) => {
                     if u.min >= u.max {
@@ -204,4 +169,109 @@ impl Cx<'_> {
         }
         usable && self.diags.len() == before
     }
+
+    /// Checks one cue's values against the alternatives: every name is an alternative, given
+    /// once, and every alternative has a value. Values given in the alternatives' order (the
+    /// usual case for generated data) are checked with one comparison each. A file far off
+    /// (data for another decision) gets [`NAMED`] names listed and a count of the rest, so the
+    /// report stays short and its "did you mean" search stays linear.
+    fn check_values(
+        &mut self,
+        file: FileId,
+        path: &Path,
+        data: &DataManifest,
+        alternatives: &[&str],
+        known: &HashSet<&str>,
+        (cue, values): (&str, &CueValues),
+    ) {
+        if values.names_are(alternatives.iter().copied()) {
+            return;
+        }
+        let mut given: HashSet<&str> = HashSet::with_capacity(values.len());
+        let mut unknown = 0usize;
+        for name in values.names() {
+            if !given.insert(name) {
+                let diag = Diagnostic::error(
+                    Code::DuplicateId,
+                    format!("alternative `{name}` is given two values"),
+                )
+                .at(
+                    file,
+                    self.key_span(file, &path.key("values").key(name)),
+                    "given again",
+                )
+                .help("give each alternative one value");
+                self.push(diag);
+                continue;
+            }
+            if known.contains(name) {
+                continue;
+            }
+            unknown += 1;
+            if unknown > NAMED {
+                continue;
+            }
+            let diag = Diagnostic::error(
+                Code::UnknownAlternative,
+                format!(
+                    "`{name}` is not an alternative of decision `{}`",
+                    data.decision
+                ),
+            )
+            .at(
+                file,
+                self.key_span(file, &path.key("values").key(name)),
+                "unknown alternative",
+            )
+            .help(unknown_name_help(
+                "alternative",
+                name,
+                alternatives.iter().copied(),
+            ));
+            self.push(diag);
+        }
+        if unknown > NAMED {
+            let diag = Diagnostic::error(
+                Code::UnknownAlternative,
+                format!(
+                    "{} more names in cue `{}` are not alternatives of decision `{}`",
+                    unknown - NAMED,
+                    cue,
+                    data.decision
+                ),
+            )
+            .at(
+                file,
+                self.key_span(file, &path.key("values")),
+                "in these values",
+            )
+            .help("is this data for another decision?");
+            self.push(diag);
+        }
+        let missing: Vec<&str> = alternatives
+            .iter()
+            .copied()
+            .filter(|a| !given.contains(a))
+            .collect();
+        if !missing.is_empty() {
+            let mut list: Vec<String> = missing
+                .iter()
+                .take(NAMED)
+                .map(|a| format!("`{a}`"))
+                .collect();
+            if missing.len() > NAMED {
+                list.push(format!("{} more", missing.len() - NAMED));
+            }
+            let diag = Diagnostic::error(
+                Code::BadCueData,
+                format!("cue `{}` has no value for {}", cue, list.join(", ")),
+            )
+            .at(file, self.key_span(file, &path.key("values")), "incomplete")
+            .help("give a value for every alternative");
+            self.push(diag);
+        }
+    }
 }
+
+/// How many unknown or missing alternatives a cue's diagnostics name before they count the rest.
+const NAMED: usize = 10;

@@ -18,8 +18,8 @@ mod library;
 
 use crate::diagnostic::{Code, Diagnostic, unknown_name_help};
 use crate::manifest::{
-    Alternatives, AlternativesFrom, Binding, Component, DataManifest, DecisionManifest, DomainItem,
-    HOLE, LibraryManifest, Param, ParamValue, Ref, Relation, Slot, SlotChoice,
+    Alternatives, AlternativesFrom, Binding, Component, CueValues, DataManifest, DecisionManifest,
+    DomainItem, HOLE, LibraryManifest, Param, ParamValue, Ref, Relation, Slot, SlotChoice,
 };
 use crate::source::{FileId, Part, Path, Sources};
 use crate::syntax::load::Manifest;

@@ -17,6 +17,7 @@ use std::path::{Path as FsPath, PathBuf};
 
 use serde_json::Value;
 
+use super::data_reader;
 use super::document::{self, json_node, offset_of, table_node, to_json};
 use super::limits::{self, Limits};
 use super::schema_check::deserialize;
@@ -226,7 +227,7 @@ impl Loaded {
         let parsed: Option<DataManifest> = if json {
             serde_json::from_str(&text).ok()
         } else {
-            toml::from_str(&text).ok()
+            data_reader::read_toml(&text).or_else(|| toml::from_str(&text).ok())
         };
         let Some(manifest) = parsed.filter(|m| data_is_clean(m, &self.limits)) else {
             return Err(text);
@@ -422,7 +423,7 @@ fn data_is_clean(m: &DataManifest, limits: &Limits) -> bool {
     let mut values = 0usize;
     for cue in &m.cues {
         if let Some(v) = &cue.values {
-            if v.len() > limits.alternatives || v.values().any(|x| !x.is_finite()) {
+            if v.len() > limits.alternatives || v.values().iter().any(|x| !x.is_finite()) {
                 return false;
             }
             values = values.saturating_add(v.len());
@@ -437,6 +438,26 @@ fn data_is_clean(m: &DataManifest, limits: &Limits) -> bool {
         && m.cues.len() <= limits.cues
         && alternatives <= limits.alternatives
         && values <= limits.cue_values
+        && !repeats_a_name(m)
+}
+
+/// Whether a cue's values give a name twice. The general path reports that for TOML (its
+/// parser refuses a repeated key) and keeps the last value for JSON (as a JSON object does),
+/// so the fast path leaves such a file to it. A cue whose names are the previous cue's, in
+/// order (the usual case), needs no second look.
+fn repeats_a_name(m: &DataManifest) -> bool {
+    let mut checked: Option<&crate::manifest::CueValues> = None;
+    for values in m.cues.iter().filter_map(|c| c.values.as_ref()) {
+        if checked.is_some_and(|c| c.same_names(values)) {
+            continue;
+        }
+        let mut seen = std::collections::HashSet::with_capacity(values.len());
+        if !values.names().all(|n| seen.insert(n)) {
+            return true;
+        }
+        checked = Some(values);
+    }
+    false
 }
 
 /// A file's bytes as text, or (the file added to `sources` lossily, so that the diagnostic can
