@@ -213,10 +213,9 @@ fuzz_target!(|p: Problem| {
     );
     assert!(d.iterations <= program.subprograms[0].max_iterations);
     assert!(d.choice.iter().all(|&a| (a as usize) < n));
-    if d.accepted {
-        if let Step::Accept(Accept::Size { rel, n: bound }) = program.subprograms[0].states[6].step
-        {
-            assert!(rel.holds(d.choice.len(), bound));
-        }
+    if d.accepted
+        && let Step::Accept(Accept::Size { rel, n: bound }) = program.subprograms[0].states[6].step
+    {
+        assert!(rel.holds(d.choice.len(), bound));
     }
 });
