@@ -137,8 +137,9 @@ fn stages_once(n: usize) {
     });
     println!(
         "| {n} | check (TOML) {check:.2?} | check (JSON) {json:.2?} | compile {compile:.2?} | \
-         cues {cues:.2?} | run {run:.2?} | total (TOML) {:.2?} |",
-        check + compile + cues + run
+         cues {cues:.2?} | run {run:.2?} | total (TOML) {:.2?} | total (JSON) {:.2?} |",
+        check + compile + cues + run,
+        json + compile + cues + run
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

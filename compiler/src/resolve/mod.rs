@@ -392,7 +392,7 @@ impl Cx<'_> {
         key: Option<&str>,
         what: &str,
     ) {
-        let mut seen: HashMap<&str, usize> = HashMap::new();
+        let mut seen: HashMap<&str, usize> = HashMap::with_capacity(items.size_hint().0);
         for (i, name) in items.enumerate() {
             let at = |n: usize| match key {
                 Some(k) => list.index(n).key(k),
