@@ -15,63 +15,11 @@ use std::path::{Path, PathBuf};
 
 use satisfice::compiler::Catalog;
 use satisfice::compiler::manifest::DomainItem;
+use satisfice::compiler::schema::{self, ManifestKind};
 
-/// TOML syntax and the manifests' keys and symbols.
+/// TOML syntax, values and headers the dictionary starts with; the manifests' keys and
+/// symbols are read from their schemas ([`schema_words`]).
 const TOKENS: &[&str] = &[
-    "kind",
-    "library",
-    "decision",
-    "data",
-    "id",
-    "name",
-    "summary",
-    "gap",
-    "alternatives",
-    "cues",
-    "requirements",
-    "size",
-    "quality",
-    "rel",
-    "n",
-    "cue",
-    "value",
-    "validity",
-    "weight",
-    "meta",
-    "about",
-    "from",
-    "host",
-    "parent_cues",
-    "heuristic",
-    "update_alternatives",
-    "update_cues",
-    "assess",
-    "aggregate",
-    "order",
-    "take",
-    "accept",
-    "prefer",
-    "max_iterations",
-    "component",
-    "components",
-    "params",
-    "domain",
-    "enumerate",
-    "default",
-    "guarantees",
-    "nested",
-    "incompatible",
-    "values",
-    "uniform",
-    "min",
-    "max",
-    "eq",
-    "leq",
-    "geq",
-    "at_least",
-    "above",
-    "at_most",
-    "below",
     "true",
     "false",
     "nan",
@@ -83,6 +31,7 @@ const TOKENS: &[&str] = &[
     "[[cues]]",
     "[[components]]",
     "[[gap.cues]]",
+    "[cues.values]",
     "\"\"\"",
     "'''",
     "= {",
@@ -118,8 +67,38 @@ fn entry(word: &str) -> String {
     out
 }
 
+/// Every property name and string constant of the manifests' schemas: their keys and the
+/// symbols their values take (slots, relations, kinds).
+fn schema_words(value: &serde_json::Value, out: &mut BTreeSet<String>) {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (key, v) in map {
+                match (key.as_str(), v) {
+                    ("properties", serde_json::Value::Object(props)) => {
+                        out.extend(props.keys().cloned());
+                    }
+                    ("enum", serde_json::Value::Array(items)) => {
+                        out.extend(items.iter().filter_map(|i| i.as_str().map(str::to_owned)))
+                    }
+                    ("const", serde_json::Value::String(s)) => {
+                        out.insert(s.clone());
+                    }
+                    _ => {}
+                }
+                schema_words(v, out);
+            }
+        }
+        serde_json::Value::Array(items) => items.iter().for_each(|i| schema_words(i, out)),
+        _ => {}
+    }
+}
+
 fn dictionary() -> String {
     let catalog = Catalog::shipped().unwrap();
+    let mut keys: BTreeSet<String> = BTreeSet::new();
+    for kind in ManifestKind::ALL {
+        schema_words(&schema::for_kind(kind), &mut keys);
+    }
     let mut words: BTreeSet<String> = BTreeSet::new();
     for c in &catalog.library().components {
         words.insert(c.def.id.clone());
@@ -141,7 +120,14 @@ fn dictionary() -> String {
         text.push_str(&entry(w));
         text.push('\n');
     }
-    for w in words.iter().filter(|w| !TOKENS.contains(&w.as_str())) {
+    for w in keys.iter().filter(|w| !TOKENS.contains(&w.as_str())) {
+        text.push_str(&entry(w));
+        text.push('\n');
+    }
+    for w in words
+        .iter()
+        .filter(|w| !TOKENS.contains(&w.as_str()) && !keys.contains(*w))
+    {
         text.push_str(&entry(w));
         text.push('\n');
     }
@@ -160,7 +146,16 @@ fn the_dictionary_holds_every_shipped_id_and_is_fresh() {
         committed == text,
         "fuzz/manifest.dict is stale: run `SATISFICE_BLESS=1 cargo test --test fuzz_corpus`"
     );
-    for id in ["take_the_best", "keep_untaken", "topsis", "eliminate_worst"] {
+    for id in [
+        "take_the_best",
+        "keep_untaken",
+        "topsis",
+        "eliminate_worst",
+        "update_alternatives",
+        "parent_cues",
+        "max_iterations",
+        "leq",
+    ] {
         assert!(text.contains(&format!("\"{id}\"")), "{id}");
     }
 }
