@@ -267,6 +267,7 @@ fn every_code_has_a_test() {
         Code::TooManyDecisions,
         Code::TooManyPairValues,
         Code::TooManyItems,
+        Code::TooManyDiagnostics,
     ] {
         covered.push(code.as_str().to_owned());
     }

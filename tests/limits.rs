@@ -105,6 +105,7 @@ const LOOSE: Limits = Limits {
     cues: usize::MAX,
     cue_values: usize::MAX,
     decisions: usize::MAX,
+    diagnostics: usize::MAX,
 };
 
 #[test]
@@ -123,6 +124,7 @@ fn alternatives_cues_and_cue_values_are_read_up_to_their_limits() {
         cues: 3,
         cue_values: 15,
         decisions: 1,
+        diagnostics: usize::MAX,
     };
     assert!(limit_codes(&texts, at).is_empty());
     // One under: the gap's and the data's alternatives (its `values` tables) are refused.
@@ -219,8 +221,14 @@ fn decisions_are_loaded_up_to_the_limit_and_said_once_beyond_it() {
 fn the_default_limits_are_the_documented_ones() {
     let d = Limits::DEFAULT;
     assert_eq!(
-        (d.alternatives, d.cues, d.cue_values, d.decisions),
-        (1_048_576, 4096, 16_777_216, 65536)
+        (
+            d.alternatives,
+            d.cues,
+            d.cue_values,
+            d.decisions,
+            d.diagnostics
+        ),
+        (1_048_576, 4096, 16_777_216, 65536, 100)
     );
     let errors =
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/ERRORS.md")).unwrap();
@@ -229,6 +237,7 @@ fn the_default_limits_are_the_documented_ones() {
         ("SATISFICE_MAX_CUES", "4096"),
         ("SATISFICE_MAX_CUE_VALUES", "16777216"),
         ("SATISFICE_MAX_DECISIONS", "65536"),
+        ("SATISFICE_MAX_DIAGNOSTICS", "100"),
     ] {
         let row = errors
             .lines()
@@ -256,4 +265,111 @@ fn a_file_of_too_many_items_is_refused_before_it_is_parsed() {
     // Refused before parsing: nothing else is said about the file.
     let checked = check_texts_with(&[("x.toml", over.as_str())], limits);
     assert_eq!(checked.diagnostics.len(), 1, "{:?}", checked.diagnostics);
+}
+
+/// A decision of three alternatives and cue data whose `values` table holds `n` entries, each
+/// of them wrong in the same way (`value`).
+fn flooded(n: usize, value: &str) -> (String, String) {
+    let decision =
+        "kind = \"decision\"\nid = \"pick\"\n[gap]\nalternatives = [\"a\", \"b\", \"c\"]\n\
+                    cues = [{ id = \"/x\" }]\n[heuristic]\nupdate_alternatives = \"?\"\n\
+                    update_cues = \"?\"\nassess = \"?\"\naggregate = \"?\"\norder = \"?\"\n\
+                    take = \"?\"\naccept = \"?\"\n"
+            .to_owned();
+    let mut data = String::from(
+        "kind = \"data\"\ndecision = \"pick\"\n[[cues]]\nid = \"/x\"\n[cues.values]\n",
+    );
+    for i in 0..n {
+        data.push_str(&format!("v{i} = {value}\n"));
+    }
+    (decision, data)
+}
+
+#[test]
+fn a_file_reports_its_first_diagnostics_and_counts_the_rest() {
+    // Wrong types (the schema check stops making diagnostics past the limit and counts),
+    // non-finite numbers (made, then cut) and syntax errors (the parser's, cut).
+    for (value, code) in [
+        ("\"high\"", "satisfice::schema::wrong-type"),
+        ("nan", "satisfice::schema::non-finite"),
+        ("= 1", "satisfice::syntax::toml"),
+    ] {
+        let (decision, data) = flooded(30, value);
+        let texts = [
+            ("pick.toml", decision.as_str()),
+            ("data.toml", data.as_str()),
+        ];
+        let limits = Limits {
+            diagnostics: 10,
+            ..LOOSE
+        };
+        let checked = check_texts_with(&texts, limits);
+        let codes: Vec<&str> = checked
+            .diagnostics
+            .iter()
+            .map(|d| d.code.as_str())
+            .collect();
+        assert_eq!(codes.len(), 11, "{value}: {codes:?}");
+        assert!(codes[..10].iter().all(|c| *c == code), "{value}: {codes:?}");
+        let last = checked.diagnostics.last().unwrap();
+        assert_eq!(last.code.as_str(), "satisfice::limit::diagnostics");
+        // The count is what an uncut check reports beyond the first ten, and the summary
+        // stands where the eleventh would.
+        let all = check_texts_with(&texts, LOOSE).diagnostics;
+        assert!(all.len() >= 30, "{value}: {}", all.len());
+        assert_eq!(
+            last.message,
+            format!(
+                "{} more problems in `data.toml` are not shown",
+                all.len() - 10
+            ),
+            "{value}"
+        );
+        assert_eq!(
+            last.primary.as_ref().map(|l| l.span.clone()),
+            all[10].primary.as_ref().map(|l| l.span.clone()),
+            "{value}"
+        );
+        assert!(checked.failed(false));
+        // At the limit, nothing is cut (a syntax error here is two diagnostics a line).
+        let per_line = all.len() / 30;
+        let (decision, data) = flooded(10 / per_line, value);
+        let texts = [
+            ("pick.toml", decision.as_str()),
+            ("data.toml", data.as_str()),
+        ];
+        let checked = check_texts_with(&texts, limits);
+        assert_eq!(checked.diagnostics.len(), 10, "{value}");
+        assert!(
+            checked
+                .diagnostics
+                .iter()
+                .all(|d| d.code.as_str() != "satisfice::limit::diagnostics")
+        );
+    }
+}
+
+#[test]
+fn unknown_keys_past_the_limit_are_counted_too() {
+    let mut decision = String::from("kind = \"decision\"\nid = \"pick\"\n");
+    for i in 0..25 {
+        decision.push_str(&format!("extra{i} = 1\n"));
+    }
+    decision.push_str(
+        "[gap]\nalternatives = [\"a\"]\ncues = [{ id = \"/x\" }]\n[heuristic]\n\
+         update_alternatives = \"?\"\nupdate_cues = \"?\"\nassess = \"?\"\n\
+         aggregate = \"?\"\norder = \"?\"\ntake = \"?\"\naccept = \"?\"\n",
+    );
+    let limits = Limits {
+        diagnostics: 5,
+        ..LOOSE
+    };
+    let checked = check_texts_with(&[("pick.toml", decision.as_str())], limits);
+    let messages: Vec<&str> = checked
+        .diagnostics
+        .iter()
+        .map(|d| d.message.as_str())
+        .collect();
+    assert_eq!(messages.len(), 6, "{messages:?}");
+    assert_eq!(messages[5], "20 more problems in `pick.toml` are not shown");
 }

@@ -189,6 +189,32 @@ fn count_limits_are_set_by_their_environment_variables() {
     }
 }
 
+/// Issue #17: a file reports as many diagnostics as `SATISFICE_MAX_DIAGNOSTICS` allows and
+/// counts the rest in one. `several_mistakes.toml` has four errors.
+#[test]
+fn the_diagnostics_limit_is_set_by_its_environment_variable() {
+    let check = |limit: usize| {
+        let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .args(["check", "tests/data/err/several_mistakes.toml"])
+            .env("SATISFICE_MAX_DIAGNOSTICS", limit.to_string())
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .output()
+            .expect("run satisfice");
+        assert_eq!(out.status.code(), Some(1));
+        String::from_utf8_lossy(&out.stderr).into_owned()
+    };
+    let at = check(4);
+    assert!(!at.contains("satisfice::limit::diagnostics"), "{at}");
+    assert!(at.contains("4 errors"), "{at}");
+    let under = check(3);
+    assert!(under.contains("satisfice::limit::diagnostics"), "{under}");
+    assert!(
+        under.contains("1 more problem in `tests/data/err/several_mistakes.toml` is not shown"),
+        "{under}"
+    );
+    assert!(under.contains("SATISFICE_MAX_DIAGNOSTICS"), "{under}");
+}
+
 /// Issue #17: a tournament environment is refused past the limit on pair values (pairs of
 /// objects times cues); `SATISFICE_MAX_PAIR_VALUES` sets it. The cities are 10 objects and 5
 /// cues: 45 pairs x 5 = 225 pair values.

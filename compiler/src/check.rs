@@ -173,6 +173,12 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
     let workspace = resolve(input, &loaded.sources, &mut diagnostics);
     crate::lint::lint_workspace(&workspace, &loaded.sources, &mut diagnostics);
     diagnostic::sort(&mut diagnostics);
+    crate::syntax::limits::cap_per_file(
+        &mut diagnostics,
+        loaded.limits.diagnostics,
+        &loaded.unreported,
+        &loaded.sources,
+    );
     Checked {
         sources: loaded.sources,
         workspace,

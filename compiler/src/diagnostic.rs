@@ -66,6 +66,8 @@ codes! {
     TooManyDecisions => "limit::decisions",
     /// A file holds more items than the limits allow, counted before it is parsed.
     TooManyItems => "limit::items",
+    /// A file has more problems than are reported per file (`SATISFICE_MAX_DIAGNOSTICS`).
+    TooManyDiagnostics => "limit::diagnostics",
     /// A tournament environment with more pair values than the limit
     /// (`SATISFICE_MAX_PAIR_VALUES`).
     TooManyPairValues => "limit::pair-values",

@@ -1,6 +1,9 @@
 //! TOML and JSON to the spanned document ([`Node`]), and the document to JSON for the schema
 //! check.
 
+use std::collections::HashSet;
+use std::ops::Range;
+
 use serde_json::Value;
 
 use crate::diagnostic::{Code, Diagnostic};
@@ -107,7 +110,7 @@ pub(super) fn to_json(
     id: FileId,
     path: &Path,
     diags: &mut Vec<Diagnostic>,
-    nonfinite: &mut Vec<Path>,
+    nonfinite: &mut HashSet<Range<usize>>,
 ) -> Value {
     let mut at: Vec<SegRef<'_>> = path
         .0
@@ -143,7 +146,7 @@ fn json_of<'a>(
     id: FileId,
     at: &mut Vec<SegRef<'a>>,
     diags: &mut Vec<Diagnostic>,
-    nonfinite: &mut Vec<Path>,
+    nonfinite: &mut HashSet<Range<usize>>,
 ) -> Value {
     match &node.value {
         NodeValue::Table(entries) => {
@@ -176,7 +179,7 @@ fn json_of<'a>(
                         .at(id, node.span.clone(), "infinite or not a number")
                         .help("use a finite number"),
                 );
-                nonfinite.push(path);
+                nonfinite.insert(node.span.clone());
                 Value::Null
             }
         },

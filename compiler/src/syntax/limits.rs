@@ -1,5 +1,5 @@
 //! Count limits on what one check reads: alternatives and cues per gap or data file, cue
-//! values per data file and decisions per check.
+//! values per data file and decisions per check; and on what it reports: diagnostics per file.
 //!
 //! They are checked on the parsed document, before the schema check, deserializing and
 //! resolving (the stages that take most of the memory), so an input past a limit is refused
@@ -22,16 +22,21 @@ pub struct Limits {
     pub cue_values: usize,
     /// Decisions one check may load (`SATISFICE_MAX_DECISIONS`).
     pub decisions: usize,
+    /// Diagnostics reported per file (`SATISFICE_MAX_DIAGNOSTICS`); past it, one more says
+    /// that more were found. A file with a problem on each of a million lines would
+    /// otherwise take hours to report and be unreadable.
+    pub diagnostics: usize,
 }
 
 impl Limits {
     /// The defaults: 2^20 alternatives, 4096 cues, 2^24 cue values (2^20 alternatives x 16
-    /// cues), 65536 decisions.
+    /// cues), 65536 decisions, 100 diagnostics per file.
     pub const DEFAULT: Limits = Limits {
         alternatives: 1 << 20,
         cues: 4096,
         cue_values: 1 << 24,
         decisions: 65536,
+        diagnostics: 100,
     };
 
     /// The defaults, each replaced by its environment variable when that holds a number.
@@ -43,6 +48,7 @@ impl Limits {
             cues: var("SATISFICE_MAX_CUES", d.cues),
             cue_values: var("SATISFICE_MAX_CUE_VALUES", d.cue_values),
             decisions: var("SATISFICE_MAX_DECISIONS", d.decisions),
+            diagnostics: var("SATISFICE_MAX_DIAGNOSTICS", d.diagnostics),
         }
     }
 }
@@ -236,4 +242,98 @@ fn items(node: &Node) -> &[Node] {
         NodeValue::Array(items) => items,
         _ => &[],
     }
+}
+
+/// Keeps the first `limit` diagnostics of each file (they are sorted by file and position)
+/// and replaces the rest of a file's with one `limit::diagnostics` at the first one left out,
+/// as severe as the worst it stands for; it also counts the file's `unreported` problems
+/// (found but never made into diagnostics). Diagnostics without a file are all kept.
+pub fn cap_per_file(
+    diags: &mut Vec<Diagnostic>,
+    limit: usize,
+    unreported: &std::collections::BTreeMap<FileId, usize>,
+    sources: &crate::source::Sources,
+) {
+    use crate::diagnostic::Severity;
+    use std::collections::HashMap;
+
+    /// What was left out of one file: where its summary goes, how many, the worst severity.
+    struct Dropped {
+        at: usize,
+        first: crate::diagnostic::Label,
+        count: usize,
+        severity: Severity,
+    }
+    let mut shown: HashMap<FileId, usize> = HashMap::new();
+    let mut dropped: Vec<Dropped> = Vec::new();
+    let mut kept = Vec::with_capacity(diags.len().min(limit.saturating_mul(4)));
+    for d in diags.drain(..) {
+        let Some(label) = d.primary.clone() else {
+            kept.push(d);
+            continue;
+        };
+        let count = shown.entry(label.file).or_insert(0);
+        if *count < limit {
+            *count += 1;
+            kept.push(d);
+            continue;
+        }
+        match dropped.iter_mut().find(|x| x.first.file == label.file) {
+            Some(x) => {
+                x.count += 1;
+                if d.severity == Severity::Error {
+                    x.severity = Severity::Error;
+                }
+            }
+            None => dropped.push(Dropped {
+                at: kept.len(),
+                first: label,
+                count: 1,
+                severity: d.severity,
+            }),
+        }
+    }
+    for (&file, &count) in unreported {
+        match dropped.iter_mut().find(|x| x.first.file == file) {
+            Some(x) => {
+                x.count += count;
+                x.severity = Severity::Error;
+            }
+            // Only when the file's shown diagnostics were dropped elsewhere: at its start.
+            None if count > 0 => dropped.push(Dropped {
+                at: kept
+                    .iter()
+                    .rposition(|d| d.primary.as_ref().is_some_and(|l| l.file <= file))
+                    .map_or(0, |i| i + 1),
+                first: crate::diagnostic::Label {
+                    file,
+                    span: 0..0,
+                    text: None,
+                },
+                count,
+                severity: Severity::Error,
+            }),
+            None => {}
+        }
+    }
+    dropped.sort_by_key(|x| x.at);
+    // Each summary goes after its file's last shown diagnostic, so the order stays by file.
+    for x in dropped.into_iter().rev() {
+        let name = sources.get(x.first.file).map_or("this file", |f| f.name());
+        let mut summary = Diagnostic::error(
+            Code::TooManyDiagnostics,
+            match x.count {
+                1 => format!("1 more problem in `{name}` is not shown"),
+                n => format!("{n} more problems in `{name}` are not shown"),
+            },
+        )
+        .at(x.first.file, x.first.span, "the first of them")
+        .help(format!(
+            "the first {limit} are above; fix them and check again, or set \
+             SATISFICE_MAX_DIAGNOSTICS to a larger number to see more"
+        ));
+        summary.severity = x.severity;
+        kept.insert(x.at, summary);
+    }
+    *diags = kept;
 }

@@ -51,6 +51,9 @@ pub struct Loaded {
     pub unloaded_decisions: Vec<(FileId, String)>,
     /// The count limits in force (by default the environment's, see [`Limits::from_env`]).
     pub limits: Limits,
+    /// Problems found past the limit on diagnostics per file and only counted, by file (the
+    /// schema check stops making diagnostics there; see [`limits::cap_per_file`]).
+    pub unreported: std::collections::BTreeMap<FileId, usize>,
     /// Decision files seen so far, for the limit on decisions per check.
     decisions_seen: usize,
 }
@@ -196,7 +199,13 @@ impl Loaded {
             }
         }
         let mut diags = Vec::new();
-        let manifest = check_document(id, file, doc, validators, &self.limits, &mut diags);
+        let manifest = check_document(
+            (id, file, doc),
+            validators,
+            &self.limits,
+            &mut self.unreported,
+            &mut diags,
+        );
         self.diagnostics.extend(diags);
         match manifest {
             Some(m) => self.manifests.push(m),
@@ -317,11 +326,10 @@ fn collect_files(path: &FsPath, out: &mut Vec<PathBuf>) -> Result<(), Box<Diagno
 }
 
 fn check_document(
-    id: FileId,
-    file: &SourceFile,
-    doc: &Node,
+    (id, file, doc): (FileId, &SourceFile, &Node),
     validators: &Validators,
     limits: &Limits,
+    unreported: &mut std::collections::BTreeMap<FileId, usize>,
     diags: &mut Vec<Diagnostic>,
 ) -> Option<Manifest> {
     let kinds = ManifestKind::ALL.map(ManifestKind::as_str);
@@ -368,19 +376,21 @@ fn check_document(
         return None;
     }
     let mut own = Vec::new();
-    let mut nonfinite = Vec::new();
+    let mut nonfinite = std::collections::HashSet::new();
     let json = to_json(doc, id, &Path::root(), &mut own, &mut nonfinite);
-    validators.check(kind, &json, id, file, doc, &mut own);
+    let counted = validators.check(kind, &json, (id, file, doc), limits.diagnostics, &mut own);
     // A non-finite number is already reported; drop the schema's view of the `null` it became.
     own.retain(|d| {
         d.code == Code::NonFinite
-            || !nonfinite.iter().any(|p| {
-                d.primary
-                    .as_ref()
-                    .is_some_and(|l| l.span == file.span(p, Part::Value))
-            })
+            || !d
+                .primary
+                .as_ref()
+                .is_some_and(|l| nonfinite.contains(&l.span))
     });
-    let clean = own.is_empty();
+    if counted > 0 {
+        *unreported.entry(id).or_insert(0) += counted;
+    }
+    let clean = own.is_empty() && counted == 0;
     diags.extend(own);
     if !clean {
         return None;

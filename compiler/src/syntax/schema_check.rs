@@ -19,21 +19,32 @@ pub struct Validators {
 
 impl Validators {
     /// Checks the JSON form of a document of `kind`, appending a diagnostic per violation.
+    /// Once more than `limit` diagnostics are made (more than a file reports, see
+    /// [`super::limits::cap_per_file`]), further violations are only counted, without looking
+    /// up their places, so a file with a million wrong values is refused in linear time.
+    /// Returns how many were counted.
     pub(super) fn check(
         &self,
         kind: ManifestKind,
         json: &Value,
-        id: FileId,
-        file: &SourceFile,
-        doc: &Node,
+        (id, file, doc): (FileId, &SourceFile, &Node),
+        limit: usize,
         out: &mut Vec<Diagnostic>,
-    ) {
+    ) -> usize {
         let Some((schema, validator)) = self.by_kind.get(&kind) else {
-            return;
+            return 0;
         };
+        let start = out.len();
+        let mut counted = 0;
         for error in validator.iter_errors(json) {
-            schema_diagnostics(&error, schema, id, file, doc, out);
+            if out.len() - start > limit {
+                // A `null` is a non-finite number, already reported (documents hold no other).
+                counted += usize::from(!error.instance().is_null());
+            } else {
+                counted += schema_diagnostics(&error, schema, id, file, doc, limit, out);
+            }
         }
+        counted
     }
 
     /// Builds the validators from the generated schemas.
@@ -151,14 +162,18 @@ fn describe(path: &Path) -> String {
     }
 }
 
+/// The diagnostics of one violation, appended to `out`; at most `limit + 1` unknown keys of
+/// one table are made into diagnostics, the rest only counted. Returns how many were counted.
 fn schema_diagnostics(
     error: &jsonschema::ValidationError<'_>,
     schema: &Value,
     id: FileId,
     file: &SourceFile,
     doc: &Node,
+    limit: usize,
     out: &mut Vec<Diagnostic>,
-) {
+) -> usize {
+    let mut counted = 0;
     let path = json_path(error.instance_path());
     let value_span = file.span(&path, Part::Value);
     let node = node_at(doc, &path);
@@ -169,7 +184,8 @@ fn schema_diagnostics(
                 .and_then(Value::as_object)
                 .map(|p| p.keys().cloned().collect())
                 .unwrap_or_default();
-            for key in unexpected {
+            counted += unexpected.len().saturating_sub(limit.saturating_add(1));
+            for key in unexpected.iter().take(limit.saturating_add(1)) {
                 let key_path = path.key(key);
                 out.push(
                     Diagnostic::error(
@@ -306,7 +322,7 @@ fn schema_diagnostics(
             match best_branch(context, path.0.len()) {
                 Some(branch) => {
                     for e in branch {
-                        schema_diagnostics(e, schema, id, file, doc, out);
+                        counted += schema_diagnostics(e, schema, id, file, doc, limit, out);
                     }
                 }
                 None => {
@@ -337,6 +353,7 @@ fn schema_diagnostics(
             );
         }
     }
+    counted
 }
 
 /// Of the branches of an `anyOf`, the one the value came closest to matching: the one whose
