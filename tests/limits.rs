@@ -373,3 +373,35 @@ fn unknown_keys_past_the_limit_are_counted_too() {
     assert_eq!(messages.len(), 6, "{messages:?}");
     assert_eq!(messages[5], "20 more problems in `pick.toml` are not shown");
 }
+
+#[test]
+fn a_place_on_a_line_too_long_to_draw_is_given_by_line_and_column() {
+    use satisfice_cli::render::render_human;
+    let decision = |n: usize| {
+        let mut names: Vec<String> = (0..n).map(|i| format!("\"a{i}\"")).collect();
+        names.push("\"a0\"".to_owned());
+        format!(
+            "kind = \"decision\"\nid = \"pick\"\n[gap]\nalternatives = [{}]\n\
+             cues = [{{ id = \"/x\" }}]\n[heuristic]\nupdate_alternatives = \"?\"\n\
+             update_cues = \"?\"\nassess = \"?\"\naggregate = \"?\"\norder = \"?\"\n\
+             take = \"?\"\naccept = \"?\"\n",
+            names.join(", ")
+        )
+    };
+    // A short line is drawn with the place underlined.
+    let short = decision(3);
+    let checked = check_texts_with(&[("pick.toml", short.as_str())], LOOSE);
+    let drawn = render_human(&checked.diagnostics, &checked.sources, false);
+    assert!(drawn.contains("listed again here"), "{drawn}");
+    assert!(drawn.contains("alternatives = [\"a0\""), "{drawn}");
+    // A line of 20,000 bytes is not: the report names the places and stays short.
+    let long = decision(2000);
+    let checked = check_texts_with(&[("pick.toml", long.as_str())], LOOSE);
+    let drawn = render_human(&checked.diagnostics, &checked.sources, false);
+    assert!(drawn.len() < 1000, "{} bytes:\n{drawn}", drawn.len());
+    assert!(
+        drawn.contains("at pick.toml:4:17: first listed here"),
+        "{drawn}"
+    );
+    assert!(drawn.contains("too long to draw"), "{drawn}");
+}

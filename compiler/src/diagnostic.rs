@@ -425,7 +425,7 @@ pub struct Report {
     severity: miette::Severity,
     message: String,
     help: Option<String>,
-    source: Option<NamedSource<std::sync::Arc<str>>>,
+    source: Option<NamedSource<Indexed>>,
     labels: Vec<LabeledSpan>,
     related: Vec<Report>,
 }
@@ -471,10 +471,86 @@ impl miette::Diagnostic for Report {
     }
 }
 
-fn named_source(sources: &Sources, file: FileId) -> Option<NamedSource<std::sync::Arc<str>>> {
-    sources
-        .get(file)
-        .map(|f| NamedSource::new(f.name(), f.text().clone()).with_language("toml"))
+fn named_source(sources: &Sources, file: FileId) -> Option<NamedSource<Indexed>> {
+    sources.get(file).map(|f| {
+        let indexed = Indexed {
+            text: f.text().clone(),
+            lines: f.line_starts(),
+        };
+        NamedSource::new(f.name(), indexed).with_language("toml")
+    })
+}
+
+/// A file's text with its line starts, read by miette the way miette reads a string (the
+/// same lines, columns and context) but found by binary search: miette's own reading scans
+/// from the start of the file for every diagnostic, minutes for a hundred near the end of a
+/// large data file.
+struct Indexed {
+    text: std::sync::Arc<str>,
+    lines: std::sync::Arc<[usize]>,
+}
+
+impl Indexed {
+    /// The index of the line holding byte `at`.
+    fn line_of(&self, at: usize) -> usize {
+        self.lines.partition_point(|&s| s <= at).saturating_sub(1)
+    }
+}
+
+impl miette::SourceCode for Indexed {
+    fn read_span<'a>(
+        &'a self,
+        span: &miette::SourceSpan,
+        before: usize,
+        after: usize,
+    ) -> Result<Box<dyn miette::SpanContents<'a> + 'a>, miette::MietteError> {
+        let bytes = self.text.as_bytes();
+        let start = span.offset();
+        // The last byte of the span (the byte before it for an empty one).
+        let last = (start + span.len()).saturating_sub(1);
+        if last > bytes.len() {
+            return Err(miette::MietteError::OutOfBounds);
+        }
+        let line = self.line_of(start);
+        let (from, first_line, column) = if before == 0 {
+            let mut column = start - self.lines.get(line).copied().unwrap_or(0);
+            // Inside a `\r\n`, miette counts the `\r` as the line end, not as a column.
+            if start > 0 && bytes.get(start - 1..=start) == Some(b"\r\n".as_slice()) {
+                column = column.saturating_sub(1);
+            }
+            (start, line, column)
+        } else {
+            let first = line.saturating_sub(before);
+            (self.lines.get(first).copied().unwrap_or(0), first, 0)
+        };
+        // A `\r\n` whose `\r` ends the span is read whole.
+        let last = if bytes.get(last) == Some(&b'\r') && bytes.get(last + 1) == Some(&b'\n') {
+            last + 1
+        } else {
+            last
+        };
+        let (to, column) = if after == 0 {
+            ((last + 1).min(bytes.len()), column)
+        } else {
+            // Past the end of the line holding the span's last byte and `after` more lines.
+            // (miette starts the column again at 0 once it reads a line end after the span.)
+            let next = self.lines.partition_point(|&s| s < last + 2);
+            let column = if next < self.lines.len() { 0 } else { column };
+            let to = self.lines.get(next + after).copied().unwrap_or(bytes.len());
+            (to, column)
+        };
+        let line_count = self.lines.partition_point(|&s| s <= to).saturating_sub(1);
+        let data = bytes
+            .get(from..to)
+            .ok_or(miette::MietteError::OutOfBounds)?;
+        Ok(Box::new(miette::MietteSpanContents::new(
+            data,
+            (from, to - from).into(),
+            first_line,
+            column,
+            line_count,
+        )))
+    }
 }
 
 fn labeled(label: &Label, primary: bool) -> LabeledSpan {
@@ -513,15 +589,57 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
             });
         }
     }
+    let mut message = diag.message.clone();
+    let mut source = file.and_then(|f| named_source(sources, f));
+    // A place on a line too long to draw (a generated file's one-line array of a million
+    // names) is given as file:line:column instead, so the report stays a few lines long.
+    let same_file = diag
+        .primary
+        .iter()
+        .chain(diag.secondary.iter().filter(|l| Some(l.file) == file));
+    let places: Vec<&Label> = same_file.collect();
+    if let Some(f) = file.and_then(|f| sources.get(f)) {
+        let longest = places
+            .iter()
+            .map(|l| line_length(f, l.span.start))
+            .max()
+            .unwrap_or(0);
+        if longest > LONGEST_LINE_DRAWN {
+            for l in &places {
+                let (line, column) = f.line_col(l.span.start);
+                message.push_str(&format!("\n  at {}:{line}:{column}", f.name()));
+                if let Some(text) = &l.text {
+                    message.push_str(&format!(": {text}"));
+                }
+            }
+            message.push_str(&format!(
+                "\n  (a line of {longest} bytes: too long to draw)"
+            ));
+            source = None;
+            labels.clear();
+        }
+    }
     Report {
         code: diag.code,
         severity,
-        message: diag.message.clone(),
+        message,
         help: diag.help.clone(),
-        source: file.and_then(|f| named_source(sources, f)),
+        source,
         labels,
         related,
     }
+}
+
+/// The longest line a report draws; a place on a longer one is given by line and column.
+const LONGEST_LINE_DRAWN: usize = 1000;
+
+/// The length in bytes of the line holding byte `at` of `file`.
+fn line_length(file: &crate::source::SourceFile, at: usize) -> usize {
+    let starts = file.line_starts();
+    let line = starts.partition_point(|&s| s <= at).saturating_sub(1);
+    let start = starts.get(line).copied().unwrap_or(0);
+    let end = starts.get(line + 1).copied().unwrap_or(file.text().len());
+    end - start
 }
 
 /// Renders diagnostics as plain text, one line each: `file:line:column: severity[code]:
@@ -722,5 +840,67 @@ mod number_tests {
         assert_eq!(number(0.123456), "0.123");
         assert_eq!(number(123456789.0), "123456789");
         assert_eq!(number(1e15), "1e15");
+    }
+}
+
+#[cfg(test)]
+mod indexed_tests {
+    #![allow(clippy::unwrap_used, reason = "tests fail by panicking")]
+
+    use miette::SourceCode;
+
+    use super::Indexed;
+    use crate::source::SourceFile;
+
+    /// What miette reads for a span: the text, where it is, its line and column, its lines.
+    fn read(
+        source: &dyn SourceCode,
+        span: (usize, usize),
+        before: usize,
+        after: usize,
+    ) -> Option<(Vec<u8>, usize, usize, usize, usize, usize)> {
+        let c = source.read_span(&span.into(), before, after).ok()?;
+        Some((
+            c.data().to_vec(),
+            c.span().offset(),
+            c.span().len(),
+            c.line(),
+            c.column(),
+            c.line_count(),
+        ))
+    }
+
+    #[test]
+    fn the_index_reads_every_span_as_miette_reads_the_text() {
+        // Line ends of every kind, empty lines, a multi-byte character, no final newline.
+        for text in [
+            "a = 1\nb = 2\n\nc = 3",
+            "x\r\ny = \"é\"\r\n\r\nz\n",
+            "one\rtwo\r\nthree\n\n",
+            "",
+            "\n",
+            "single line",
+            "\r\r\n\n\r",
+            "a\r\nb\rc\n\r\nd",
+        ] {
+            let file = SourceFile::new("t.toml", text);
+            let indexed = Indexed {
+                text: file.text().clone(),
+                lines: file.line_starts(),
+            };
+            let n = text.len();
+            // Spans inside the text (miette's own reading panics past its end).
+            for start in 0..=n {
+                for len in 0..=n - start {
+                    for (before, after) in [(0, 0), (1, 1), (0, 2), (2, 0), (3, 3)] {
+                        assert_eq!(
+                            read(&indexed, (start, len), before, after),
+                            read(&text, (start, len), before, after),
+                            "{text:?} at {start}+{len}, context {before}/{after}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

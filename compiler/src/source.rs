@@ -77,6 +77,10 @@ pub struct SourceFile {
     /// Builds the document from the text when it was not built at load.
     build: Option<fn(&str) -> Option<Node>>,
     path: Option<std::path::PathBuf>,
+    /// Where each line starts (`\n`, `\r\n` and a lone `\r` end a line, as miette counts
+    /// them), built on the first look-up: finding a place is then a binary search instead
+    /// of a scan from the start of the file.
+    lines: std::sync::OnceLock<Arc<[usize]>>,
 }
 
 /// A parsed TOML value with its span: the owned, spanned document the loader builds once.
@@ -153,6 +157,7 @@ impl SourceFile {
             doc: std::sync::OnceLock::new(),
             build: None,
             path: None,
+            lines: std::sync::OnceLock::new(),
         }
     }
 
@@ -231,11 +236,39 @@ impl SourceFile {
     /// The 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());
-        let before = self.text.get(..offset).unwrap_or("");
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
+        let starts = self.line_starts();
+        let line = starts.partition_point(|&s| s <= offset).max(1);
+        let line_start = starts.get(line - 1).copied().unwrap_or(0);
+        let column = self
+            .text
+            .get(line_start..offset)
+            .map_or(0, |s| s.chars().count())
+            + 1;
         (line, column)
+    }
+
+    /// The byte offset where each line starts, the first at 0.
+    pub fn line_starts(&self) -> Arc<[usize]> {
+        self.lines
+            .get_or_init(|| {
+                let bytes = self.text.as_bytes();
+                let mut starts = vec![0];
+                let mut i = 0;
+                while let Some(&b) = bytes.get(i) {
+                    match b {
+                        b'\n' => starts.push(i + 1),
+                        b'\r' if bytes.get(i + 1) == Some(&b'\n') => {
+                            i += 1;
+                            starts.push(i + 1);
+                        }
+                        b'\r' => starts.push(i + 1),
+                        _ => {}
+                    }
+                    i += 1;
+                }
+                starts.into()
+            })
+            .clone()
     }
 }
 
