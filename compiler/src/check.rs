@@ -171,7 +171,12 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         unloaded_decisions: &loaded.unloaded_decisions,
     };
     let workspace = resolve(input, &loaded.sources, &mut diagnostics);
-    crate::lint::lint_workspace(&workspace, &loaded.sources, &mut diagnostics);
+    // The built-in decisions on the built-in libraries are known clean (tests/shipped.rs);
+    // on a library of the user's they are linted like the user's own decisions.
+    let builtin: Vec<FileId> = fallback_decisions.iter().map(|(f, _)| *f).collect();
+    crate::lint::lint_decisions(&workspace, &loaded.sources, &mut diagnostics, |d| {
+        has_library || !builtin.contains(&d.file)
+    });
     diagnostic::sort(&mut diagnostics);
     crate::syntax::limits::cap_per_file(
         &mut diagnostics,

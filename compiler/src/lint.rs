@@ -28,10 +28,26 @@ use satisfice_engine::program::{
 /// Selects every decision of `ws` and appends selection errors and lints, then what
 /// compiling the selections would report.
 pub fn lint_workspace(ws: &Workspace, sources: &Sources, diags: &mut Vec<Diagnostic>) {
+    lint_decisions(ws, sources, diags, |_| true);
+}
+
+/// [`lint_workspace`] for the decisions `wanted` keeps; the others are still there for the
+/// linted ones to call. A check leaves out the built-in decisions when they run on the
+/// built-in libraries: `tests/shipped.rs` holds them clean, and linting them again was a
+/// third of the cost of checking a small file.
+pub fn lint_decisions(
+    ws: &Workspace,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+    wanted: impl Fn(&Located<DecisionManifest>) -> bool,
+) {
+    if !ws.decisions.iter().any(&wanted) {
+        return;
+    }
     let catalog = Catalog::new(ws);
     let lib = catalog.library();
     let mut selected: Vec<(&Located<DecisionManifest>, Selection)> = Vec::new();
-    for d in &ws.decisions {
+    for d in ws.decisions.iter().filter(|d| wanted(d)) {
         if let Some(selection) = lint_decision(&catalog, ws, d, sources, diags) {
             selected.push((d, selection));
         }

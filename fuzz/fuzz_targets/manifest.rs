@@ -11,7 +11,9 @@ fuzz_target!(|data: &[u8]| {
     let _ = satisfice_cli::render::render_human(&checked.diagnostics, &checked.sources, false);
     let _ = satisfice_compiler::diagnostic::render_json(&checked.diagnostics, &checked.sources);
     let catalog = satisfice_compiler::Catalog::new(&checked.workspace);
-    for d in &checked.workspace.decisions {
+    // The input's own decisions (the built-in ones they call are compiled with them).
+    let own = |d: &&satisfice_compiler::resolve::Located<_>| d.file.0 < checked.user_files;
+    for d in checked.workspace.decisions.iter().filter(own) {
         if let Ok(compiled) = catalog.compile(&d.item.id) {
             assert!(compiled.program.validate().is_ok());
         }
