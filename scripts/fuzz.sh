@@ -24,6 +24,12 @@ export RUSTC_BOOTSTRAP=1
 # (-s none): the fuzzed crates have no unsafe code, so ASan finds nothing Rust's own checks
 # miss, and without it the targets run about four times faster.
 flags=(-O -a -s none)
+# Without comparison tracing (cargo-fuzz's default): the text targets run 2.5 times as many
+# inputs a minute at the same coverage, the dictionary standing in for the magic values it
+# would find. SATISFICE_FUZZ_TRACE_COMPARES=1 puts it back for long campaigns.
+if [ "${SATISFICE_FUZZ_TRACE_COMPARES:-0}" != 1 ]; then
+  flags+=(--no-trace-compares)
+fi
 cargo fuzz build "${flags[@]}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
