@@ -70,10 +70,10 @@ fn agree(text: &str) -> bool {
 }
 
 fn repeats_a_name(m: &DataManifest) -> bool {
-    m.cues.iter().filter_map(|c| c.values.as_ref()).any(|v| {
-        let mut seen = std::collections::HashSet::new();
-        !v.names().all(|n| seen.insert(n))
-    })
+    m.cues
+        .iter()
+        .filter_map(|c| c.values.as_ref())
+        .any(|v| v.repeats_a_name())
 }
 
 /// Numbers the reader reads and numbers it must leave to the parser.

@@ -270,12 +270,10 @@ fn a_file_of_too_many_items_is_refused_before_it_is_parsed() {
 /// A decision of three alternatives and cue data whose `values` table holds `n` entries, each
 /// of them wrong in the same way (`value`).
 fn flooded(n: usize, value: &str) -> (String, String) {
-    let decision =
+    let decision = format!(
         "kind = \"decision\"\nid = \"pick\"\n[gap]\nalternatives = [\"a\", \"b\", \"c\"]\n\
-                    cues = [{ id = \"/x\" }]\n[heuristic]\nupdate_alternatives = \"?\"\n\
-                    update_cues = \"?\"\nassess = \"?\"\naggregate = \"?\"\norder = \"?\"\n\
-                    take = \"?\"\naccept = \"?\"\n"
-            .to_owned();
+         cues = [{{ id = \"/x\" }}]\n{HEURISTIC}"
+    );
     let mut data = String::from(
         "kind = \"data\"\ndecision = \"pick\"\n[[cues]]\nid = \"/x\"\n[cues.values]\n",
     );
@@ -355,11 +353,8 @@ fn unknown_keys_past_the_limit_are_counted_too() {
     for i in 0..25 {
         decision.push_str(&format!("extra{i} = 1\n"));
     }
-    decision.push_str(
-        "[gap]\nalternatives = [\"a\"]\ncues = [{ id = \"/x\" }]\n[heuristic]\n\
-         update_alternatives = \"?\"\nupdate_cues = \"?\"\nassess = \"?\"\n\
-         aggregate = \"?\"\norder = \"?\"\ntake = \"?\"\naccept = \"?\"\n",
-    );
+    decision.push_str("[gap]\nalternatives = [\"a\"]\ncues = [{ id = \"/x\" }]\n");
+    decision.push_str(HEURISTIC);
     let limits = Limits {
         diagnostics: 5,
         ..LOOSE
@@ -382,9 +377,7 @@ fn a_place_on_a_line_too_long_to_draw_is_given_by_line_and_column() {
         names.push("\"a0\"".to_owned());
         format!(
             "kind = \"decision\"\nid = \"pick\"\n[gap]\nalternatives = [{}]\n\
-             cues = [{{ id = \"/x\" }}]\n[heuristic]\nupdate_alternatives = \"?\"\n\
-             update_cues = \"?\"\nassess = \"?\"\naggregate = \"?\"\norder = \"?\"\n\
-             take = \"?\"\naccept = \"?\"\n",
+             cues = [{{ id = \"/x\" }}]\n{HEURISTIC}",
             names.join(", ")
         )
     };

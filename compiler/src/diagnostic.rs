@@ -601,7 +601,7 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
     if let Some(f) = file.and_then(|f| sources.get(f)) {
         let longest = places
             .iter()
-            .map(|l| line_length(f, l.span.start))
+            .map(|l| f.line_at(l.span.start).1.len())
             .max()
             .unwrap_or(0);
         if longest > LONGEST_LINE_DRAWN {
@@ -632,15 +632,6 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
 
 /// The longest line a report draws; a place on a longer one is given by line and column.
 const LONGEST_LINE_DRAWN: usize = 1000;
-
-/// The length in bytes of the line holding byte `at` of `file`.
-fn line_length(file: &crate::source::SourceFile, at: usize) -> usize {
-    let starts = file.line_starts();
-    let line = starts.partition_point(|&s| s <= at).saturating_sub(1);
-    let start = starts.get(line).copied().unwrap_or(0);
-    let end = starts.get(line + 1).copied().unwrap_or(file.text().len());
-    end - start
-}
 
 /// Renders diagnostics as plain text, one line each: `file:line:column: severity[code]:
 /// message (help)`. Errors of the library's API display this way; the `satisfice` command

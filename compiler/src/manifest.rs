@@ -754,6 +754,12 @@ impl CueValues {
         self.ends == other.ends && self.names == other.names
     }
 
+    /// Whether some name is given twice.
+    pub fn repeats_a_name(&self) -> bool {
+        let mut seen = std::collections::HashSet::with_capacity(self.len());
+        !self.names().all(|n| seen.insert(n))
+    }
+
     /// Whether the names are exactly `list`, in its order.
     pub fn names_are<'a>(&self, list: impl ExactSizeIterator<Item = &'a str>) -> bool {
         self.len() == list.len() && self.names().zip(list).all(|(a, b)| a == b)

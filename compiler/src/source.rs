@@ -236,15 +236,24 @@ impl SourceFile {
     /// The 1-based line and column (in characters) of a byte offset.
     pub fn line_col(&self, offset: usize) -> (usize, usize) {
         let offset = offset.min(self.text.len());
-        let starts = self.line_starts();
-        let line = starts.partition_point(|&s| s <= offset).max(1);
-        let line_start = starts.get(line - 1).copied().unwrap_or(0);
+        let (line, range) = self.line_at(offset);
+        let line_start = range.start;
+        let line = line + 1;
         let column = self
             .text
             .get(line_start..offset)
             .map_or(0, |s| s.chars().count())
             + 1;
         (line, column)
+    }
+
+    /// The 0-based line holding byte `at`, and its bytes (with its line end).
+    pub fn line_at(&self, at: usize) -> (usize, Range<usize>) {
+        let starts = self.line_starts();
+        let line = starts.partition_point(|&s| s <= at).saturating_sub(1);
+        let start = starts.get(line).copied().unwrap_or(0);
+        let end = starts.get(line + 1).copied().unwrap_or(self.text.len());
+        (line, start..end)
     }
 
     /// The byte offset where each line starts, the first at 0.

@@ -3,8 +3,6 @@
 //! reader leaves that to the loader, and the parser must refuse it).
 #![no_main]
 
-use std::collections::HashSet;
-
 use libfuzzer_sys::fuzz_target;
 use satisfice_compiler::manifest::DataManifest;
 use satisfice_compiler::syntax::data_reader::read_toml;
@@ -28,10 +26,11 @@ fuzz_target!(|data: &[u8]| {
     let Some(fast) = read_toml(text) else {
         return;
     };
-    let repeats = fast.cues.iter().filter_map(|c| c.values.as_ref()).any(|v| {
-        let mut seen = HashSet::new();
-        !v.names().all(|n| seen.insert(n))
-    });
+    let repeats = fast
+        .cues
+        .iter()
+        .filter_map(|c| c.values.as_ref())
+        .any(|v| v.repeats_a_name());
     match toml::from_str::<DataManifest>(text) {
         Ok(general) => {
             assert!(!repeats, "the parser took a repeated name");

@@ -293,30 +293,14 @@ pub fn cap_per_file(
             }),
         }
     }
+    // A file's counted problems join what was cut from it: the schema check counts only
+    // after making more than `limit` diagnostics there, so some were always cut.
     for (&file, &count) in unreported {
-        match dropped.iter_mut().find(|x| x.first.file == file) {
-            Some(x) => {
-                x.count += count;
-                x.severity = Severity::Error;
-            }
-            // Only when the file's shown diagnostics were dropped elsewhere: at its start.
-            None if count > 0 => dropped.push(Dropped {
-                at: kept
-                    .iter()
-                    .rposition(|d| d.primary.as_ref().is_some_and(|l| l.file <= file))
-                    .map_or(0, |i| i + 1),
-                first: crate::diagnostic::Label {
-                    file,
-                    span: 0..0,
-                    text: None,
-                },
-                count,
-                severity: Severity::Error,
-            }),
-            None => {}
+        if let Some(x) = dropped.iter_mut().find(|x| x.first.file == file) {
+            x.count += count;
+            x.severity = Severity::Error;
         }
     }
-    dropped.sort_by_key(|x| x.at);
     // Each summary goes after its file's last shown diagnostic, so the order stays by file.
     for x in dropped.into_iter().rev() {
         let name = sources.get(x.first.file).map_or("this file", |f| f.name());

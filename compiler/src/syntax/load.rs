@@ -461,8 +461,7 @@ fn repeats_a_name(m: &DataManifest) -> bool {
         if checked.is_some_and(|c| c.same_names(values)) {
             continue;
         }
-        let mut seen = std::collections::HashSet::with_capacity(values.len());
-        if !values.names().all(|n| seen.insert(n)) {
+        if values.repeats_a_name() {
             return true;
         }
         checked = Some(values);
