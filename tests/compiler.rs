@@ -486,14 +486,17 @@ accept = "?"
     assert_eq!(chosen[6], "Siz(relation=leq, n=3)");
     let chosen = select_for("requirements.size = { rel = \"geq\", n = 2 }", pinned);
     assert_eq!(chosen[6], "Siz(relation=geq, n=2)");
-    // With the relation left open and one alternative taken, several relations accept the
-    // same sizes; the requirement's own relation comes first.
+    // With the relation left open (`"?"`) and one alternative taken, several relations
+    // accept the same sizes; the requirement's own relation comes first.
     let take_one = pinned
         .replace(
             "{ component = \"take_best\", n = \"all_tied\" }",
             "{ component = \"take_best\", n = \"one\" }",
         )
-        .replace("accept = \"?\"", "accept = \"size\"");
+        .replace(
+            "accept = \"?\"",
+            "accept = { component = \"size\", relation = \"?\" }",
+        );
     let chosen = select_for("requirements.size = { rel = \"leq\", n = 3 }", &take_one);
     assert_eq!(chosen[6], "Siz(relation=leq, n=3)");
     // With no requirement and the TAKE slot open, taking every alternative tied for best
@@ -533,4 +536,36 @@ accept = { component = "size", n = 2 }
         chain(&err).contains("`size.n` is taken from the gap"),
         "{err}"
     );
+}
+
+/// Issue #24, item 3: a bare pin is the component with its declared defaults; only `"?"`
+/// leaves a parameter to the compiler.
+#[test]
+fn a_bare_pin_means_the_declared_defaults() {
+    let heuristic = r#"
+update_alternatives = "keep"
+update_cues = "by_validity"
+assess = "all_cues"
+aggregate = "identity"
+order = "lexicographic"
+take = "take_best"
+accept = "?"
+"#;
+    let chosen = select_for("requirements.size = { rel = \"eq\", n = 1 }", heuristic);
+    assert_eq!(chosen[0], "K_A(capacity=unlimited)");
+    assert_eq!(chosen[1], "by_validity(reuse=false, iter_add=1)");
+    assert_eq!(chosen[5], "TB_1(random_ties=false)");
+    // `"?"` opens a parameter again: the compiler may then pick another value.
+    let open = heuristic.replace(
+        "update_cues = \"by_validity\"",
+        "update_cues = { component = \"by_validity\", reuse = \"?\", iter_add = \"?\" }",
+    );
+    let chosen = select_for("requirements.size = { rel = \"eq\", n = 1 }", &open);
+    assert!(chosen[1].starts_with("by_validity("), "{}", chosen[1]);
+    // A bare `size` is `relation = eq`: under `leq 3` it accepts exactly 3.
+    let size = heuristic
+        .replace("take = \"take_best\"", "take = { component = \"take_best\", n = \"all_tied\" }")
+        .replace("accept = \"?\"", "accept = \"size\"");
+    let chosen = select_for("requirements.size = { rel = \"leq\", n = 3 }", &size);
+    assert_eq!(chosen[6], "Siz(relation=eq, n=3)");
 }

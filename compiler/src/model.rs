@@ -555,6 +555,17 @@ impl Library {
             format!("{{ component = \"{}\", {} }}", c.def.id, params.join(", "))
         }
     }
+
+    /// A choice with every parameter written out (except those bound to the gap), so the pin
+    /// says exactly what runs even if a library's defaults change later.
+    pub fn full_manifest_form(&self, choice: &Choice) -> String {
+        let all: Vec<String> = self
+            .components
+            .get(choice.component)
+            .map(|c| c.def.params.iter().map(|p| p.name.clone()).collect())
+            .unwrap_or_default();
+        self.manifest_form(choice, &all)
+    }
 }
 
 /// A value without quotes.

@@ -189,7 +189,13 @@ pub fn requirement_of(gap: &Gap) -> Result<Requirement, SelectError> {
 /// A pinned component: its id, its nested decision if named, and its set parameters.
 type Pin<'a> = (&'a str, Option<&'a str>, Vec<(&'a str, &'a ParamValue)>);
 
-/// The component and parameter settings of a slot choice, `None` for a hole.
+/// Whether a parameter value is `"?"`, which leaves the parameter to the compiler.
+fn is_hole(v: &ParamValue) -> bool {
+    matches!(v, ParamValue::Symbol(s) if s == HOLE)
+}
+
+/// The component and parameter settings of a slot choice, `None` for a hole. Parameters set
+/// to `"?"` are not settings (see [`open_params`]).
 fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
     match choice {
         SlotChoice::Name(n) if n == HOLE => None,
@@ -199,10 +205,23 @@ fn pin_of(choice: &SlotChoice) -> Option<Pin<'_>> {
             p.decision.as_deref(),
             p.params
                 .iter()
-                .filter(|(_, v)| !matches!(v, ParamValue::Symbol(s) if s == HOLE))
+                .filter(|(_, v)| !is_hole(v))
                 .map(|(k, v)| (k.as_str(), v))
                 .collect(),
         )),
+    }
+}
+
+/// The parameters a pin leaves to the compiler by setting them to `"?"`.
+fn open_params(choice: &SlotChoice) -> Vec<&str> {
+    match choice {
+        SlotChoice::Pinned(p) => p
+            .params
+            .iter()
+            .filter(|(_, v)| is_hole(v))
+            .map(|(k, _)| k.as_str())
+            .collect(),
+        SlotChoice::Name(_) => Vec::new(),
     }
 }
 
@@ -246,6 +265,10 @@ impl Plan {
                     component.def.slot
                 )));
             }
+            // A parameter set in the pin takes that value; one set to "?" is open (every
+            // enumerated value, the default first); one left out takes its declared default,
+            // so a bare pin is the component as declared. Bound parameters come from the gap.
+            let open = open_params(choice);
             let mut lists = Vec::new();
             for p in &component.def.params {
                 match params.iter().find(|(k, _)| *k == p.name) {
@@ -256,7 +279,12 @@ impl Plan {
                         });
                     }
                     Some((_, v)) => lists.push(vec![(*v).clone()]),
-                    None => lists.push(Library::param_values(&component.def, p, size)),
+                    None => match &p.default {
+                        Some(d) if p.bind.is_none() && !open.contains(&p.name.as_str()) => {
+                            lists.push(vec![d.clone()]);
+                        }
+                        _ => lists.push(Library::param_values(&component.def, p, size)),
+                    },
                 }
             }
             if let Some(names) = pinned_params.get_mut(s) {

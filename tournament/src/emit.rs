@@ -99,7 +99,7 @@ pub fn decision(
     }
     out.push_str("]\n\n[heuristic]\n");
     for (slot, candidate) in Slot::ALL.iter().zip(slots) {
-        let mut form = lib.manifest_form(&candidate.choice, &[]);
+        let mut form = lib.full_manifest_form(&candidate.choice);
         if let Some(nested) = &candidate.nested {
             form = with_decision(&form, nested);
         }
