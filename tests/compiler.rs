@@ -564,7 +564,10 @@ accept = "?"
     assert!(chosen[1].starts_with("by_validity("), "{}", chosen[1]);
     // A bare `size` is `relation = eq`: under `leq 3` it accepts exactly 3.
     let size = heuristic
-        .replace("take = \"take_best\"", "take = { component = \"take_best\", n = \"all_tied\" }")
+        .replace(
+            "take = \"take_best\"",
+            "take = { component = \"take_best\", n = \"all_tied\" }",
+        )
         .replace("accept = \"?\"", "accept = \"size\"");
     let chosen = select_for("requirements.size = { rel = \"leq\", n = 3 }", &size);
     assert_eq!(chosen[6], "Siz(relation=eq, n=3)");

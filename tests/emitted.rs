@@ -167,9 +167,13 @@ fn the_emitted_winner_scores_what_the_tournament_measured_on_the_1999_environmen
             object: object.map(str::to_owned),
             exclude,
         };
-        let (env, _) =
-            Environment::from_csv(name, &text, satisfice::compiler::source::FileId(0), &columns)
-                .unwrap_or_else(|d| panic!("{name}: {d:?}"));
+        let (env, _) = Environment::from_csv(
+            name,
+            &text,
+            satisfice::compiler::source::FileId(0),
+            &columns,
+        )
+        .unwrap_or_else(|d| panic!("{name}: {d:?}"));
         let (tournament, replayed) = round_trip(&env, Coding::Median, true, name);
         eprintln!("{name}: tournament {tournament}%, emitted manifest {replayed}%");
         assert_eq!(tournament.to_bits(), replayed.to_bits(), "{name}");

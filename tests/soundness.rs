@@ -23,9 +23,72 @@ use satisfice::compiler::manifest::{
 };
 use satisfice::compiler::model::Candidate;
 use satisfice::compiler::model::Choice;
+use satisfice::compiler::model::SizeSet;
+use satisfice::compiler::progress::{self, Progress};
 use satisfice::compiler::search::{Flow, Requirement, full_domains, search, sizes_of};
 use satisfice::compiler::select::{Selection, Why};
-use satisfice::engine::{Cue, Machine, Options, Rng, TableCue};
+use satisfice::engine::{Cue, Event, Machine, Observer, Options, Rng, TableCue};
+
+/// Watches the entry decision for the one thing the static order promises about size caps
+/// (ARCHITECTURE.md, "What the static order guarantees"): after an iteration whose choice T
+/// was rejected for its size alone, the next non-empty choice set C' keeps all of T, or keeps
+/// some of T and nothing else of the choice set C that T was preferred to.
+struct SizeDrops {
+    /// The sizes the assembly's ACCEPT accepts.
+    accept: SizeSet,
+    c: Vec<u32>,
+    t: Vec<u32>,
+    /// C and T of the iteration just rejected for its size.
+    rejected: Option<(Vec<u32>, Vec<u32>)>,
+    /// Iterations after which a size-rejected choice was dropped for worse alternatives.
+    violations: u64,
+}
+
+impl SizeDrops {
+    fn new(accept: SizeSet) -> SizeDrops {
+        SizeDrops {
+            accept,
+            c: Vec::new(),
+            t: Vec::new(),
+            rejected: None,
+            violations: 0,
+        }
+    }
+}
+
+impl Observer for SizeDrops {
+    fn event(&mut self, event: Event<'_>) {
+        match event {
+            Event::Alternatives {
+                depth: 0,
+                choice_set,
+            } => {
+                if let Some((c, t)) = self.rejected.take() {
+                    let kept_all = t.iter().all(|a| choice_set.contains(a));
+                    let kept_some = t.iter().any(|a| choice_set.contains(a));
+                    let no_worse = choice_set.iter().all(|a| !c.contains(a) || t.contains(a));
+                    let holds = choice_set.is_empty() || kept_all || (kept_some && no_worse);
+                    if !holds {
+                        self.violations += 1;
+                    }
+                }
+                self.c.clear();
+                self.c.extend_from_slice(choice_set);
+            }
+            Event::Taken { depth: 0, choice } => {
+                self.t.clear();
+                self.t.extend_from_slice(choice);
+            }
+            Event::Accept {
+                depth: 0,
+                accepted: false,
+            } if !self.accept.contains(self.t.len()) => {
+                self.rejected = Some((self.c.clone(), self.t.clone()));
+            }
+            _ => {}
+        }
+    }
+}
 
 fn gap(size: Option<(SizeRelation, u32)>, quality: Option<(QualityRelation, f64)>) -> Gap {
     let cue = |id: &str, validity: f64| CueDecl {
@@ -93,7 +156,7 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
         (None, Some((QualityRelation::Below, 1.0))),
     ];
     let threads = std::thread::available_parallelism().map_or(2, |n| n.get());
-    let totals: Vec<[u64; 3]> = std::thread::scope(|scope| {
+    let totals: Vec<[u64; 4]> = std::thread::scope(|scope| {
         let workers: Vec<_> = (0..threads as u64)
             .map(|worker| {
                 let (lib, gaps, ttb, ttb_selection) = (lib, &gaps, &ttb, &ttb_selection);
@@ -113,9 +176,10 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
             .collect();
         workers.into_iter().map(|w| w.join().unwrap()).collect()
     });
-    let [checked_admissible, checked_never, accepted] = totals
-        .iter()
-        .fold([0u64; 3], |a, t| [a[0] + t[0], a[1] + t[1], a[2] + t[2]]);
+    let [checked_admissible, checked_never, accepted, dropped] =
+        totals.iter().fold([0u64; 4], |a, t| {
+            [a[0] + t[0], a[1] + t[1], a[2] + t[2], a[3] + t[3]]
+        });
     eprintln!(
         "soundness: one assembly in {stride} of {} gaps on {problems} problems each: \
          {checked_admissible} admissible and {checked_never} never-accepting assemblies checked, \
@@ -126,13 +190,17 @@ fn admissible_assemblies_keep_their_promises_and_inadmissible_ones_never_accept_
     assert!(checked_never > 10, "{checked_never}");
     // The promises were put to the test: many admissible runs accepted a choice.
     assert!(accepted > 1000, "{accepted}");
+    // The size-cap check can fail: assemblies the static order ranks lowest
+    // (`Progress::DropsBest`) do drop a size-rejected choice for worse alternatives.
+    assert!(dropped > 0, "no DropsBest assembly dropped a choice");
 }
 
 type GapSpec = (Option<(SizeRelation, u32)>, Option<(QualityRelation, f64)>);
 
 /// Runs this worker's share (every `workers`-th sampled assembly) of every gap's assemblies;
-/// returns how many admissible and never-accepting assemblies it checked and how many runs
-/// of admissible ones accepted.
+/// returns how many admissible and never-accepting assemblies it checked, how many runs
+/// of admissible ones accepted, and how many `DropsBest` assemblies dropped a size-rejected
+/// choice for worse alternatives (the others never may).
 #[allow(clippy::too_many_arguments, reason = "a test's plumbing")]
 fn sweep(
     lib: &satisfice::compiler::model::Library,
@@ -143,9 +211,10 @@ fn sweep(
     problems: u64,
     worker: u64,
     workers: u64,
-) -> [u64; 3] {
+) -> [u64; 4] {
     let mut machine = Machine::new();
     let (mut checked_admissible, mut checked_never, mut accepted) = (0u64, 0u64, 0u64);
+    let mut dropped = 0u64;
     for &(size, quality) in gaps {
         let gap = gap(size, quality);
         let requirement = Requirement::of(&gap).unwrap();
@@ -162,6 +231,8 @@ fn sweep(
             {
                 return Flow::Continue;
             }
+            let drops_best =
+                progress::of_assembly(assembly, requirement.validities) == Progress::DropsBest;
             // Each program has its own Take-The-Last memory; drop the last one's.
             machine.forget();
             let slots: [Candidate; 7] = std::array::from_fn(|s| Candidate {
@@ -207,6 +278,7 @@ fn sweep(
                     TableCue::new(tables[2].clone()),
                 );
                 let mut cues: [&mut dyn Cue; 3] = [&mut a, &mut b, &mut c];
+                let mut watch = SizeDrops::new(assembly[6].sizes);
                 let d = machine.run_with(
                     &program,
                     &binding,
@@ -215,8 +287,21 @@ fn sweep(
                         alternatives: Some(n),
                     },
                     &mut cues,
-                    &mut satisfice::engine::NoObserver,
+                    &mut watch,
                 );
+                if admissible {
+                    if drops_best {
+                        dropped += watch.violations;
+                    } else {
+                        assert_eq!(
+                            watch.violations,
+                            0,
+                            "assembly {index} ({:?}) dropped a choice rejected for its size \
+                             for worse alternatives, though the static order says it cannot",
+                            assembly.iter().map(|c| lib.describe(c)).collect::<Vec<_>>()
+                        );
+                    }
+                }
                 if never {
                     assert!(
                         !d.accepted,
@@ -250,5 +335,5 @@ fn sweep(
             Flow::Continue
         });
     }
-    [checked_admissible, checked_never, accepted]
+    [checked_admissible, checked_never, accepted, dropped]
 }

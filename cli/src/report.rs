@@ -483,6 +483,9 @@ pub struct SelectionReport {
     pub assembly: Vec<String>,
     /// What the assembly does after a rejected iteration, in words.
     pub after_rejection: String,
+    /// The sizes of choice the assembly can accept (the intersection of its components' size
+    /// guarantees), in words.
+    pub accepts_sizes: String,
     /// Per slot: the component and why.
     pub slots: Vec<SlotPick>,
     /// Preferences (1-based, as written) that matched no admissible assembly.
@@ -529,6 +532,10 @@ pub fn selection_reports(
             )
             .describe()
             .to_owned(),
+            accepts_sizes: satisfice_compiler::search::sizes_of(&std::array::from_fn(|s| {
+                &selection.slots[s].choice
+            }))
+            .describe(),
             slots: Slot::ALL
                 .iter()
                 .zip(&selection.slots)
@@ -585,6 +592,7 @@ pub fn render_selection(reports: &[SelectionReport]) -> String {
             r.decision, r.requirement
         ));
         out.push_str(&format!("  assembly: {}\n", r.assembly.join("  ")));
+        out.push_str(&format!("  accepts choices of size {}\n", r.accepts_sizes));
         out.push_str(&format!("  after a rejection: {}\n", r.after_rejection));
         for pick in &r.slots {
             let pairs = |m: &serde_json::Map<String, serde_json::Value>| -> Vec<String> {

@@ -132,6 +132,9 @@ codes! {
     MisplacedHole => "resolve::misplaced-hole",
     /// Cue data that does not give the cue's values.
     BadCueData => "resolve::bad-cue-data",
+    /// A size requirement that needs more alternatives than the gap names, so no choice can
+    /// ever meet it.
+    SizeOverAlternatives => "resolve::size-over-alternatives",
     /// A CSV file that cannot be read as CSV (rows of unequal length, bad quoting, not UTF-8).
     CsvSyntax => "csv::syntax",
     /// A CSV file with no header or no rows.

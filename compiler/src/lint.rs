@@ -545,7 +545,12 @@ fn gives_up(
 ) {
     let quality = &dec.gap.requirements.quality;
     let validities = progress::has_validities(&dec.gap);
-    let moves = progress::of_steps(std::array::from_fn(|i| Some(&steps[i])), validities);
+    let choices: [&crate::model::Choice; 7] = std::array::from_fn(|i| &s.slots[i].choice);
+    let moves = progress::of_steps(
+        std::array::from_fn(|i| Some(&steps[i])),
+        validities,
+        progress::size_rejects(&choices),
+    );
     if quality.is_empty() || moves != Progress::GivesUp {
         return;
     }

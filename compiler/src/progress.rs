@@ -9,7 +9,7 @@
 //! (`lint::no-progress`). The analysis is static: it reads the lowered steps, never data.
 
 use satisfice_engine::program::{
-    Accept, KeepPolicy, Limit, Step, Take, TakeCount, UpdateAlternatives, UpdateCues,
+    Accept, KeepPolicy, Limit, Step, Take, UpdateAlternatives, UpdateCues,
 };
 
 /// What a step of UPDATE_ALTERNATIVES or UPDATE_CUES does to the iteration after a rejection.
@@ -37,12 +37,22 @@ pub enum Motion {
 /// allows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Progress {
+    /// ACCEPT can reject a choice for its size alone (TAKE can take more, or fewer, than
+    /// ACCEPT accepts) and UPDATE_ALTERNATIVES then drops that choice: when the alternatives
+    /// tied for best are more than a size cap allows, they are thrown away and the loop goes
+    /// on to worse ones. Ranked below every other level: a decision that ends rejected at
+    /// least does not pass a worse choice off as the best.
+    DropsBest,
     /// Every iteration repeats the first, so a rejected choice is rejected until the limit.
     Repeats,
     /// The second iteration has no alternatives or no cues: one rejection ends the decision.
     GivesUp,
     /// Iterations differ, in a way that depends on the data.
     Changes,
+    /// Each rejected choice becomes the next choice set and a TAKE that drops some of it
+    /// (`eliminate_worst`, `eliminate_by_aspects`) decides again on the same cues: the loop
+    /// narrows the best down until ACCEPT accepts, never bringing back what it dropped.
+    Narrows,
     /// Each rejected choice is dropped while the cues stay, so the loop works down the
     /// ranking to the best choice that ACCEPT accepts; or ACCEPT never rejects.
     MovesOn,
@@ -52,9 +62,13 @@ impl Progress {
     /// The level in words, for explanations.
     pub fn describe(self) -> &'static str {
         match self {
+            Progress::DropsBest => {
+                "drops the best choice when it has the wrong size, and goes on to worse ones"
+            }
             Progress::Repeats => "repeats the same iteration until the limit",
             Progress::GivesUp => "gives up (no alternatives or no cues are left)",
             Progress::Changes => "changes the alternatives or cues, as the data decide",
+            Progress::Narrows => "narrows the rejected choice down on the same cues",
             Progress::MovesOn => "moves on to the next-best choice (or ACCEPT never rejects)",
         }
     }
@@ -89,45 +103,92 @@ pub fn motion(step: &Step, validities: bool) -> Motion {
     }
 }
 
+/// Whether UPDATE_ALTERNATIVES drops the previous choice from the next choice set while the
+/// alternatives it was preferred to may stay or new ones come in: `keep_untaken`, and `keep
+/// none` with a limited capacity (the next batch replaces the choice).
+pub fn drops_choice(step: &Step) -> bool {
+    matches!(
+        step,
+        Step::UpdateAlternatives(
+            UpdateAlternatives::KeepUntaken { .. }
+                | UpdateAlternatives::Keep {
+                    policy: KeepPolicy::None,
+                    capacity: Limit::AtMost(_),
+                }
+        )
+    )
+}
+
+/// What TAKE does when it decides again on the same choice set and cues.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Retake {
+    /// Takes the same again: `take_best` (one, or all tied, of the best).
+    Same,
+    /// Drops some of them: `eliminate_worst`, `eliminate_by_aspects`.
+    Drops,
+    /// Not known (a host component, or a TAKE not fixed yet).
+    Unknown,
+}
+
+/// How a lowered TAKE step decides again on the choice it took.
+pub fn retake(step: Option<&Step>) -> Retake {
+    match step {
+        Some(Step::Take(Take::TakeBest { .. })) => Retake::Same,
+        Some(Step::Take(Take::EliminateWorst { .. } | Take::EliminateByAspects)) => Retake::Drops,
+        _ => Retake::Unknown,
+    }
+}
+
 /// The progress of an assembly from the motions of its first two slots, whether its ACCEPT
-/// can reject, and whether its TAKE always takes exactly one.
+/// can reject, what its TAKE does on its own choice again, and whether it can reject a choice
+/// for its size and then drop it (`drops_on_size`, see [`Progress::DropsBest`]).
 pub fn progress(
     alternatives: Motion,
     cues: Motion,
     accept_rejects: bool,
-    takes_one: bool,
+    take: Retake,
+    drops_on_size: bool,
 ) -> Progress {
     if !accept_rejects {
         return Progress::MovesOn;
+    }
+    if drops_on_size {
+        return Progress::DropsBest;
     }
     match (alternatives, cues) {
         (Motion::Empties, _) | (_, Motion::Empties) => Progress::GivesUp,
         (Motion::DropsRejected, Motion::Same) => Progress::MovesOn,
         (Motion::Same, Motion::Same) => Progress::Repeats,
-        // Keeping the one alternative taken, with the same cues, takes it again.
-        (Motion::Narrows, Motion::Same) if takes_one => Progress::Repeats,
+        // Keeping the alternatives taken, with the same cues, takes them again.
+        (Motion::Narrows, Motion::Same) if take == Retake::Same => Progress::Repeats,
+        (Motion::Narrows, Motion::Same) if take == Retake::Drops => Progress::Narrows,
         _ => Progress::Changes,
     }
 }
 
 /// The progress of seven lowered steps in loop order (`None` for a host component's), for a
-/// gap with (`validities`) or without a cue that declares a validity.
-pub fn of_steps(steps: [Option<&Step>; 7], validities: bool) -> Progress {
+/// gap with (`validities`) or without a cue that declares a validity; `size_rejects` says
+/// whether ACCEPT can reject a choice the slots before it can make for its size alone
+/// ([`size_rejects`]).
+pub fn of_steps(steps: [Option<&Step>; 7], validities: bool, size_rejects: bool) -> Progress {
     let accept_rejects = !matches!(steps[6], Some(Step::Accept(Accept::Always)));
-    let takes_one = matches!(
-        steps[5],
-        Some(Step::Take(Take::TakeBest {
-            n: TakeCount::One,
-            ..
-        }))
-    );
     let motion_of = |s: Option<&Step>| s.map_or(Motion::Unknown, |s| motion(s, validities));
     progress(
         motion_of(steps[0]),
         motion_of(steps[1]),
         accept_rejects,
-        takes_one,
+        retake(steps[5]),
+        size_rejects && steps[0].is_some_and(drops_choice),
     )
+}
+
+/// Whether ACCEPT can reject a choice for its size alone: the sizes the first six slots can
+/// produce (the intersection of their size guarantees) are not all sizes ACCEPT accepts.
+pub fn size_rejects(assembly: &[&crate::model::Choice; 7]) -> bool {
+    let produced = assembly[..6]
+        .iter()
+        .fold(crate::model::SizeSet::ALL, |s, c| s.and(c.sizes));
+    !produced.within(assembly[6].sizes)
 }
 
 /// The most progress an assembly can make once its UPDATE_ALTERNATIVES and UPDATE_CUES
@@ -147,7 +208,13 @@ pub fn upper_bound(
             .as_ref()
             .map_or(Motion::Unknown, |s| motion(s, validities))
     };
-    progress(motion_of(alternatives), motion_of(cues), true, false)
+    progress(
+        motion_of(alternatives),
+        motion_of(cues),
+        true,
+        Retake::Drops,
+        false,
+    )
 }
 
 /// The progress of an assembly of choices (see [`of_steps`] for `validities`).
@@ -155,6 +222,7 @@ pub fn of_assembly(assembly: &[&crate::model::Choice; 7], validities: bool) -> P
     of_steps(
         std::array::from_fn(|s| assembly[s].step.as_ref()),
         validities,
+        size_rejects(assembly),
     )
 }
 

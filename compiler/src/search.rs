@@ -127,9 +127,11 @@ pub fn best<'c>(
     // little.
     [
         Progress::MovesOn,
+        Progress::Narrows,
         Progress::Changes,
         Progress::GivesUp,
         Progress::Repeats,
+        Progress::DropsBest,
     ]
     .into_iter()
     .find_map(|level| seek(lib, domains, requirement, Goal::Widest(level)))

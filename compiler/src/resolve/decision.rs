@@ -3,6 +3,7 @@
 //! values in their domains, holes where they may stand, nested decisions that exist).
 
 use super::*;
+use crate::manifest::SizeRelation;
 
 impl Cx<'_> {
     /// Checks one decision; true when it is usable.
@@ -77,6 +78,38 @@ impl Cx<'_> {
                 )
                 .at(file, self.value_span(file, &path), "not a cue of this gap")
                 .help(unknown_name_help("cue", &q.cue, cues.iter().copied()));
+                self.push(diag);
+            }
+        }
+        // A size no choice of the named alternatives can have: `eq` or `geq` more than there
+        // are (a host's alternatives are counted only at run time).
+        if let (Alternatives::List(list), Some(size)) =
+            (&dec.gap.alternatives, dec.gap.requirements.size)
+        {
+            let needs_more = matches!(size.rel, SizeRelation::Eq | SizeRelation::Geq)
+                && size.n as usize > list.len();
+            if needs_more {
+                let path = gap.key("requirements").key("size");
+                let diag = Diagnostic::error(
+                    Code::SizeOverAlternatives,
+                    format!(
+                        "`{}` requires choices of {} alternatives, but the gap names only {}",
+                        dec.id,
+                        describe_size(size),
+                        list.len()
+                    ),
+                )
+                .at(file, self.value_span(file, &path), "no choice can have this size")
+                .also(
+                    file,
+                    self.value_span(file, &gap.key("alternatives")),
+                    format!("{} alternatives", list.len()),
+                )
+                .help(format!(
+                    "require at most {} (`size = {{ rel = \"leq\", n = {} }}`), or name more alternatives",
+                    list.len(),
+                    list.len()
+                ));
                 self.push(diag);
             }
         }
@@ -251,5 +284,14 @@ impl Cx<'_> {
             }
             (None, None) => {}
         }
+    }
+}
+
+/// A size requirement in words: `exactly 9`, `at least 9`, `at most 9`.
+fn describe_size(size: crate::manifest::SizeRequirement) -> String {
+    match size.rel {
+        SizeRelation::Eq => format!("exactly {}", size.n),
+        SizeRelation::Geq => format!("at least {}", size.n),
+        SizeRelation::Leq => format!("at most {}", size.n),
     }
 }

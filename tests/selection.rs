@@ -1,0 +1,163 @@
+//! Selection that keeps the best (issue #24): the situations a new user hit, rebuilt as
+//! fixtures in `tests/data/selection`, and the choices the compiler's pick makes on them,
+//! scored by relative accuracy against the weighted additive rule over the same cues (Payne,
+//! Bettman and Johnson 1988): 1 is as good as WADD's choice, 0 as good as a random pick.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+mod common;
+
+use common::run;
+use satisfice::compiler::Catalog;
+use satisfice::compiler::progress::{self, Progress};
+
+const DIR: &str = "tests/data/selection";
+
+/// The cue values of a data file: per cue, (weight, value per alternative in gap order).
+fn table(decision: &str, data: &str) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
+    let d: toml::Table =
+        toml::from_str(&std::fs::read_to_string(format!("{DIR}/{decision}")).unwrap()).unwrap();
+    let alternatives: Vec<String> = d["gap"]["alternatives"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|a| a.as_str().unwrap().to_owned())
+        .collect();
+    let weights: Vec<f64> = d["gap"]["cues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["weight"].as_float().unwrap())
+        .collect();
+    let v: toml::Table =
+        toml::from_str(&std::fs::read_to_string(format!("{DIR}/{data}")).unwrap()).unwrap();
+    let cues = v["cues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(weights)
+        .map(|(c, w)| {
+            let values = c["values"].as_table().unwrap();
+            let column = alternatives
+                .iter()
+                .map(|a| {
+                    values[a]
+                        .as_integer()
+                        .map_or_else(|| values[a].as_float().unwrap(), |i| i as f64)
+                })
+                .collect();
+            (w, column)
+        })
+        .collect();
+    (alternatives, cues)
+}
+
+/// WADD's score of every alternative: the weighted sum of its min-max normalised values.
+fn wadd(cues: &[(f64, Vec<f64>)], n: usize) -> Vec<f64> {
+    let mut score = vec![0.0; n];
+    for (w, column) in cues {
+        let lo = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        for (s, v) in score.iter_mut().zip(column) {
+            if hi > lo {
+                *s += w * (v - lo) / (hi - lo);
+            }
+        }
+    }
+    score
+}
+
+/// Relative accuracy of a choice: its members' mean WADD score against a random
+/// alternative's (0) and the best alternative's (1).
+fn relative_accuracy(score: &[f64], choice: &[usize]) -> f64 {
+    let random = score.iter().sum::<f64>() / score.len() as f64;
+    let best = score.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let chosen = choice.iter().map(|&i| score[i]).sum::<f64>() / choice.len() as f64;
+    (chosen - random) / (best - random)
+}
+
+/// The choice `satisfice run` makes with `seed`, as positions in the gap.
+fn choose(decision: &str, data: &str, id: &str, seed: u64, names: &[String]) -> Vec<usize> {
+    let (exit, out, err) = run(&[
+        "run",
+        id,
+        "--manifests",
+        &format!("{DIR}/{decision}"),
+        "--data",
+        &format!("{DIR}/{data}"),
+        "--seed",
+        &seed.to_string(),
+    ]);
+    assert_eq!(exit, 0, "{id} was rejected with seed {seed}:\n{out}{err}");
+    let line = out
+        .lines()
+        .find_map(|l| l.strip_prefix("choice: "))
+        .expect("a choice");
+    line.split(", ")
+        .map(|a| {
+            names
+                .iter()
+                .position(|n| n == a)
+                .expect("a known alternative")
+        })
+        .collect()
+}
+
+/// The progress level of the assembly the compiler picks for `id`.
+fn progress_of(decision: &str, id: &str) -> Progress {
+    let catalog = Catalog::from_paths(&[format!("{DIR}/{decision}")]).unwrap();
+    let d = catalog.decision(id).unwrap().clone();
+    let selection = catalog.select(&d.gap, &d.heuristic).unwrap();
+    let choices = std::array::from_fn(|s| &selection.slots[s].choice);
+    progress::of_assembly(&choices, progress::has_validities(&d.gap))
+}
+
+/// "At most 2 of 8" with three ambulances tied for best: the old pick (all tied taken,
+/// a rejected choice dropped) sent the weakest; the pick now sends one of the best.
+#[test]
+fn at_most_two_ambulances_sends_one_of_the_best() {
+    let (names, cues) = table("ambulance.toml", "ambulance_data.toml");
+    let score = wadd(&cues, names.len());
+    assert_ne!(
+        progress_of("ambulance.toml", "dispatch"),
+        Progress::DropsBest
+    );
+    for seed in 0..5 {
+        let choice = choose(
+            "ambulance.toml",
+            "ambulance_data.toml",
+            "dispatch",
+            seed,
+            &names,
+        );
+        assert!(!choice.is_empty() && choice.len() <= 2, "{choice:?}");
+        let accuracy = relative_accuracy(&score, &choice);
+        assert!(accuracy > 0.99, "seed {seed}: {choice:?} scores {accuracy}");
+    }
+}
+
+/// "At most 3 of 12" flaky tests by elimination by aspects: the old pick dropped each
+/// rejected (too large) choice and quarantined the two least flaky; the pick now narrows
+/// the rejected choice down.
+#[test]
+fn at_most_three_flaky_tests_narrows_to_the_flakiest() {
+    let (names, cues) = table("flaky.toml", "flaky_data.toml");
+    let score = wadd(&cues, names.len());
+    assert_eq!(progress_of("flaky.toml", "quarantine"), Progress::Narrows);
+    let mut total = 0.0;
+    let seeds = 10;
+    for seed in 0..seeds {
+        let choice = choose("flaky.toml", "flaky_data.toml", "quarantine", seed, &names);
+        assert!(!choice.is_empty() && choice.len() <= 3, "{choice:?}");
+        let accuracy = relative_accuracy(&score, &choice);
+        assert!(accuracy > 0.5, "seed {seed}: {choice:?} scores {accuracy}");
+        total += accuracy;
+    }
+    let mean = total / f64::from(seeds as u32);
+    assert!(mean > 0.8, "mean relative accuracy {mean}");
+}
