@@ -161,3 +161,41 @@ fn at_most_three_flaky_tests_narrows_to_the_flakiest() {
     let mean = total / f64::from(seeds as u32);
     assert!(mean > 0.8, "mean relative accuracy {mean}");
 }
+
+/// A loop that comes back to where it started is rejected as repeating in its second
+/// iteration, not after its million; one that draws a cue afresh runs to its limit, and
+/// `explain` records its first iterations only, counting the rest.
+#[test]
+fn long_loops_cost_no_memory_per_iteration() {
+    let manifests = format!("{DIR}/repeating.toml");
+    let run_json = |data: &str, command: &str| {
+        let (exit, out, err) = run(&[
+            command,
+            "stuck",
+            "--manifests",
+            &manifests,
+            "--data",
+            &format!("{DIR}/{data}"),
+            "--format",
+            "json",
+        ]);
+        let v: serde_json::Value =
+            serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}{err}"));
+        (exit, v)
+    };
+    let (exit, v) = run_json("repeating_data.toml", "run");
+    assert_eq!(exit, 3);
+    assert_eq!(v["reason"]["code"], "repeats", "{v}");
+    assert_eq!(v["iterations"], 2, "{v}");
+    let (exit, v) = run_json("drawing_data.toml", "explain");
+    assert_eq!(exit, 3);
+    let outcome = &v["run"]["outcome"];
+    assert_eq!(outcome["reason"]["code"], "iteration_limit", "{outcome}");
+    assert_eq!(outcome["iterations"], 1_000_000);
+    let trace = &v["run"]["trace"];
+    assert_eq!(trace["omitted_iterations"], 1_000_000 - 100);
+    let events = trace["events"].as_array().unwrap();
+    let iterations = events.iter().filter(|e| e["event"] == "iteration").count();
+    assert_eq!(iterations, 100);
+    assert_eq!(events.last().unwrap()["event"], "finish");
+}

@@ -9,8 +9,8 @@
 //! the run's generator. Each runs four times per program with different seeds, on one
 //! machine per form (so Take-The-Last's memory carries over as it would for a host): traced
 //! in full, traced without ranks by an observer that reads none (so ORDER and TAKE may be
-//! fused), counted by an observer that lets repeated iterations be skipped (decisions,
-//! iterations and values read compared), and unobserved (decisions compared). The test
+//! fused), counted (decisions, iterations and values read compared, and how many were
+//! rejected for repeating themselves), and unobserved (decisions compared). The test
 //! also checks that the sample covers every component of the libraries with every parameter
 //! value (each distinct lowered step). `SATISFICE_SPECIALISED_CASES=N` changes the number of
 //! programs (default 6000).
@@ -27,8 +27,8 @@ use std::collections::BTreeSet;
 use satisfice::compiler::Catalog;
 use satisfice::compiler::manifest::{Alternatives, Gap};
 use satisfice::engine::{
-    Cue, CueError, Event, Machine, NoObserver, Observer, Options, Rng, TableCue, Trace,
-    ValidProgram,
+    Cue, CueError, Event, Machine, NoObserver, Observer, Options, RejectReason, Rng, TableCue,
+    Trace, ValidProgram,
 };
 use satisfice::tournament::Tournament;
 
@@ -39,7 +39,7 @@ use random_gap::{pick, random_gap};
 
 thread_local! {
     /// How many runs observed by a skipping tally skipped repeated iterations.
-    static SKIPPED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
+    static REPEATED: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
 /// Values with many ties, signed zeros, negatives and large magnitudes.
@@ -126,13 +126,11 @@ impl Observer for Unranked {
     }
 }
 
-/// The entry decision's iterations and the cue values its assessments read, by an observer
-/// that lets the machine skip repeated iterations (`skips`) or not.
+/// The entry decision's iterations, the cue values its assessments read, and whether it was
+/// rejected for repeating itself.
 struct Tally {
-    skips: bool,
     iterations: u64,
     values: u64,
-    last: u64,
     repeats: u64,
 }
 
@@ -142,23 +140,13 @@ impl Observer for Tally {
             Event::Iteration { depth: 0, .. } => self.iterations += 1,
             Event::Assessed {
                 depth: 0, matrix, ..
-            } => {
-                self.last = matrix.len() as u64;
-                self.values += self.last;
-            }
+            } => self.values += matrix.len() as u64,
+            Event::Finish {
+                depth: 0,
+                reason: Some(RejectReason::Repeats),
+                ..
+            } => self.repeats += 1,
             _ => {}
-        }
-    }
-
-    fn skips_repeats(&self) -> bool {
-        self.skips
-    }
-
-    fn repeated(&mut self, depth: u32, iterations: u32) {
-        if depth == 0 {
-            self.iterations += u64::from(iterations);
-            self.values += self.last * u64::from(iterations);
-            self.repeats += 1;
         }
     }
 }
@@ -172,8 +160,8 @@ enum Watch {
     Unranked(bool),
     /// Nothing (the decision only).
     Nothing,
-    /// Iterations and values read, by an observer that lets repeats be skipped or not.
-    Tally(bool),
+    /// Iterations and values read.
+    Tally,
 }
 
 /// Runs `program` on the problem's cues; the decision and what was observed.
@@ -212,16 +200,14 @@ fn run(
             let d = machine.run_with(program, &binding, options, &mut cues, &mut NoObserver);
             format!("{:?}", d.owned())
         }
-        Watch::Tally(skips) => {
+        Watch::Tally => {
             let mut tally = Tally {
-                skips,
                 iterations: 0,
                 values: 0,
-                last: 0,
                 repeats: 0,
             };
             let d = machine.run_with(program, &binding, options, &mut cues, &mut tally);
-            SKIPPED.with(|s| s.set(s.get() + tally.repeats));
+            REPEATED.with(|s| s.set(s.get() + tally.repeats));
             format!("{:?} {} {}", d.owned(), tally.iterations, tally.values)
         }
     }
@@ -253,7 +239,7 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
             let (fast_watch, slow_watch) = match round {
                 0 => (Watch::Trace, Watch::Trace),
                 1 => (Watch::Unranked(false), Watch::Unranked(true)),
-                2 => (Watch::Tally(true), Watch::Tally(false)),
+                2 => (Watch::Tally, Watch::Tally),
                 _ => (Watch::Nothing, Watch::Nothing),
             };
             let a = run(&mut fast, &program, &tables, seed, fast_watch);
@@ -275,9 +261,12 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
         ran > cases * 9 / 10,
         "only {ran} of {cases} programs assembled"
     );
-    // Repeated iterations were skipped often enough to matter.
-    let skipped = SKIPPED.with(std::cell::Cell::get);
-    assert!(skipped > cases / 50, "only {skipped} runs skipped repeats");
+    // Decisions rejected for repeating themselves were common enough to matter.
+    let repeated = REPEATED.with(std::cell::Cell::get);
+    assert!(
+        repeated > cases / 50,
+        "only {repeated} runs were rejected as repeats"
+    );
     // Every component with every parameter value the libraries give it.
     let every: BTreeSet<String> = (0..field.len())
         .flat_map(|i| field.assembly(i).unwrap().iter())

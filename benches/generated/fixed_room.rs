@@ -62,6 +62,7 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
     aot::decision(x, frames, 0, 4, |x, f, deeper| {
         // Iteration 1.
         f.iteration(16)?;
+        f.watch(x);
         f.set_c(&[0, 1, 2, 3], 4);
         f.set_w(&[0], 0, &[true, false, false, false]);
         f.clear_m();
@@ -73,8 +74,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         // Iteration 2.
         f.iteration(16)?;
+        f.watch(x);
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
         f.set_w(&[1], 0, &[true, true, false, false]);
@@ -87,8 +90,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         // Iteration 3.
         f.iteration(16)?;
+        f.watch(x);
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
         f.set_w(&[2], 0, &[true, true, true, false]);
@@ -101,8 +106,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         // Iteration 4.
         f.iteration(16)?;
+        f.watch(x);
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
         f.set_w(&[3], 0, &[true, true, true, true]);
@@ -115,8 +122,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         // Iteration 5.
         f.iteration(16)?;
+        f.watch(x);
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
         f.set_w(&[], 0, &[true, true, true, true]);

@@ -62,6 +62,7 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
     aot::decision(x, frames, 0, 4, |x, f, deeper| {
         // Iteration 1.
         f.iteration(100)?;
+        f.watch(x);
         f.set_c(&[0, 1, 2, 3, 4, 5], 6);
         f.set_w(&[0, 1, 2, 3], 0, &[true, true, true, true]);
         f.clear_m();

@@ -62,6 +62,7 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
     aot::decision(x, frames, 0, 4, |x, f, deeper| {
         // Iteration 1.
         f.iteration(16)?;
+        f.watch(x);
         f.set_c(&[0], 1);
         f.meta_begin(x, deeper, depth, MAX_DEPTH, &D0_VALIDITIES, &D0_NAMES)?;
         let nested = d1(x, deeper, depth + 1, &mut NoCues);
@@ -75,8 +76,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         // Iteration 2.
         f.iteration(16)?;
+        f.watch(x);
         f.keep(KeepPolicy::Taken, usize::MAX);
         f.need_alternatives()?;
         f.meta_begin(x, deeper, depth, MAX_DEPTH, &D0_VALIDITIES, &D0_NAMES)?;
@@ -91,8 +94,10 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D0_CUES)?;
         loop {
             f.iteration(16)?;
+            f.watch(x);
             f.keep(KeepPolicy::Taken, usize::MAX);
             f.need_alternatives()?;
             f.meta_begin(x, deeper, depth, MAX_DEPTH, &D0_VALIDITIES, &D0_NAMES)?;
@@ -107,6 +112,7 @@ fn d0<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
             if f.accepted() {
                 return Ok(());
             }
+            f.repeats(x, &*cues, &D0_CUES)?;
         }
     })
 }
@@ -132,6 +138,7 @@ fn d1<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
     aot::decision(x, frames, 1, 1, |x, f, deeper| {
         // Iteration 1.
         f.iteration(100)?;
+        f.watch(x);
         f.keep(KeepPolicy::None, usize::MAX);
         f.need_alternatives()?;
         f.set_w(&[0], 0, &[true]);
@@ -144,8 +151,10 @@ fn d1<C: Cues + ?Sized>(x: &mut Ctx<'_>, frames: &mut [Frame], depth: u32, cues:
         if f.accepted() {
             return Ok(());
         }
+        f.repeats(x, &*cues, &D1_CUES)?;
         // Iteration 2.
         f.iteration(100)?;
+        f.watch(x);
         f.keep(KeepPolicy::None, usize::MAX);
         return Err(RejectReason::NoAlternatives);
     })

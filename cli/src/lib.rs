@@ -667,12 +667,19 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
     0
 }
 
-/// Compiles and runs a decision on a data file; returns what `run` and `explain` need.
+/// The entry decision's iterations `explain` shows in full; the rest are counted, so a loop
+/// of a million iterations explains in the memory of this many.
+const EXPLAINED_ITERATIONS: u32 = 100;
+
+/// Compiles and runs a decision on a data file; returns what `run` and `explain` need. The
+/// trace is recorded only when `traced` (for `explain`), for its first
+/// [`EXPLAINED_ITERATIONS`] iterations.
 fn run_on_data(
     checked: &Checked,
     decision: &str,
     data_path: &std::path::Path,
     seed: u64,
+    traced: bool,
 ) -> Result<DataRun, Box<Diagnostic>> {
     let d = find_decision(checked, decision)?;
     let name = data_path.display().to_string();
@@ -718,17 +725,28 @@ fn run_on_data(
         )
     })?;
     let alternatives = cues.alternatives.clone();
-    let mut trace = satisfice_engine::Trace::new();
+    let mut trace = satisfice_engine::Trace::bounded(EXPLAINED_ITERATIONS);
     let mut dyn_cues = cues.as_dyn();
-    let outcome = satisfice_engine::Machine::new()
-        .run_with(
+    let mut machine = satisfice_engine::Machine::new();
+    let options = satisfice_engine::Options::seed(seed);
+    let outcome = if traced {
+        machine.run_with(
             &compiled.program,
             &binding,
-            satisfice_engine::Options::seed(seed),
+            options,
             &mut dyn_cues,
             &mut trace,
         )
-        .owned();
+    } else {
+        machine.run_with(
+            &compiled.program,
+            &binding,
+            options,
+            &mut dyn_cues,
+            &mut satisfice_engine::NoObserver,
+        )
+    }
+    .owned();
     Ok((compiled, alternatives, outcome, trace))
 }
 
@@ -742,7 +760,7 @@ fn run_run(args: &RunArgs, io: &mut Io<'_>) -> u8 {
         Ok(c) => c,
         Err(code) => return code,
     };
-    match run_on_data(&checked, &args.decision, &args.data, args.seed) {
+    match run_on_data(&checked, &args.decision, &args.data, args.seed, false) {
         Ok((compiled, names, outcome, _)) => {
             warnings_about(&checked, &decisions_of(&compiled.selections), io);
             let r = report::RunReport::new(&args.decision, args.seed, &names, &outcome);
@@ -765,7 +783,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
     let catalog = Catalog::new(&checked.workspace);
     let lib = catalog.library();
     let (compiled, run) = match &args.data {
-        Some(path) => match run_on_data(&checked, &args.decision, path, args.seed) {
+        Some(path) => match run_on_data(&checked, &args.decision, path, args.seed, true) {
             Ok((compiled, names, outcome, trace)) => {
                 let program = compiled.program.into_program();
                 (compiled.selections, Some((names, outcome, trace, program)))

@@ -749,6 +749,12 @@ pub fn render_trace(program: &Program, alternatives: &[String], trace: &Trace) -
                 reason,
                 iterations,
             } => {
+                if trace.omitted_iterations > 0 {
+                    out.push_str(&format!(
+                        "... {} more iteration(s), not shown\n",
+                        trace.omitted_iterations
+                    ));
+                }
                 out.push_str(&format!(
                     "{} after {iterations} iteration(s){}\n",
                     if *accepted { "accepted" } else { "rejected" },

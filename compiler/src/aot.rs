@@ -491,6 +491,10 @@ impl Writer<'_> {
             None => {}
         }
         self.line(&format!("{pad}f.iteration({})?;", sub.max_iterations));
+        let watch = self.program.detects_repeats();
+        if watch {
+            self.line(&format!("{pad}f.watch(x);"));
+        }
         let mut e_is_m = false;
         let mut always = false;
         for &(step, next) in steps {
@@ -613,6 +617,9 @@ impl Writer<'_> {
                     self.line(&format!("{pad}if f.accepted() {{"));
                     self.line(&format!("{pad}    return Ok(());"));
                     self.line(&format!("{pad}}}"));
+                    if watch {
+                        self.line(&format!("{pad}f.repeats(x, &*cues, &D{i}_CUES)?;"));
+                    }
                 }
             }
         }

@@ -12,8 +12,9 @@
 //!
 //! What a generated module does not do: observers and traces (run the JSON artifact through a
 //! [`Machine`] to explain a decision), host components (their implementations are bound at
-//! run time; the compiler refuses them), and skipping repeated iterations (it runs them, with
-//! the same decision).
+//! run time; the compiler refuses them). A rejected iteration that came back to where it
+//! started rejects with [`RejectReason::Repeats`] in the same iteration as in the machine
+//! (`Frame::watch`, `Frame::repeats`).
 //!
 //! The items marked hidden are called by generated code only; they are not a stable API.
 //!
@@ -51,6 +52,13 @@ pub trait Cues {
         let _ = cue;
         false
     }
+
+    /// Whether cue `cue` gives the same values when asked again ([`Cue::repeatable`]); the
+    /// default is false.
+    fn repeatable(&self, cue: usize) -> bool {
+        let _ = cue;
+        false
+    }
 }
 
 /// The error a missing cue gives, as the [`crate::Machine`] words it.
@@ -78,6 +86,11 @@ impl Cues for [&mut dyn Cue] {
     fn always_finite(&self, cue: usize) -> bool {
         self.get(cue).is_some_and(|c| c.always_finite())
     }
+
+    #[inline]
+    fn repeatable(&self, cue: usize) -> bool {
+        self.get(cue).is_some_and(|c| c.repeatable())
+    }
 }
 
 impl<const K: usize> Cues for [&mut dyn Cue; K] {
@@ -95,6 +108,11 @@ impl<const K: usize> Cues for [&mut dyn Cue; K] {
     #[inline]
     fn always_finite(&self, cue: usize) -> bool {
         self.as_slice().always_finite(cue)
+    }
+
+    #[inline]
+    fn repeatable(&self, cue: usize) -> bool {
+        self.as_slice().repeatable(cue)
     }
 }
 
@@ -282,6 +300,8 @@ pub struct Frame {
     scratch: Scratch,
     accepted: bool,
     iterations: u32,
+    /// Where the current iteration started, from the second on ([`Frame::watch`]).
+    start: crate::machine::Snapshot,
 }
 
 /// Host cue `j`'s column on `choice`, appended to `m` and checked as the machine checks it
@@ -764,5 +784,48 @@ impl Frame {
     #[inline(always)]
     pub fn accepted(&self) -> bool {
         self.accepted
+    }
+
+    fn state(&self) -> crate::machine::FrameState<'_> {
+        crate::machine::FrameState {
+            c: &self.c,
+            taken: &self.taken,
+            next_unfetched: self.next_unfetched,
+            w: &self.w,
+            used: &self.used,
+        }
+    }
+
+    /// Remembers where this iteration starts, from the machine's first watched iteration on,
+    /// so that [`Frame::repeats`] can tell whether it came back there.
+    #[inline(always)]
+    pub fn watch(&mut self, x: &Ctx<'_>) {
+        if self.iterations >= crate::machine::WATCH_FROM {
+            let mut start = std::mem::take(&mut self.start);
+            start.save(self.state(), x.rng.position(), x.nested_runs);
+            self.start = start;
+        }
+    }
+
+    /// After a rejected iteration: rejects with [`RejectReason::Repeats`] when it came back to
+    /// where it started with cues that give the same values again (`cues`, the gap's cue
+    /// table, says which are meta cues), as the machine does.
+    #[inline(always)]
+    pub fn repeats<C: Cues + ?Sized>(
+        &self,
+        x: &Ctx<'_>,
+        cues: &C,
+        info: &[CueInfo],
+    ) -> Result<(), RejectReason> {
+        let repeatable =
+            |j: &u32| info.get(*j as usize).is_some_and(|c| c.meta) || cues.repeatable(*j as usize);
+        if self.iterations >= crate::machine::WATCH_FROM
+            && x.nested_runs == self.start.nested_runs
+            && self.start.is(self.state(), x.rng.position())
+            && self.w.iter().all(repeatable)
+        {
+            return Err(RejectReason::Repeats);
+        }
+        Ok(())
     }
 }

@@ -56,10 +56,11 @@ pub trait Cue {
     }
 
     /// Whether asking again for the same choice set always gives the same values: no draws
-    /// from the run's stream, no state of its own, no world that changes during a run. The
-    /// machine may then skip iterations that would repeat the one before
-    /// ([`crate::Observer::skips_repeats`]). A cue answers true only when it knows; the
-    /// default is false. [`TableCue`] is.
+    /// from the run's stream, no state of its own, no world that changes during a run. A
+    /// rejected iteration that came back to where it started with only such cues rejects the
+    /// decision at once ([`crate::RejectReason::Repeats`]), since every later iteration would
+    /// repeat it. A cue answers true only when it knows; the default is false. [`TableCue`]
+    /// is.
     fn repeatable(&self) -> bool {
         false
     }

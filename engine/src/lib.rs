@@ -108,6 +108,10 @@ pub enum RejectReason {
     NoCues,
     /// The iteration limit was reached without an accepted choice.
     IterationLimit,
+    /// A rejected iteration came back to the state it started from (the same choice set,
+    /// choice, working set and used cues, no draw from the random stream, no nested decision,
+    /// only repeatable cues), so every later iteration would repeat it.
+    Repeats,
     /// A cue failed, or returned a non-finite or wrong-length answer.
     CueFailed {
         /// The cue's name.
@@ -141,13 +145,14 @@ pub enum RejectReason {
 
 impl RejectReason {
     /// A stable code for the reason, for scripts: `no_alternatives`, `no_cues`,
-    /// `iteration_limit`, `cue_failed`, `nesting_too_deep`, `component_failed`,
+    /// `iteration_limit`, `repeats`, `cue_failed`, `nesting_too_deep`, `component_failed`,
     /// `guarantee_broken` or `malformed`.
     pub fn code(&self) -> &'static str {
         match self {
             RejectReason::NoAlternatives => "no_alternatives",
             RejectReason::NoCues => "no_cues",
             RejectReason::IterationLimit => "iteration_limit",
+            RejectReason::Repeats => "repeats",
             RejectReason::CueFailed { .. } => "cue_failed",
             RejectReason::NestingTooDeep => "nesting_too_deep",
             RejectReason::ComponentFailed { .. } => "component_failed",
@@ -165,6 +170,9 @@ impl std::fmt::Display for RejectReason {
             RejectReason::NoAlternatives => f.write_str("no alternatives left"),
             RejectReason::NoCues => f.write_str("no cues left"),
             RejectReason::IterationLimit => f.write_str("iteration limit reached"),
+            RejectReason::Repeats => f.write_str(
+                "the rejected iteration came back to where it started, so every later one would repeat it",
+            ),
             RejectReason::CueFailed { cue, message } => write!(f, "cue `{cue}` failed: {message}"),
             RejectReason::NestingTooDeep => f.write_str("meta-decisions nested too deep"),
             RejectReason::ComponentFailed { component, message } => {

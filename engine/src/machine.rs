@@ -238,20 +238,22 @@ pub(crate) fn previous_working_set<'a>(
     }
 }
 
-/// The first iteration that watches for a repeat (see `iterate`). Watching costs a copy of
-/// the decision's state per iteration; most decisions end before it.
-const WATCH_FROM: u32 = 5;
+/// The first iteration that watches for a repeat (see `iterate`): the first cannot come back
+/// to where it started (it starts with nothing chosen), so every later one is watched, and a
+/// decision accepted in its first iteration pays nothing. Shared with the ahead-of-time
+/// runtime, which must reject in the same iteration.
+pub(crate) const WATCH_FROM: u32 = 2;
 
 /// What an iteration reads of the decision's state: choice set, choice, next unfetched
 /// alternative, working set, used cues. (Everything else an iteration reads is fixed for the
 /// run, or is the random stream.)
 #[derive(Clone, Copy)]
-struct FrameState<'a> {
-    c: &'a [u32],
-    taken: &'a [u32],
-    next_unfetched: usize,
-    w: &'a [u32],
-    used: &'a [bool],
+pub(crate) struct FrameState<'a> {
+    pub(crate) c: &'a [u32],
+    pub(crate) taken: &'a [u32],
+    pub(crate) next_unfetched: usize,
+    pub(crate) w: &'a [u32],
+    pub(crate) used: &'a [bool],
 }
 
 /// A frame's [`FrameState`], borrowing only the fields it names (so that the frame's
@@ -271,18 +273,18 @@ macro_rules! frame_state {
 /// A copy of a [`FrameState`], the stream's position and the nested runs so far, taken when
 /// an iteration starts. Its buffers are reused.
 #[derive(Debug, Default)]
-struct Snapshot {
+pub(crate) struct Snapshot {
     c: Vec<u32>,
     taken: Vec<u32>,
     next_unfetched: usize,
     w: Vec<u32>,
     used: Vec<bool>,
     rng: u64,
-    nested_runs: u32,
+    pub(crate) nested_runs: u32,
 }
 
 impl Snapshot {
-    fn save(&mut self, state: FrameState<'_>, rng: u64, nested_runs: u32) {
+    pub(crate) fn save(&mut self, state: FrameState<'_>, rng: u64, nested_runs: u32) {
         self.c.clear();
         self.c.extend_from_slice(state.c);
         self.taken.clear();
@@ -297,7 +299,7 @@ impl Snapshot {
     }
 
     /// Whether `state` and the stream are where they were when this snapshot was saved.
-    fn is(&self, state: FrameState<'_>, rng: u64) -> bool {
+    pub(crate) fn is(&self, state: FrameState<'_>, rng: u64) -> bool {
         self.rng == rng
             && self.next_unfetched == state.next_unfetched
             && self.c == state.c
@@ -557,7 +559,7 @@ fn iterate<O: Observer>(
 ) -> Result<(), RejectReason> {
     let program = run.program;
     let specialised = program.plan().specialised;
-    let repeats = specialised && program.plan().repeatable && run.observer.skips_repeats();
+    let repeats = program.plan().repeatable;
     let plan = program.plan().sub(id.index());
     let validity_order = plan.validity_order.as_slice();
     // ORDER and TAKE in one, for an observer that reads no ranks.
@@ -575,8 +577,8 @@ fn iterate<O: Observer>(
             depth,
             iteration: frame.iterations,
         });
-        // From the fifth iteration on, remember where this one starts, to see whether it
-        // comes back there (decisions that end within four iterations pay nothing).
+        // From the second iteration on, remember where this one starts, to see whether it
+        // comes back there.
         let watching = repeats && frame.iterations >= WATCH_FROM;
         if watching {
             frame
@@ -807,10 +809,8 @@ fn iterate<O: Observer>(
                         && frame.start.is(frame_state!(frame), run.rng.position())
                         && repeatable_cues(sub, &frame.w, cues)
                     {
-                        // Every later iteration would repeat this one: skip to the limit.
-                        let left = sub.max_iterations.saturating_sub(frame.iterations);
-                        frame.iterations = sub.max_iterations;
-                        run.observer.repeated(depth, left);
+                        // Every later iteration would repeat this one.
+                        return Err(RejectReason::Repeats);
                     }
                     break;
                 }

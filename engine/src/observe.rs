@@ -105,24 +105,6 @@ pub trait Observer {
     fn wants_ranks(&self) -> bool {
         true
     }
-
-    /// Whether the machine may skip iterations that would repeat the one before exactly. An
-    /// iteration that is rejected and leaves the decision as it found it (the same choice
-    /// set, choice, working set and used cues, no draw from the random stream, no nested
-    /// decision, only cues that are [`crate::Cue::repeatable`]) would be followed by the
-    /// same iteration until
-    /// the iteration limit; an observer that says true gets one [`Observer::repeated`] call
-    /// instead of those iterations' events. Decisions are the same either way. The default
-    /// is false (every event is sent).
-    fn skips_repeats(&self) -> bool {
-        false
-    }
-
-    /// `iterations` iterations at `depth` were skipped, each of which would have sent the
-    /// same events as the iteration before them (see [`Observer::skips_repeats`]).
-    fn repeated(&mut self, depth: u32, iterations: u32) {
-        let _ = (depth, iterations);
-    }
 }
 
 /// The observer that does nothing; with it, observation costs nothing.
@@ -137,11 +119,6 @@ impl Observer for NoObserver {
     fn wants_ranks(&self) -> bool {
         false
     }
-
-    #[inline(always)]
-    fn skips_repeats(&self) -> bool {
-        true
-    }
 }
 
 impl<O: Observer + ?Sized> Observer for &mut O {
@@ -153,16 +130,6 @@ impl<O: Observer + ?Sized> Observer for &mut O {
     #[inline(always)]
     fn wants_ranks(&self) -> bool {
         (**self).wants_ranks()
-    }
-
-    #[inline(always)]
-    fn skips_repeats(&self) -> bool {
-        (**self).skips_repeats()
-    }
-
-    #[inline(always)]
-    fn repeated(&mut self, depth: u32, iterations: u32) {
-        (**self).repeated(depth, iterations);
     }
 }
 
@@ -319,18 +286,43 @@ impl From<Event<'_>> for TraceEvent {
     }
 }
 
-/// Records every event of a run, for explanation and for reproducibility checks.
+/// Records the events of a run, for explanation and for reproducibility checks. A trace made
+/// by [`Trace::new`] records every event; one made by [`Trace::bounded`] records the events
+/// of the entry decision's first iterations only (and the entry decision's `finish`), so its
+/// memory does not grow with the iteration count, and counts the iterations it left out.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Trace {
     /// The events, in order.
     pub events: Vec<TraceEvent>,
+    /// Iterations of the entry decision whose events were left out (a bounded trace's).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub omitted_iterations: u32,
+    /// The most iterations of the entry decision recorded (`None`: every one).
+    #[serde(skip)]
+    limit: Option<u32>,
+    /// Whether events are being left out (past the limit).
+    #[serde(skip)]
+    omitting: bool,
+}
+
+fn is_zero(n: &u32) -> bool {
+    *n == 0
 }
 
 impl Trace {
-    /// An empty trace.
+    /// A trace that records every event.
     pub fn new() -> Trace {
         Trace::default()
+    }
+
+    /// A trace that records the events of the entry decision's first `iterations` iterations
+    /// (with their nested decisions) and its `finish`, and counts the iterations after those.
+    pub fn bounded(iterations: u32) -> Trace {
+        Trace {
+            limit: Some(iterations),
+            ..Trace::default()
+        }
     }
 
     /// The trace as JSON.
@@ -341,6 +333,22 @@ impl Trace {
 
 impl Observer for Trace {
     fn event(&mut self, event: Event<'_>) {
-        self.events.push(event.into());
+        match (&event, self.limit) {
+            (
+                Event::Iteration {
+                    depth: 0,
+                    iteration,
+                },
+                Some(limit),
+            ) if *iteration > limit => {
+                self.omitting = true;
+                self.omitted_iterations += 1;
+            }
+            (Event::Finish { depth: 0, .. }, _) => self.omitting = false,
+            _ => {}
+        }
+        if !self.omitting {
+            self.events.push(event.into());
+        }
     }
 }

@@ -4,9 +4,9 @@
 //! would recompute every iteration (the gap's cues in validity order for `by_validity`) and
 //! the TAKE that ORDER may compute directly ([`crate::special`]); for the whole program,
 //! whether an iteration that changed nothing is sure to repeat (no host steps, no
-//! Take-The-Last), so that the machine may skip such repeats. Each specialised form gives
-//! exactly the general step's decision and events (an observer only misses what it said it
-//! does not read: ranks, repeated iterations). [`crate::ValidProgram::general`] turns them
+//! Take-The-Last), so that such a decision is rejected as repeating at once. Each specialised
+//! form gives exactly the general step's decision and events (an observer only misses what
+//! it said it does not read: ranks). [`crate::ValidProgram::general`] turns them
 //! off, and `tests/specialised.rs` runs programs from every shipped assembly both ways.
 
 use crate::components::cmp_real;

@@ -123,6 +123,13 @@ impl ValidProgram {
         self.plan.sub(sub.index()).fused_take
     }
 
+    /// Whether a rejected iteration that came back to where it started rejects the decision
+    /// with [`crate::RejectReason::Repeats`]: true unless a sub-program has a host step or
+    /// Take-The-Last, whose next iteration may differ though nothing visible changed.
+    pub fn detects_repeats(&self) -> bool {
+        self.plan.repeatable
+    }
+
     /// Parses a program from JSON (checking its format version first) and validates it.
     pub fn from_json(text: &str) -> Result<ValidProgram, ProgramError> {
         ValidProgram::new(Program::parse_json(text)?)

@@ -117,6 +117,7 @@ enum Reject {
     NoAlternatives,
     NoCues,
     IterationLimit,
+    Repeats,
     CueFailed(String),
     NestingTooDeep,
 }
@@ -127,6 +128,7 @@ impl Reject {
             Reject::NoAlternatives => "no_alternatives".into(),
             Reject::NoCues => "no_cues".into(),
             Reject::IterationLimit => "iteration_limit".into(),
+            Reject::Repeats => "repeats".into(),
             Reject::CueFailed(c) => format!("cue_failed {c}"),
             Reject::NestingTooDeep => "nesting_too_deep".into(),
         }
@@ -392,6 +394,17 @@ impl Reference<'_> {
                 return (Err(Reject::IterationLimit), taken, iterations);
             }
             iterations += 1;
+            // Where this iteration starts, to see whether it comes back there: every cue of
+            // these problems gives the same values on the same choice set.
+            let start = (
+                c.clone(),
+                taken.clone(),
+                fetched.clone(),
+                w.clone(),
+                used.clone(),
+                self.rng.0,
+                self.nested_runs,
+            );
             let mut record = Iteration::default();
             // UPDATE_ALTERNATIVES: keep.
             let Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) = steps[0]
@@ -571,6 +584,20 @@ impl Reference<'_> {
             self.keep_log(depth, record);
             if accepted {
                 return (Ok(()), taken, iterations);
+            }
+            // A rejected iteration (not the first) that came back to where it started would
+            // be repeated by every later one.
+            let now = (
+                c.clone(),
+                taken.clone(),
+                fetched.clone(),
+                w.clone(),
+                used.clone(),
+                self.rng.0,
+                self.nested_runs,
+            );
+            if iterations >= 2 && now == start {
+                return (Err(Reject::Repeats), taken, iterations);
             }
         }
     }
@@ -1090,6 +1117,7 @@ fn engine_reason(r: &RejectReason) -> String {
         RejectReason::NoAlternatives => "no_alternatives".into(),
         RejectReason::NoCues => "no_cues".into(),
         RejectReason::IterationLimit => "iteration_limit".into(),
+        RejectReason::Repeats => "repeats".into(),
         RejectReason::CueFailed { cue, .. } => format!("cue_failed {cue}"),
         RejectReason::NestingTooDeep => "nesting_too_deep".into(),
         RejectReason::Malformed { message } => format!("malformed {message}"),
@@ -1110,6 +1138,11 @@ impl satisfice_engine::Cue for Host {
         let members: Vec<usize> = choice.iter().map(|&a| a as usize).collect();
         out.extend(self.0.values(&members));
         Ok(())
+    }
+
+    // A table's values, and the position cue's, depend only on the choice set.
+    fn repeatable(&self) -> bool {
+        true
     }
 }
 
@@ -1205,6 +1238,7 @@ fn the_engine_agrees_with_the_reference_on_random_problems_and_assemblies() {
         Some("no_alternatives"),
         Some("no_cues"),
         Some("iteration_limit"),
+        Some("repeats"),
         Some("cue_failed"),
         Some("nesting_too_deep"),
     ]

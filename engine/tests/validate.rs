@@ -348,7 +348,7 @@ fn bad_cue_answers_reject_the_decision_with_the_cues_name() {
 }
 
 #[test]
-fn the_iteration_limit_ends_a_loop_that_makes_no_progress() {
+fn a_loop_that_makes_no_progress_is_rejected_as_repeating_in_its_second_iteration() {
     let mut s = steps();
     s[0] = Step::UpdateAlternatives(UpdateAlternatives::Keep {
         policy: KeepPolicy::All,
@@ -367,9 +367,30 @@ fn the_iteration_limit_ends_a_loop_that_makes_no_progress() {
     let mut score = TableCue::new(vec![1.0, 2.0, 3.0]);
     let d = run_one(&p, &mut score, Options::seed(0));
     assert!(!d.accepted);
+    assert_eq!(d.reason, Some(RejectReason::Repeats));
+    assert_eq!(d.iterations, 2);
+    assert_eq!(d.choice, [2], "the last choice is returned");
+    // A cue that may give other values when asked again (it draws, or the world changes)
+    // is not repeatable, so the same loop runs to its limit.
+    let mut drawn = NotRepeatable(TableCue::new(vec![1.0, 2.0, 3.0]));
+    let d = run_one(&p, &mut drawn, Options::seed(0));
     assert_eq!(d.reason, Some(RejectReason::IterationLimit));
     assert_eq!(d.iterations, 5);
     assert_eq!(d.choice, [2], "the last choice is returned");
+}
+
+/// A table cue that does not say it is repeatable.
+struct NotRepeatable(TableCue);
+
+impl satisfice_engine::Cue for NotRepeatable {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        rng: &mut satisfice_engine::Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), satisfice_engine::CueError> {
+        self.0.evaluate(choice, rng, out)
+    }
 }
 
 #[test]

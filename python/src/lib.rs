@@ -533,8 +533,9 @@ impl Machine {
         self.go(py, program, cues, seed, alternatives, None)
     }
 
-    /// As `run`, and returns `(decision, trace)`: the trace as a dict (every step of every
-    /// iteration, the JSON of `satisfice explain --format json`'s `trace`).
+    /// As `run`, and returns `(decision, trace)`: the trace as a dict (every step of the
+    /// first 1000 iterations, the rest counted in `omitted_iterations`; the JSON of
+    /// `satisfice explain --format json`'s `trace`).
     #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
     fn explain<'py>(
         &mut self,
@@ -544,7 +545,7 @@ impl Machine {
         seed: u64,
         alternatives: Option<usize>,
     ) -> PyResult<(Decision, Bound<'py, PyAny>)> {
-        let mut trace = Trace::new();
+        let mut trace = Trace::bounded(1000);
         let decision = self.go(py, program, cues, seed, alternatives, Some(&mut trace))?;
         let json = py.import("json")?;
         let dict = json.call_method1("loads", (trace.to_json(),))?;

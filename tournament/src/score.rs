@@ -214,18 +214,6 @@ impl Observer for Lookups {
     fn wants_ranks(&self) -> bool {
         false
     }
-
-    // Skipped iterations look up no new cue (the same working set) and read what the last
-    // assessment read, each.
-    fn skips_repeats(&self) -> bool {
-        true
-    }
-
-    fn repeated(&mut self, depth: u32, iterations: u32) {
-        if depth == 0 {
-            self.values += self.last * u64::from(iterations);
-        }
-    }
 }
 
 /// A seed for one pair of one repeat, from the tournament's seed.

@@ -62,6 +62,11 @@ impl satisfice_engine::aot::Cues for Problem {
     fn always_finite(&self, cue: usize) -> bool {
         matches!(self.tables.get(cue), Some(Some(t)) if t.iter().all(|v| v.is_finite()))
     }
+
+    // A table gives the same values again, as `TableCue` says it does; a drawing cue does not.
+    fn repeatable(&self, cue: usize) -> bool {
+        matches!(self.tables.get(cue), Some(Some(_)))
+    }
 }
 
 include!("step_name.rs");

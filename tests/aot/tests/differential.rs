@@ -104,7 +104,7 @@ fn generated_modules_decide_as_the_machine() {
     let every: BTreeSet<String> = EVERY_STEP.iter().map(|s| s.to_string()).collect();
     let missing: Vec<&String> = every.difference(&covered).collect();
     assert!(missing.is_empty(), "steps no program runs: {missing:?}");
-    for code in ["iteration_limit", "cue_failed", "no_cues"] {
+    for code in ["iteration_limit", "repeats", "cue_failed", "no_cues"] {
         assert!(
             rejected.contains(code),
             "no decision was rejected with {code}: {rejected:?}"
