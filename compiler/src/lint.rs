@@ -22,7 +22,7 @@ use crate::select::{Infeasible, SelectError, Selection, Why};
 use crate::source::{FileId, Part, Path, Sources};
 use satisfice_engine::SubProgramId;
 use satisfice_engine::program::{
-    Accept, Aggregate, KeepPolicy, Limit, Step, UpdateAlternatives, UpdateCues,
+    Aggregate, KeepPolicy, Limit, Step, UpdateAlternatives, UpdateCues,
 };
 
 /// Selects every decision of `ws` and appends selection errors and lints, then what
@@ -475,9 +475,10 @@ fn lowered(lib: &Library, s: &Selection) -> Option<[Step; 7]> {
     steps.try_into().ok()
 }
 
-/// Keeping the whole choice set with unlimited capacity and reusing every cue: every iteration
-/// sees the same choice set and cues, so a choice rejected once is rejected until the
-/// iteration limit (unless ACCEPT always accepts).
+/// An assembly whose loop repeats ([`Progress::Repeats`]): keeping the whole choice set (or
+/// the choice, which TAKE takes again) with the same cues, every iteration sees what the
+/// first saw, so a choice rejected once is rejected again (the machine stops it at the second
+/// iteration, `repeats`). The help names a pin that makes the loop move on.
 fn no_progress(
     lib: &Library,
     file: FileId,
@@ -488,20 +489,16 @@ fn no_progress(
     diags: &mut Vec<Diagnostic>,
 ) {
     let accept = &s.slots[slot_index(Slot::Accept)];
-    let stuck = matches!(
-        steps,
-        [
-            Step::UpdateAlternatives(UpdateAlternatives::Keep {
-                policy: KeepPolicy::All,
-                capacity: Limit::Unlimited,
-            }),
-            Step::UpdateCues(UpdateCues::Fetch {
-                reuse: true,
-                iter_add: Limit::Unlimited,
-            }),
-            ..,
-        ]
-    ) && !matches!(steps[6], Step::Accept(Accept::Always));
+    let choices: [&crate::model::Choice; 7] = std::array::from_fn(|i| &s.slots[i].choice);
+    let stuck =
+        progress::of_assembly(&choices, progress::has_validities(&dec.gap)) == Progress::Repeats;
+    let kept = match steps[0] {
+        Step::UpdateAlternatives(UpdateAlternatives::Keep {
+            policy: KeepPolicy::Taken,
+            ..
+        }) => "keeps the rejected choice, which TAKE takes again",
+        _ => "keeps the same choice set",
+    };
     if stuck {
         diags.push(
             Diagnostic::warning(
@@ -516,16 +513,101 @@ fn no_progress(
             .also(
                 file,
                 span(sources, file, &slot_path(Slot::UpdateAlternatives), Part::Value),
-                "keeps the same choice set",
+                kept,
             )
             .also(
                 file,
                 span(sources, file, &slot_path(Slot::UpdateCues), Part::Value),
                 "keeps the same cues",
             )
-            .help("every iteration repeats the first; keep `taken` alternatives, add cues one at a time (`iter_add = 1`), or accept `always`"),
+            .help(match progress_fix(lib, dec, s, &|p| p <= Progress::Repeats) {
+                Some(fix) => format!("every iteration repeats the first; {}", describe_fix(&fix)),
+                None => "every iteration repeats the first; accept `always`, or leave the slots open for the compiler".to_owned(),
+            }),
         );
     }
+}
+
+/// A change of one slot (or, failing that, of update_alternatives and update_cues together)
+/// that keeps the decision admissible and makes an assembly whose progress `bad` does not
+/// reject, the most progress first: the suggestion of a lint about progress, in manifest
+/// form, so that a user who applies it gets a decision the lint passes
+/// (`tests/lint_fixes.rs` applies every one). Replacements come in library order, each
+/// parameter's default first.
+fn progress_fix(
+    lib: &Library,
+    dec: &DecisionManifest,
+    s: &Selection,
+    bad: &dyn Fn(Progress) -> bool,
+) -> Option<(Progress, Vec<(Slot, String)>)> {
+    let requirement = crate::search::Requirement::of(&dec.gap)?;
+    let library = lib.candidates(dec.gap.requirements.size).ok()?;
+    let try_slots = |free: &[usize]| {
+        let domains: [Vec<&crate::model::Choice>; 7] = std::array::from_fn(|i| {
+            if free.contains(&i) {
+                library
+                    .get(i)
+                    .map(|l| l.iter().map(|c| &c.choice).collect())
+                    .unwrap_or_default()
+            } else {
+                vec![&s.slots[i].choice]
+            }
+        });
+        // The replacement whose assembly makes the most progress, the first of those.
+        let mut found: Option<(Progress, Vec<(Slot, String)>)> = None;
+        crate::search::search(lib, &domains, |a| {
+            let p = progress::of_assembly(a, requirement.validities);
+            if requirement.admits(a) && !bad(p) && found.as_ref().is_none_or(|(q, _)| p > *q) {
+                let fix = free
+                    .iter()
+                    .map(|&i| (Slot::ALL[i], lib.manifest_form(a[i], &[])))
+                    .collect();
+                found = Some((p, fix));
+            }
+            if found.as_ref().is_some_and(|(q, _)| *q == Progress::MovesOn) {
+                crate::search::Flow::Stop
+            } else {
+                crate::search::Flow::Continue
+            }
+        });
+        found
+    };
+    let one = [
+        Slot::Take,
+        Slot::UpdateAlternatives,
+        Slot::UpdateCues,
+        Slot::Accept,
+        Slot::Order,
+        Slot::Aggregate,
+    ];
+    // The best single-slot change; two slots only when no single one will do.
+    let mut best: Option<(Progress, Vec<(Slot, String)>)> = None;
+    for slot in one {
+        if let Some((p, fix)) = try_slots(&[slot_index(slot)]) {
+            if best.as_ref().is_none_or(|(q, _)| p > *q) {
+                best = Some((p, fix));
+            }
+        }
+    }
+    best.or_else(|| {
+        try_slots(&[
+            slot_index(Slot::UpdateAlternatives),
+            slot_index(Slot::UpdateCues),
+        ])
+    })
+}
+
+/// A fix from [`progress_fix`] in words: "set `take = ...`: then the loop ...".
+fn describe_fix((progress, fix): &(Progress, Vec<(Slot, String)>)) -> String {
+    let parts: Vec<String> = fix
+        .iter()
+        .map(|(slot, form)| format!("`{} = {form}`", slot.as_str()))
+        .collect();
+    format!(
+        "set {}; then, after a rejection, the loop {}",
+        parts.join(" and "),
+        progress.describe()
+    )
 }
 
 /// An assembly that gives up after one rejected iteration ([`Progress::GivesUp`]) while the
@@ -592,9 +674,11 @@ fn gives_up(
             );
         }
     }
-    diags.push(diag.help(
-        "use `keep_untaken` for update_alternatives (it drops the rejected choice and ranks the rest again) with cues that stay (`fetch` with `reuse = true`), or leave both slots open for the compiler",
-    ));
+    let help = match progress_fix(lib, dec, s, &|p| p <= Progress::GivesUp) {
+        Some(fix) => describe_fix(&fix),
+        None => "leave update_alternatives and update_cues open for the compiler".to_owned(),
+    };
+    diags.push(diag.help(help));
 }
 
 /// Cues the heuristic can never use: beyond what `fetch` reaches within the iteration limit,

@@ -171,7 +171,13 @@ pub fn progress(
 /// whether ACCEPT can reject a choice the slots before it can make for its size alone
 /// ([`size_rejects`]).
 pub fn of_steps(steps: [Option<&Step>; 7], validities: bool, size_rejects: bool) -> Progress {
-    let accept_rejects = !matches!(steps[6], Some(Step::Accept(Accept::Always)));
+    // `always` never rejects; `size` never rejects when every size the slots before it can
+    // produce is one it accepts (`take_best` one under `size eq 1`).
+    let accept_rejects = match steps[6] {
+        Some(Step::Accept(Accept::Always)) => false,
+        Some(Step::Accept(Accept::Size { .. })) => size_rejects,
+        _ => true,
+    };
     let motion_of = |s: Option<&Step>| s.map_or(Motion::Unknown, |s| motion(s, validities));
     progress(
         motion_of(steps[0]),

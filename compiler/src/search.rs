@@ -162,11 +162,13 @@ fn seek<'c>(
     let mut found = None;
     // Whether an ACCEPT that never rejects can be part of an admissible assembly: one is a
     // candidate, and any quality threshold could be enforced by another slot.
+    // (`size` never rejects when the sizes before it fit, so it counts too.)
     let always = domains[6].iter().any(|c| {
         matches!(
             c.step,
             Some(satisfice_engine::program::Step::Accept(
                 satisfice_engine::program::Accept::Always
+                    | satisfice_engine::program::Accept::Size { .. }
             ))
         )
     }) && (!requirement.quality
@@ -188,7 +190,7 @@ struct Search<'s, 'c> {
     domains: &'s [Vec<&'c Choice>; 7],
     requirement: &'s Requirement,
     goal: Goal,
-    /// Whether an ACCEPT that never rejects is still possible (see [`seek`]).
+    /// Whether an ACCEPT that may never reject is still possible (see [`seek`]).
     always: bool,
 }
 
