@@ -53,12 +53,10 @@ fn the_sarif_log_validates_against_the_official_schema() {
         assert_eq!(rules[index]["id"], r["ruleId"]);
     }
     for rule in rules {
-        assert!(
-            rule["helpUri"]
-                .as_str()
-                .unwrap()
-                .contains("ERRORS.md#satisfice")
-        );
+        // A link to ERRORS.md only when the crate names a real repository (tests/hygiene.rs).
+        if let Some(uri) = rule.get("helpUri") {
+            assert!(uri.as_str().unwrap().contains("ERRORS.md#satisfice"));
+        }
         assert!(
             !rule["shortDescription"]["text"]
                 .as_str()

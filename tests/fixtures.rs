@@ -257,6 +257,8 @@ fn every_code_has_a_test() {
         Code::StaleSchema,
         Code::HostComponentRun,
         Code::AotHostComponent,
+        // Exercised by tests/hygiene.rs: `--data` naming a folder.
+        Code::DataNotAFile,
         // Exercised by cli/tests/binary.rs (an environment variable sets the limit).
         Code::TooLarge,
         // Exercised by tests/limits.rs at their edges (a fixture past the default limits

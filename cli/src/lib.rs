@@ -432,7 +432,9 @@ impl Io<'_> {
     /// Prints a result: text as it is, or a value as one line of JSON.
     fn result(&mut self, human: impl FnOnce() -> String, json: impl serde::Serialize) {
         let text = match self.format {
-            Format::Human => human(),
+            // Names come from files: a control character in one is shown escaped, never sent
+            // to the terminal.
+            Format::Human => satisfice_compiler::diagnostic::printable(&human()).into_owned(),
             Format::Json => format!("{}\n", serde_json::to_string(&json).unwrap_or_default()),
         };
         let _ = write!(self.out, "{text}");
@@ -451,6 +453,18 @@ fn load(
         Err(diag) => return Err(io.fail(diag)),
     };
     if let Some(d) = data {
+        if d.is_dir() {
+            return Err(io.fail(
+                Diagnostic::error(
+                    Code::DataNotAFile,
+                    format!("`--data {}` is a folder; it takes one cue-data file", d.display()),
+                )
+                .help(format!(
+                    "name one file of the folder (`--data {}/FILE.toml` or `.json`); manifests go after `--manifests`",
+                    d.display()
+                )),
+            ));
+        }
         paths.push(d.to_path_buf());
     }
     let checked = check_paths(&paths);
@@ -844,15 +858,35 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     let checked = check_paths(&args.paths);
     let deny = args.deny == Some(Deny::Warnings);
     let (diags, sources) = (&checked.diagnostics, &checked.sources);
+    // Under `--deny warnings` a warning fails the check, so the formats CI reads report it
+    // as an error (a failure in JUnit), saying why.
+    let denied: Vec<Diagnostic>;
+    let ci_diags: &[Diagnostic] = if deny {
+        denied = diags
+            .iter()
+            .map(|d| {
+                let mut d = d.clone();
+                if d.severity == Severity::Warning {
+                    d.severity = Severity::Error;
+                    d.message
+                        .push_str(" (a warning, denied by `--deny warnings`)");
+                }
+                d
+            })
+            .collect();
+        &denied
+    } else {
+        diags
+    };
     match args.format {
         CheckFormat::Json => {
             let _ = write!(io.out, "{}", render_json(diags, sources));
         }
         CheckFormat::Github => {
-            let _ = write!(io.out, "{}", ci::render_github(diags, sources));
+            let _ = write!(io.out, "{}", ci::render_github(ci_diags, sources));
         }
         CheckFormat::Sarif => {
-            let _ = write!(io.out, "{}", ci::render_sarif(diags, sources));
+            let _ = write!(io.out, "{}", ci::render_sarif(ci_diags, sources));
         }
         CheckFormat::Junit => {
             let files: Vec<String> = sources
@@ -860,7 +894,7 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
                 .take(checked.user_files)
                 .map(|(_, f)| f.name().to_owned())
                 .collect();
-            let _ = write!(io.out, "{}", ci::render_junit(diags, sources, &files));
+            let _ = write!(io.out, "{}", ci::render_junit(ci_diags, sources, &files));
         }
         CheckFormat::Human => {
             io.diagnostics(&checked.diagnostics, &checked.sources);

@@ -338,7 +338,11 @@ fn print(
     io: &mut Io<'_>,
 ) {
     let text = match format {
-        TournamentFormat::Text => report::render_text(report),
+        // Column and object names come from the CSV: shown escaped, never sent to the
+        // terminal.
+        TournamentFormat::Text => {
+            satisfice_compiler::diagnostic::printable(&report::render_text(report)).into_owned()
+        }
         TournamentFormat::Json => report::to_json(report),
         TournamentFormat::Csv => report::render_csv(field),
     };

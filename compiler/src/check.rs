@@ -170,7 +170,23 @@ fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
         fallback_decisions: &fallback_decisions,
         unloaded_decisions: &loaded.unloaded_decisions,
     };
+    // A path that could not be read may hold the decisions other files name: while one is
+    // missing, "unknown decision" would be a false error (the fix is the path), so it waits.
+    let unread = diagnostics.iter().any(|d| {
+        matches!(
+            d.code,
+            Code::NotFound | Code::ReadFailed | Code::NotUtf8 | Code::TooLarge
+        )
+    });
+    let before = diagnostics.len();
     let workspace = resolve(input, &loaded.sources, &mut diagnostics);
+    if unread {
+        let mut i = 0;
+        diagnostics.retain(|d| {
+            i += 1;
+            i <= before || d.code != Code::UnknownDecision
+        });
+    }
     // The built-in decisions on the built-in libraries are known clean (tests/shipped.rs);
     // on a library of the user's they are linted like the user's own decisions.
     let builtin: Vec<FileId> = fallback_decisions.iter().map(|(f, _)| *f).collect();

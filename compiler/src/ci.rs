@@ -7,31 +7,58 @@ use crate::diagnostic::{Code, Diagnostic, Severity};
 use crate::output::xml;
 use crate::source::Sources;
 
-/// The link to a code's entry in ERRORS.md.
-pub fn help_uri(code: Code) -> String {
+/// The address of a code's entry in ERRORS.md, in the repository the crate names, or `None`
+/// when the crate names none or only a placeholder (a reserved domain: `example.*`,
+/// `*.invalid`, `*.test`, `*.example`, `localhost`): SARIF viewers open a `helpUri`, and an
+/// address that leads nowhere is worse than none.
+pub fn help_uri(code: Code) -> Option<String> {
+    let repository = env!("CARGO_PKG_REPOSITORY");
+    if !is_real_address(repository) {
+        return None;
+    }
     let anchor: String = code
         .as_str()
         .chars()
         .filter(|c| c.is_ascii_alphanumeric() || *c == '-' || *c == '_')
         .collect();
-    format!(
-        "{}/blob/main/ERRORS.md#{anchor}",
-        env!("CARGO_PKG_REPOSITORY")
-    )
+    Some(format!("{repository}/blob/main/ERRORS.md#{anchor}"))
+}
+
+/// Whether `url` is an https address on a host that is not reserved for examples or tests
+/// (RFC 2606, RFC 6761).
+pub fn is_real_address(url: &str) -> bool {
+    let Some(rest) = url.strip_prefix("https://") else {
+        return false;
+    };
+    let host = rest
+        .split(['/', ':'])
+        .next()
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let reserved_tld = [".invalid", ".test", ".example", ".localhost"]
+        .iter()
+        .any(|t| host.ends_with(t));
+    let example = ["example.com", "example.org", "example.net"]
+        .iter()
+        .any(|d| host == *d || host.ends_with(&format!(".{d}")));
+    !host.is_empty() && host.contains('.') && !reserved_tld && !example && host != "localhost"
 }
 
 /// A workflow command's property value: `%`, CR, LF, `:` and `,` escaped.
 fn property(s: &str) -> String {
-    s.replace('%', "%25")
+    crate::diagnostic::printable(s)
+        .replace('%', "%25")
         .replace('\r', "%0D")
         .replace('\n', "%0A")
         .replace(':', "%3A")
         .replace(',', "%2C")
 }
 
-/// A workflow command's message: `%`, CR and LF escaped.
+/// A workflow command's message: control characters escaped ([`crate::diagnostic::printable`]),
+/// then `%`, CR and LF.
 fn data(s: &str) -> String {
-    s.replace('%', "%25")
+    crate::diagnostic::printable(s)
+        .replace('%', "%25")
         .replace('\r', "%0D")
         .replace('\n', "%0A")
 }
@@ -100,20 +127,23 @@ pub fn render_sarif(diags: &[Diagnostic], sources: &Sources) -> String {
                 .find(|d| d.code == code)
                 .and_then(|d| d.help.clone())
                 .unwrap_or_else(|| code.summary().to_owned());
-            serde_json::json!({
+            let mut rule = serde_json::json!({
                 "id": code.as_str(),
                 "shortDescription": { "text": code.summary() },
-                "help": { "text": help },
-                "helpUri": help_uri(code),
-            })
+                "help": { "text": crate::diagnostic::printable(&help) },
+            });
+            if let Some(uri) = help_uri(code) {
+                rule["helpUri"] = serde_json::Value::String(uri);
+            }
+            rule
         })
         .collect();
     let results: Vec<serde_json::Value> = diags
         .iter()
         .map(|d| {
-            let mut text = d.message.clone();
+            let mut text = crate::diagnostic::printable(&d.message).into_owned();
             if let Some(help) = &d.help {
-                text.push_str(&format!(" (help: {help})"));
+                text.push_str(&format!(" (help: {})", crate::diagnostic::printable(help)));
             }
             let mut result = serde_json::json!({
                 "ruleId": d.code.as_str(),
@@ -189,12 +219,13 @@ pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -
             .help
             .as_ref()
             .map_or_else(String::new, |h| format!("\n  help: {h}"));
-        format!("{at}{} [{}]{help}", d.message, d.code.as_str())
+        crate::diagnostic::printable(&format!("{at}{} [{}]{help}", d.message, d.code.as_str()))
+            .into_owned()
     };
     let mut case = |name: &str, mine: Vec<&Diagnostic>| {
         out.push_str(&format!(
             "    <testcase classname=\"satisfice.check\" name=\"{}\">\n",
-            xml(name)
+            xml(&crate::diagnostic::printable(name))
         ));
         let errors: Vec<String> = mine
             .iter()
@@ -204,7 +235,7 @@ pub fn render_junit(diags: &[Diagnostic], sources: &Sources, files: &[String]) -
         if let Some(first) = mine.iter().find(|d| d.severity == Severity::Error) {
             out.push_str(&format!(
                 "      <failure message=\"{}\" type=\"{}\">{}</failure>\n",
-                xml(&first.message),
+                xml(&crate::diagnostic::printable(&first.message)),
                 xml(first.code.as_str()),
                 xml(&errors.join("\n"))
             ));

@@ -132,6 +132,9 @@ codes! {
     MisplacedHole => "resolve::misplaced-hole",
     /// Cue data that does not give the cue's values.
     BadCueData => "resolve::bad-cue-data",
+    /// An id or name with a control, bidirectional or invisible character: two names that
+    /// look the same may differ, and a name may show reordered.
+    InvisibleCharacter => "lint::invisible-character",
     /// A size requirement that needs more alternatives than the gap names, so no choice can
     /// ever meet it.
     SizeOverAlternatives => "resolve::size-over-alternatives",
@@ -203,6 +206,8 @@ codes! {
     UnknownRoom => "cli::unknown-room",
     /// `schema --check` found schemas that differ from the types.
     StaleSchema => "cli::stale-schema",
+    /// `--data` names a folder: it takes one cue-data file.
+    DataNotAFile => "cli::data-not-a-file",
 }
 
 impl fmt::Display for Code {
@@ -476,11 +481,17 @@ impl miette::Diagnostic for Report {
 
 fn named_source(sources: &Sources, file: FileId) -> Option<NamedSource<Indexed>> {
     sources.get(file).map(|f| {
+        // Control characters are drawn as visible ones of the same length, so that the
+        // spans still point where they did.
+        let text = match drawable(f.text()) {
+            std::borrow::Cow::Borrowed(_) => f.text().clone(),
+            std::borrow::Cow::Owned(s) => std::sync::Arc::from(s),
+        };
         let indexed = Indexed {
-            text: f.text().clone(),
+            text,
             lines: f.line_starts(),
         };
-        NamedSource::new(f.name(), indexed).with_language("toml")
+        NamedSource::new(printable(f.name()), indexed).with_language("toml")
     })
 }
 
@@ -558,10 +569,11 @@ impl miette::SourceCode for Indexed {
 
 fn labeled(label: &Label, primary: bool) -> LabeledSpan {
     let span = label.span.start..label.span.end.max(label.span.start);
+    let text = label.text.as_deref().map(|t| printable(t).into_owned());
     if primary {
-        LabeledSpan::new_primary_with_span(label.text.clone(), span)
+        LabeledSpan::new_primary_with_span(text, span)
     } else {
-        LabeledSpan::new_with_span(label.text.clone(), span)
+        LabeledSpan::new_with_span(text, span)
     }
 }
 
@@ -584,7 +596,10 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
             related.push(Report {
                 code: diag.code,
                 severity: miette::Severity::Advice,
-                message: label.text.clone().unwrap_or_else(|| "see here".to_owned()),
+                message: label
+                    .text
+                    .as_deref()
+                    .map_or_else(|| "see here".to_owned(), |t| printable(t).into_owned()),
                 help: None,
                 source: named_source(sources, label.file),
                 labels: vec![LabeledSpan::new_with_span(None, label.span.clone())],
@@ -592,7 +607,7 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
             });
         }
     }
-    let mut message = diag.message.clone();
+    let mut message = printable(&diag.message).into_owned();
     let mut source = file.and_then(|f| named_source(sources, f));
     // A place on a line too long to draw (a generated file's one-line array of a million
     // names) is given as file:line:column instead, so the report stays a few lines long.
@@ -626,7 +641,7 @@ pub fn report(diag: &Diagnostic, sources: &Sources) -> Report {
         code: diag.code,
         severity,
         message,
-        help: diag.help.clone(),
+        help: diag.help.as_deref().map(|h| printable(h).into_owned()),
         source,
         labels,
         related,
@@ -644,16 +659,16 @@ pub fn render_plain(diags: &[Diagnostic], sources: &Sources) -> String {
     for diag in diags {
         let place = diag
             .place(sources)
-            .map(|p| format!("{}:{}:{}: ", p.file, p.line, p.column))
+            .map(|p| format!("{}:{}:{}: ", printable(&p.file), p.line, p.column))
             .unwrap_or_default();
         out.push_str(&format!(
             "{place}{}[{}]: {}",
             diag.severity.as_str(),
             diag.code,
-            diag.message
+            printable(&diag.message)
         ));
         if let Some(help) = &diag.help {
-            out.push_str(&format!(" (help: {help})"));
+            out.push_str(&format!(" (help: {})", printable(help)));
         }
         out.push('\n');
     }
@@ -897,4 +912,60 @@ mod indexed_tests {
             }
         }
     }
+}
+
+/// Whether `c` would change a terminal or the reading order if printed: a C0 control other
+/// than tab and line feed, DEL, a C1 control, or a bidirectional control (embeddings,
+/// overrides, isolates, marks).
+pub fn is_control(c: char) -> bool {
+    matches!(c,
+        '\u{0}'..='\u{8}' | '\u{b}'..='\u{1f}' | '\u{7f}'..='\u{9f}'
+        | '\u{61c}' | '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}')
+}
+
+/// Whether `c` prints as nothing: zero-width spaces and joiners, the word joiner, the byte
+/// order mark, the soft hyphen, and the invisible operators.
+pub fn is_invisible(c: char) -> bool {
+    matches!(c, '\u{ad}' | '\u{200b}'..='\u{200d}' | '\u{2060}'..='\u{2064}' | '\u{feff}')
+}
+
+/// `text` safe to print: every control character ([`is_control`]) written as an escape
+/// (`\u{1b}`), so a name or message from a file can neither drive the terminal (colours, OSC
+/// titles, clearing the screen) nor reorder what is shown around it.
+pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(is_control) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if is_control(c) {
+            out.push_str(&format!("\\u{{{:x}}}", u32::from(c)));
+        } else {
+            out.push(c);
+        }
+    }
+    std::borrow::Cow::Owned(out)
+}
+
+/// `text` with every control character replaced by a visible one of the same length in
+/// bytes (`?`, `¿` or the replacement character), so that byte offsets into it (the spans)
+/// still hold: the source a report draws.
+fn drawable(text: &str) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(is_control) {
+        return std::borrow::Cow::Borrowed(text);
+    }
+    let out: String = text
+        .chars()
+        .map(|c| {
+            if !is_control(c) {
+                return c;
+            }
+            match c.len_utf8() {
+                1 => '?',
+                2 => '\u{bf}',
+                _ => '\u{fffd}',
+            }
+        })
+        .collect();
+    std::borrow::Cow::Owned(out)
 }

@@ -425,14 +425,34 @@ fn infeasible(
         }
     }
     if why.culprits.is_empty() {
+        // Several pins are to blame together: say what each allows, and name a set of pins
+        // that works.
         for slot in &pinned {
+            let guarantee = why.pinned_guarantees.iter().find(|(s, _)| s == slot);
+            let changed = why.together.iter().any(|(s, _)| s == slot);
+            let allows = match guarantee {
+                Some((_, sizes)) => format!("this allows {}", sizes_phrase(*sizes)),
+                None if changed || why.together.is_empty() => "pinned".to_owned(),
+                None => continue,
+            };
             diag = diag.also(
                 file,
                 span(sources, file, &slot_path(*slot), Part::Value),
-                "pinned",
+                allows,
             );
         }
-        return diag.help("no single pin is to blame; leave more slots open (\"?\")");
+        if why.together.is_empty() {
+            return diag.help("no single pin is to blame; leave more slots open (\"?\")");
+        }
+        let set: Vec<String> = why
+            .together
+            .iter()
+            .map(|(slot, form)| format!("`{slot} = {form}`"))
+            .collect();
+        return diag.help(format!(
+            "no single pin is to blame; together, {} work (or leave those slots open, \"?\")",
+            set.join(" and ")
+        ));
     }
     diag.help(format!(
         "because of these pins no assembly guarantees the required sizes; try {} or leave the slot open (\"?\")",

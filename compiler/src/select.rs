@@ -72,6 +72,10 @@ pub struct Infeasible {
     pub pinned_guarantees: Vec<(Slot, SizeSet)>,
     /// Pinned slots that, left open, would make the decision admissible.
     pub culprits: Vec<Culprit>,
+    /// When no single pin is to blame: the fewest pinned slots that, changed together, make
+    /// the decision admissible, each with a choice that works (empty when no such set exists
+    /// or a single pin is to blame).
+    pub together: Vec<(Slot, String)>,
 }
 
 impl Infeasible {
@@ -127,8 +131,8 @@ pub enum SelectError {
         /// The parameter.
         param: String,
     },
-    /// Nothing is admissible.
-    Infeasible(Infeasible),
+    /// Nothing is admissible (boxed: the explanation is large and the path is cold).
+    Infeasible(Box<Infeasible>),
 }
 
 impl SelectError {
@@ -382,7 +386,7 @@ pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selec
     let mut domains: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.slot(s).iter().collect());
     let req = &plan.requirement;
     if !feasible(lib, &domains, req) {
-        return Err(SelectError::Infeasible(diagnose(lib, plan)));
+        return Err(SelectError::Infeasible(Box::new(diagnose(lib, plan))));
     }
     let mut why: [Why; 7] = std::array::from_fn(|s| {
         if plan.pinned[s] {
@@ -419,7 +423,7 @@ pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selec
         }
     }
     let found = best(lib, &choices(&domains), req)
-        .ok_or_else(|| SelectError::Infeasible(diagnose(lib, plan)))?;
+        .ok_or_else(|| SelectError::Infeasible(Box::new(diagnose(lib, plan))))?;
     let slots: [Candidate; 7] = std::array::from_fn(|s| {
         domains[s]
             .iter()
@@ -478,6 +482,40 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
             }
         }
     }
+    let mut together = Vec::new();
+    if !library_cannot && culprits.is_empty() {
+        let pinned: Vec<usize> = (0..7).filter(|&s| plan.pinned[s]).collect();
+        // Subsets of the pinned slots, fewest first (at most seven slots: 127 subsets).
+        let mut subsets: Vec<u32> = (1u32..(1 << pinned.len()))
+            .filter(|m| m.count_ones() >= 2)
+            .collect();
+        subsets.sort_by_key(|m| m.count_ones());
+        for mask in subsets {
+            let open: Vec<usize> = pinned
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| mask & (1 << i) != 0)
+                .map(|(_, &s)| s)
+                .collect();
+            let mut relaxed: [Vec<&Candidate>; 7] =
+                std::array::from_fn(|t| plan.slot(t).iter().collect());
+            for &s in &open {
+                relaxed[s] = plan.library[s].iter().collect();
+            }
+            if let Some(found) = first(lib, &choices(&relaxed), req) {
+                together = open
+                    .iter()
+                    .map(|&s| {
+                        (
+                            Slot::ALL[s],
+                            lib.manifest_form(found[s], &plan.pinned_params[s]),
+                        )
+                    })
+                    .collect();
+                break;
+            }
+        }
+    }
     Infeasible {
         required: req.sizes,
         quality: req.quality,
@@ -485,5 +523,6 @@ pub fn diagnose(lib: &Library, plan: &Plan) -> Infeasible {
         pinned_sizes,
         pinned_guarantees,
         culprits,
+        together,
     }
 }

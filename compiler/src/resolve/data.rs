@@ -93,8 +93,13 @@ impl Cx<'_> {
             "cue",
         );
         let gap_cues: Vec<&str> = gap.cues.iter().map(|c| c.id.as_str()).collect();
-        // Looked up once per value: a set, so checking n values is linear, not quadratic.
-        let known: HashSet<&str> = alternatives.iter().copied().collect();
+        // Looked up once per value: a set, so checking n values is linear, not quadratic. With
+        // `alternatives` overriding the gap's, values for the gap's own alternatives may stay
+        // (a table kept for several runs): they are known names, left out of this run.
+        let mut known: HashSet<&str> = alternatives.iter().copied().collect();
+        if let (Some(_), Alternatives::List(list)) = (&data.alternatives, &gap.alternatives) {
+            known.extend(list.iter().map(String::as_str));
+        }
         for (i, cue) in data.cues.iter().enumerate() {
             let path = Path::root().key("cues").index(i);
             if !gap_cues.contains(&cue.id.as_str()) {
@@ -167,7 +172,7 @@ impl Cx<'_> {
                 self.push(diag);
             }
         }
-        usable && self.diags.len() == before
+        usable && !self.errors_since(before)
     }
 
     /// Checks one cue's values against the alternatives: every name is an alternative, given

@@ -17,6 +17,7 @@ impl Cx<'_> {
         let file = d.file;
         let dec = &d.item;
         let gap = Path::root().key("gap");
+        self.check_visible(file, &Path::root().key("id"), &dec.id, "decision id");
 
         if let Alternatives::List(list) = &dec.gap.alternatives {
             self.check_unique(
@@ -135,7 +136,7 @@ impl Cx<'_> {
                 names,
             );
         }
-        self.diags.len() == before
+        !self.errors_since(before)
     }
 
     /// Checks a slot choice, or a preference when `slot` is `None`.

@@ -7,6 +7,7 @@ use super::*;
 impl Cx<'_> {
     /// Checks one component's own annotations; true when it is usable.
     pub(super) fn check_component(&mut self, file: FileId, path: &Path, c: &Component) -> bool {
+        self.check_visible(file, &path.key("id"), &c.id, "component id");
         let before = self.diags.len();
         self.check_builtin(file, path, c);
         let mut seen: HashMap<&str, usize> = HashMap::new();
@@ -61,7 +62,7 @@ impl Cx<'_> {
                 }
             }
         }
-        self.diags.len() == before
+        !self.errors_since(before)
     }
 
     /// A component with the id of a built-in runs on the engine's implementation: it must fill

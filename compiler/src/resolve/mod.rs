@@ -384,6 +384,52 @@ impl Cx<'_> {
         self.push(diag);
     }
 
+    /// Whether an error (not a warning) was reported since the first `before` diagnostics: a
+    /// manifest with warnings only still takes part.
+    fn errors_since(&self, before: usize) -> bool {
+        self.diags.get(before..).is_some_and(|new| {
+            new.iter()
+                .any(|d| d.severity == crate::diagnostic::Severity::Error)
+        })
+    }
+
+    /// Warns when `name` (a `what` at `path`) holds a control, bidirectional or invisible
+    /// character, shown escaped.
+    pub(super) fn check_visible(&mut self, file: FileId, path: &Path, name: &str, what: &str) {
+        if name.bytes().all(|b| (0x20..0x7f).contains(&b)) {
+            return;
+        }
+        let hidden =
+            |c: char| crate::diagnostic::is_control(c) || crate::diagnostic::is_invisible(c);
+        let Some(first) = name.chars().find(|&c| hidden(c)) else {
+            return;
+        };
+        let shown: String = name
+            .chars()
+            .map(|c| {
+                if hidden(c) {
+                    format!("\\u{{{:x}}}", u32::from(c))
+                } else {
+                    c.to_string()
+                }
+            })
+            .collect();
+        let kind = if crate::diagnostic::is_invisible(first) {
+            "an invisible character"
+        } else if first as u32 >= 0x200 {
+            "a bidirectional control"
+        } else {
+            "a control character"
+        };
+        let diag = Diagnostic::warning(
+            Code::InvisibleCharacter,
+            format!("{what} `{shown}` holds {kind} (U+{:04X})", u32::from(first)),
+        )
+        .at(file, self.value_span(file, path), "shown escaped in the message")
+        .help("write the name with visible characters only: a name that looks like another may differ from it, and one with a bidirectional control may show reordered");
+        self.push(diag);
+    }
+
     fn check_unique<'s>(
         &mut self,
         file: FileId,
@@ -398,6 +444,7 @@ impl Cx<'_> {
                 Some(k) => list.index(n).key(k),
                 None => list.index(n),
             };
+            self.check_visible(file, &at(i), name, what);
             if let Some(&first) = seen.get(name) {
                 let diag = Diagnostic::error(
                     Code::DuplicateId,

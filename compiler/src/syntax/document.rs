@@ -52,11 +52,135 @@ pub(super) fn toml_doc(text: &str) -> Option<Node> {
         .then(|| table_node(doc.span(), doc.get_ref()))
 }
 
-/// The document of a JSON text that parses.
+/// The document of a JSON text that parses, with the span of every key and value.
 pub(super) fn json_doc(text: &str) -> Option<Node> {
-    serde_json::from_str::<Value>(text)
-        .ok()
-        .map(|v| json_node(&v))
+    let value = serde_json::from_str::<Value>(text).ok()?;
+    Some(json_spanned(text).unwrap_or_else(|| json_node(&value)))
+}
+
+/// The spanned document of a JSON text that `serde_json` has parsed (so it is valid JSON, at
+/// most 128 levels deep): every key and value with its byte range, values as [`json_node`]
+/// makes them (a repeated key keeps its last value, as `serde_json` does). `None` if the
+/// text is not what it should be, which the caller answers with the unspanned document.
+pub(super) fn json_spanned(text: &str) -> Option<Node> {
+    let mut s = Spanner {
+        text,
+        bytes: text.as_bytes(),
+        at: 0,
+    };
+    let node = s.value()?;
+    s.space();
+    (s.at == s.bytes.len()).then_some(node)
+}
+
+/// A cursor over a valid JSON text.
+struct Spanner<'t> {
+    text: &'t str,
+    bytes: &'t [u8],
+    at: usize,
+}
+
+impl Spanner<'_> {
+    fn space(&mut self) {
+        while matches!(self.bytes.get(self.at), Some(b' ' | b'\n' | b'\r' | b'\t')) {
+            self.at += 1;
+        }
+    }
+
+    fn eat(&mut self, byte: u8) -> Option<()> {
+        self.space();
+        (self.bytes.get(self.at) == Some(&byte)).then(|| self.at += 1)
+    }
+
+    fn peek(&mut self) -> Option<u8> {
+        self.space();
+        self.bytes.get(self.at).copied()
+    }
+
+    /// A string token from its opening quote, decoded by `serde_json`.
+    fn string(&mut self) -> Option<String> {
+        let start = self.at;
+        self.at += 1;
+        loop {
+            match self.bytes.get(self.at)? {
+                b'\\' => self.at += 2,
+                b'"' => {
+                    self.at += 1;
+                    break;
+                }
+                _ => self.at += 1,
+            }
+        }
+        serde_json::from_str(self.text.get(start..self.at)?).ok()
+    }
+
+    fn value(&mut self) -> Option<Node> {
+        let first = self.peek()?;
+        let start = self.at;
+        let value = match first {
+            b'{' => {
+                self.at += 1;
+                let mut entries: Vec<Entry> = Vec::new();
+                if self.peek()? == b'}' {
+                    self.at += 1;
+                } else {
+                    loop {
+                        self.space();
+                        let key_start = self.at;
+                        let key = self.string()?;
+                        let key_span = key_start..self.at;
+                        self.eat(b':')?;
+                        let value = self.value()?;
+                        let entry = Entry {
+                            key,
+                            key_span,
+                            value,
+                        };
+                        match entries.iter_mut().find(|e| e.key == entry.key) {
+                            Some(old) => *old = entry,
+                            None => entries.push(entry),
+                        }
+                        if self.eat(b',').is_none() {
+                            self.eat(b'}')?;
+                            break;
+                        }
+                    }
+                }
+                NodeValue::Table(entries)
+            }
+            b'[' => {
+                self.at += 1;
+                let mut items = Vec::new();
+                if self.peek()? == b']' {
+                    self.at += 1;
+                } else {
+                    loop {
+                        items.push(self.value()?);
+                        if self.eat(b',').is_none() {
+                            self.eat(b']')?;
+                            break;
+                        }
+                    }
+                }
+                NodeValue::Array(items)
+            }
+            b'"' => NodeValue::String(self.string()?),
+            _ => {
+                while matches!(
+                    self.bytes.get(self.at),
+                    Some(b'-' | b'+' | b'.' | b'e' | b'E' | b'0'..=b'9' | b'a'..=b'z')
+                ) {
+                    self.at += 1;
+                }
+                let token: Value = serde_json::from_str(self.text.get(start..self.at)?).ok()?;
+                json_node(&token).value
+            }
+        };
+        Some(Node {
+            span: start..self.at,
+            value,
+        })
+    }
 }
 
 pub(super) fn table_node(span: std::ops::Range<usize>, table: &toml::de::DeTable<'_>) -> Node {

@@ -253,12 +253,12 @@ impl Loaded {
         Ok(id)
     }
 
-    /// Loads a manifest written as JSON (the same format; cue data is often generated). JSON
-    /// keeps no spans here, so problems after parsing point at the start of the file.
+    /// Loads a manifest written as JSON (the same format; cue data is often generated), every
+    /// key and value with its span, so problems point at the exact value.
     fn load_json(&mut self, name: &str, text: String, validators: &Validators) -> FileId {
         match serde_json::from_str::<Value>(&text) {
             Ok(value) => {
-                let node = json_node(&value);
+                let node = document::json_spanned(&text).unwrap_or_else(|| json_node(&value));
                 drop(value);
                 let id = self.sources.add(SourceFile::new(name, text).with_doc(node));
                 self.check_loaded(id, validators);
