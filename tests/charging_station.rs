@@ -14,14 +14,19 @@
 use std::path::PathBuf;
 
 use satisfice::compiler::Catalog;
-use satisfice::compiler::check::{Checked, check_paths};
+use satisfice::compiler::check::Checked;
 use satisfice::compiler::data::DataCues;
 use satisfice::compiler::diagnostic::Code;
 use satisfice::compiler::progress::{self, Progress};
 use satisfice::engine::{Machine, Options, OwnedDecision, RejectReason, Trace, TraceEvent};
 
+/// The charging decision checked with `library` as the whole library (the shipped libraries
+/// are not added beside it).
 fn checked(library: &str) -> Checked {
-    check_paths(&[PathBuf::from(library), PathBuf::from("tests/data/charging")])
+    satisfice::compiler::check::check_paths_as(
+        &[PathBuf::from(library), PathBuf::from("tests/data/charging")],
+        satisfice::compiler::check::Shipped::OnlyWhenNoneGiven,
+    )
 }
 
 /// Compiles the decision and runs it on `stations.toml`: the outcome, the alternatives' names,

@@ -827,6 +827,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         .is_none_or(|(_, outcome, _, _)| outcome.accepted);
     let report = report::ExplainReport {
         decision: args.decision.clone(),
+        libraries: lib.libraries.clone(),
         admissible,
         admissible_with_pins,
         selections: report::selection_reports(lib, &decisions),
@@ -839,7 +840,8 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
     };
     let human = || {
         let mut text = format!(
-            "{admissible} admissible assemblies of the library meet the gap of `{}`; {admissible_with_pins} keep its pins\n\n",
+            "{admissible} admissible assemblies of the library ({}) meet the gap of `{}`; {admissible_with_pins} keep its pins\n\n",
+            report.libraries.join(" + "),
             d.item.id
         );
         text.push_str(&report::render_selection(&report.selections));

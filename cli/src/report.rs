@@ -636,6 +636,8 @@ pub fn render_selection(reports: &[SelectionReport]) -> String {
 pub struct ExplainReport {
     /// The decision.
     pub decision: String,
+    /// The libraries loaded, by name, in their order.
+    pub libraries: Vec<String>,
     /// Admissible assemblies of the whole library for its gap.
     pub admissible: u64,
     /// Admissible assemblies under its pins.

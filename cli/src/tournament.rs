@@ -9,7 +9,6 @@ use std::path::PathBuf;
 
 use clap::ValueEnum;
 use satisfice_compiler::catalog::Catalog;
-use satisfice_compiler::check::check_paths;
 use satisfice_compiler::diagnostic::{Code, Diagnostic};
 use satisfice_compiler::source::Sources;
 use satisfice_compiler::syntax::load::read_text;
@@ -354,7 +353,11 @@ fn field(manifests: &[PathBuf], io: &mut Io<'_>) -> Result<Tournament, u8> {
     let built = if manifests.is_empty() {
         Tournament::paper()
     } else {
-        let checked = check_paths(manifests);
+        // The field is the libraries given, and only those.
+        let checked = satisfice_compiler::check::check_paths_as(
+            manifests,
+            satisfice_compiler::check::Shipped::OnlyWhenNoneGiven,
+        );
         if checked.failed(false) {
             io.diagnostics(&checked.diagnostics, &checked.sources);
             return Err(1);

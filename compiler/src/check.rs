@@ -110,12 +110,28 @@ fn validators() -> Result<&'static Validators, String> {
 
 /// Checks manifest files and folders.
 pub fn check_paths(paths: &[PathBuf]) -> Checked {
+    check_paths_as(paths, Shipped::Add)
+}
+
+/// Which shipped libraries a check loads beside the libraries it is given.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shipped {
+    /// Both, unless a given library has a shipped one's name (it stands in for that one) or
+    /// says `replace_shipped = true` (none): what every command but the tournament does.
+    Add,
+    /// None when a library is given, both when none is: the libraries given are the whole
+    /// library (the tournament's field).
+    OnlyWhenNoneGiven,
+}
+
+/// [`check_paths`], loading the shipped libraries as `shipped` says.
+pub fn check_paths_as(paths: &[PathBuf], shipped: Shipped) -> Checked {
     let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
     };
     let loaded = Loaded::from_paths(paths, validators);
-    finish(loaded, validators)
+    finish(loaded, validators, shipped)
 }
 
 /// Checks manifests given as `(name, text)` pairs, as if they were files.
@@ -125,6 +141,11 @@ pub fn check_texts(texts: &[(&str, &str)]) -> Checked {
 
 /// [`check_texts`] under the given count limits instead of the environment's.
 pub fn check_texts_with(texts: &[(&str, &str)], limits: Limits) -> Checked {
+    check_texts_as(texts, limits, Shipped::Add)
+}
+
+/// [`check_texts`] under `limits`, loading the shipped libraries as `shipped` says.
+pub fn check_texts_as(texts: &[(&str, &str)], limits: Limits, shipped: Shipped) -> Checked {
     let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
@@ -133,23 +154,41 @@ pub fn check_texts_with(texts: &[(&str, &str)], limits: Limits) -> Checked {
     for (name, text) in texts {
         loaded.load_text(name, (*text).to_owned(), validators);
     }
-    finish(loaded, validators)
+    finish(loaded, validators, shipped)
 }
 
-fn finish(mut loaded: Loaded, validators: &Validators) -> Checked {
+fn finish(mut loaded: Loaded, validators: &Validators, shipped: Shipped) -> Checked {
     let user_files = loaded.sources.iter().count();
-    let has_library = loaded
+    let user_libraries: Vec<&LibraryManifest> = loaded
         .manifests
         .iter()
-        .any(|m| matches!(m, Manifest::Library(..)));
+        .filter_map(|m| match m {
+            Manifest::Library(_, l) => Some(l),
+            _ => None,
+        })
+        .collect();
+    let has_library = !user_libraries.is_empty();
+    // Libraries add up: the shipped ones are loaded beside the user's, except one the user
+    // gives under its own name (a copy of `heuristics/library/paper.toml`), and none when a
+    // user library says `replace_shipped = true`.
+    let replace = user_libraries.iter().any(|l| l.replace_shipped)
+        || (shipped == Shipped::OnlyWhenNoneGiven && has_library);
+    let given_names: Vec<&str> = user_libraries
+        .iter()
+        .filter_map(|l| l.name.as_deref())
+        .collect();
     // The built-in manifests are kept apart: the library only fills in when no library was
     // given, and the built-in decisions only when one is run but not declared.
     let mut fallback_library: Vec<(FileId, &LibraryManifest)> = Vec::new();
     let mut fallback_decisions: Vec<(FileId, &DecisionManifest)> = Vec::new();
     match builtins(validators) {
         Ok(b) => {
-            if !has_library {
-                for (file, library) in &b.library {
+            for (file, library) in &b.library {
+                let given = library
+                    .name
+                    .as_deref()
+                    .is_some_and(|n| given_names.contains(&n));
+                if !replace && !given {
                     fallback_library.push((loaded.sources.add(file.clone()), library));
                 }
             }

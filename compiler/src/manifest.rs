@@ -120,6 +120,12 @@ pub struct LibraryManifest {
     /// picks the first candidate of a slot: lower first, then in load order. Default 0.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub order: i32,
+    /// Whether this library replaces the shipped ones. By default a library is added to the
+    /// shipped libraries (`paper` and `literature`), except one that has a shipped library's
+    /// `name`, which stands in for it; with `replace_shipped = true` only the libraries given
+    /// are loaded.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub replace_shipped: bool,
     /// The components this file declares.
     #[schemars(length(min = 1))]
     pub components: Vec<Component>,

@@ -11,7 +11,7 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use rayon::prelude::*;
-use satisfice_compiler::check::check_texts;
+use satisfice_compiler::check::{Shipped, check_texts_as};
 use satisfice_compiler::diagnostic::error_chain;
 use satisfice_compiler::manifest::{Alternatives, CueDecl, Gap};
 use satisfice_compiler::model::Candidate;
@@ -162,7 +162,11 @@ pub fn iteration_bound(cues: usize) -> u32 {
 impl Tournament {
     /// The field of the paper library (its 15552 assemblies), and the named heuristics.
     pub fn paper() -> Result<Tournament, TournamentError> {
-        let checked = check_texts(&shipped::LIBRARY[..1]);
+        let checked = check_texts_as(
+            &shipped::LIBRARY[..1],
+            satisfice_compiler::syntax::limits::Limits::from_env(),
+            Shipped::OnlyWhenNoneGiven,
+        );
         let field = checked
             .into_catalog()
             .map_err(|e| TournamentError::Library(e.to_string()))?;

@@ -353,6 +353,16 @@ impl Cx<'_> {
                     Some(close) => format!("did you mean `{close}`?"),
                     None => unknown_name_help(&format!("{slot} component"), name, in_slot),
                 };
+                let loaded: Vec<String> = ws
+                    .libraries
+                    .iter()
+                    .map(|l| format!("`{}`", l.name))
+                    .collect();
+                let help = if loaded.is_empty() {
+                    format!("{help} (no library is loaded)")
+                } else {
+                    format!("{help} (libraries loaded: {})", loaded.join(", "))
+                };
                 let diag = Diagnostic::error(
                     Code::UnknownComponent,
                     format!("unknown component `{name}`"),

@@ -96,21 +96,18 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
     let mut ws = Workspace::default();
     let mut cx = Cx { sources, diags };
 
-    let mut libraries: Vec<(FileId, &LibraryManifest)> = manifests
+    // The shipped libraries that are loaded (see `check::finish`) first, then the user's;
+    // stable: equal orders keep that order, so the shipped components come first.
+    let shipped: Vec<FileId> = input.fallback_library.iter().map(|(f, _)| *f).collect();
+    let mut libraries: Vec<(FileId, &LibraryManifest)> = input
+        .fallback_library
         .iter()
-        .filter_map(|m| match m {
+        .map(|(f, l)| (*f, *l))
+        .chain(manifests.iter().filter_map(|m| match m {
             Manifest::Library(f, l) => Some((*f, l)),
             _ => None,
-        })
+        }))
         .collect();
-    if libraries.is_empty() {
-        libraries = input
-            .fallback_library
-            .iter()
-            .map(|(f, l)| (*f, *l))
-            .collect();
-    }
-    // Stable: equal orders keep load order.
     libraries.sort_by_key(|(_, l)| l.order);
     let mut declared: HashMap<String, (FileId, Path)> = HashMap::new();
     for (file, lib) in libraries {
@@ -126,7 +123,11 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
         for (i, component) in lib.components.iter().enumerate() {
             let path = Path::root().key("components").index(i);
             if let Some((first_file, first)) = declared.get(&component.id) {
-                cx.duplicate("component", &component.id, *first_file, first, file, &path);
+                if shipped.contains(first_file) && !shipped.contains(&file) {
+                    cx.shadows_shipped(&component.id, *first_file, first, file, &path);
+                } else {
+                    cx.duplicate("component", &component.id, *first_file, first, file, &path);
+                }
                 continue;
             }
             declared.insert(component.id.clone(), (file, path.clone()));
@@ -381,6 +382,34 @@ impl Cx<'_> {
             param.name,
             describe_domain(&param.domain)
         ));
+        self.push(diag);
+    }
+
+    /// A user's library declares a component a loaded shipped library declares too.
+    fn shadows_shipped(
+        &mut self,
+        id: &str,
+        first_file: FileId,
+        first: &Path,
+        file: FileId,
+        path: &Path,
+    ) {
+        let library = self
+            .sources
+            .get(first_file)
+            .map_or("shipped", |f| f.name())
+            .to_owned();
+        let diag = Diagnostic::error(
+            Code::DuplicateId,
+            format!("component `{id}` is declared by the shipped library too"),
+        )
+        .at(file, self.value_span(file, &path.key("id")), "declared again here")
+        .also(
+            first_file,
+            self.value_span(first_file, &first.key("id")),
+            format!("`{id}` of {library}"),
+        )
+        .help("libraries add up: rename yours, or set `replace_shipped = true` in your library to load only the libraries you give");
         self.push(diag);
     }
 
