@@ -97,8 +97,27 @@ fn the_paper_library_alone_gives_up_and_check_warns() {
         .collect();
     assert_eq!(warnings.len(), 1, "{:?}", checked.diagnostics);
     assert!(warnings[0].message.contains("charging_station"));
-    let (outcome, _, _, moves) = decide(&checked);
+    let (outcome, names, _, moves) = decide(&checked);
     assert_eq!(moves, Progress::GivesUp);
     assert!(!outcome.accepted);
     assert_eq!(outcome.reason, Some(RejectReason::NoCues));
+    // The rejection says why in the decision's terms: the last choice, and the threshold it
+    // failed.
+    let chosen: Vec<&str> = outcome
+        .choice
+        .iter()
+        .map(|&i| names[i as usize].as_str())
+        .collect();
+    assert_eq!(chosen, ["st_a"], "the last choice made is reported");
+    let unmet = outcome.unmet.expect("what the choice failed");
+    let text = unmet.describe(|a| names[a as usize].clone(), |_| "/charge_rate".into());
+    assert!(
+        matches!(
+            unmet,
+            satisfice::engine::Unmet::Quality { value: Some(_), .. }
+        ),
+        "{unmet:?}"
+    );
+    assert!(text.starts_with("`st_a` has /charge_rate = "), "{text}");
+    assert!(text.contains("against the threshold ≥ 3"), "{text}");
 }

@@ -104,6 +104,10 @@ typedef struct SatisficeDecision {
   const char *reason_code;
   // The reason in words, or empty.
   const char *reason_message;
+  // For a rejected decision with a last choice: the requirement that choice failed, in
+  // words ("a choice of 4 against the size requirement ≤ 3", "`amb_3` has /equipment = 1,
+  // against the threshold ≥ 3"), or empty.
+  const char *unmet;
 } SatisficeDecision;
 
 #ifdef __cplusplus
@@ -157,7 +161,8 @@ enum SatisficeStatus satisfice_catalog_open(const char *const *paths,
                                             struct SatisficeError **error);
 
 // Opens a catalog from manifest texts: `names[i]` (used in diagnostics) holds `texts[i]`.
-// With no library among them, the shipped libraries are used.
+// The shipped libraries are loaded beside any library among them (README, "Which library a
+// check uses").
 //
 // # Safety
 // `names` and `texts` hold `n` strings each; `out` is writable; `error` is null or writable.

@@ -235,6 +235,8 @@ struct Decision {
     std::vector<std::uint32_t> choice;
     std::string reason_code;
     std::string reason_message;
+    // What the last choice of a rejected decision failed, in words, or empty.
+    std::string unmet;
 };
 
 // The reusable state of runs; one thread at a time.
@@ -268,6 +270,7 @@ class Machine {
         out.choice.assign(d.choice, d.choice + d.choice_len);
         out.reason_code.assign(d.reason_code);
         out.reason_message.assign(d.reason_message);
+        out.unmet.assign(d.unmet);
     }
 
   private:

@@ -101,6 +101,10 @@ pub struct SatisficeDecision {
     pub reason_code: *const c_char,
     /// The reason in words, or empty.
     pub reason_message: *const c_char,
+    /// For a rejected decision with a last choice: the requirement that choice failed, in
+    /// words ("a choice of 4 against the size requirement ≤ 3", "`amb_3` has /equipment = 1,
+    /// against the threshold ≥ 3"), or empty.
+    pub unmet: *const c_char,
 }
 
 /// A cue's implementation: write one value per chosen alternative into `values` (the
@@ -173,12 +177,30 @@ struct ProgramData {
     cues: Vec<CString>,
 }
 
+/// An alternative or cue of a program by name, or by index when it has none (alternatives
+/// the host supplies), for [`satisfice_engine::Unmet::display`].
+struct Name<'a> {
+    name: Option<&'a str>,
+    what: &'static str,
+    index: u32,
+}
+
+impl std::fmt::Display for Name<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.name {
+            Some(n) => f.write_str(n),
+            None => write!(f, "{} {}", self.what, self.index),
+        }
+    }
+}
+
 #[derive(Default)]
 struct MachineData {
     machine: Machine,
     choice: Vec<u32>,
     reason_code: Vec<u8>,
     reason_message: Vec<u8>,
+    unmet: Vec<u8>,
     messages: Vec<Vec<u8>>,
     // Empty between runs, typed as plain words of the same layout as the cue wrappers and
     // the `&mut dyn Cue` references: their allocations are reused, so a run allocates nothing
@@ -634,7 +656,8 @@ pub unsafe extern "C" fn satisfice_catalog_open(
 }
 
 /// Opens a catalog from manifest texts: `names[i]` (used in diagnostics) holds `texts[i]`.
-/// With no library among them, the shipped libraries are used.
+/// The shipped libraries are loaded beside any library among them (README, "Which library a
+/// check uses").
 ///
 /// # Safety
 /// `names` and `texts` hold `n` strings each; `out` is writable; `error` is null or writable.
@@ -1183,6 +1206,7 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 choice,
                 reason_code,
                 reason_message,
+                unmet,
                 messages,
                 wrappers,
                 refs,
@@ -1230,6 +1254,28 @@ pub unsafe extern "C" fn satisfice_machine_run(
                         set_text(reason_message, "");
                     }
                 }
+                unmet.clear();
+                if let Some(u) = d.unmet {
+                    let alternative = |a: u32| Name {
+                        name: data
+                            .alternatives
+                            .get(a as usize)
+                            .and_then(|n| n.to_str().ok()),
+                        what: "alternative",
+                        index: a,
+                    };
+                    let cue = |j: u32| Name {
+                        name: data.cues.get(j as usize).and_then(|n| n.to_str().ok()),
+                        what: "cue",
+                        index: j,
+                    };
+                    let _ = std::fmt::Write::write_fmt(
+                        &mut Bytes(unmet),
+                        format_args!("{}", u.display(alternative, cue)),
+                    );
+                    unmet.retain(|&b| b != 0);
+                }
+                unmet.push(0);
                 let outcome = (d.accepted, d.iterations, d.nested_runs);
                 *refs = recycle(dyn_cues);
                 *wrappers = recycle(wrapped);
@@ -1248,6 +1294,7 @@ pub unsafe extern "C" fn satisfice_machine_run(
                         choice_len: choice.len(),
                         reason_code: reason_code.as_ptr().cast::<c_char>(),
                         reason_message: reason_message.as_ptr().cast::<c_char>(),
+                        unmet: unmet.as_ptr().cast::<c_char>(),
                     },
                     "out",
                 )

@@ -489,3 +489,76 @@ fn a_machine_in_use_on_another_thread_is_busy() {
         satisfice_catalog_free(o.catalog);
     }
 }
+
+/// A rejected decision says what its last choice failed, in the decision's terms (issue #24,
+/// item 6): here every alternative ties and is taken where one is required.
+#[test]
+fn a_rejection_says_which_requirement_the_last_choice_failed() {
+    // A C cue cannot promise to repeat itself, so the loop runs to its limit: ten here.
+    let text = std::fs::read_to_string("../tests/data/selection/repeating.toml")
+        .unwrap()
+        .replace("max_iterations = 1000000", "max_iterations = 10");
+    let (name, text) = (cstr("repeating.toml"), cstr(&text));
+    let tables: Vec<Vec<f64>> = vec![vec![2.0, 2.0, 1.0], vec![0.0, 0.0, 0.0]];
+    let cues: Vec<SatisficeCue> = tables
+        .iter()
+        .map(|t| SatisficeCue {
+            evaluate: Some(table),
+            user: (t as *const Vec<f64>).cast_mut().cast(),
+        })
+        .collect();
+    unsafe {
+        let (mut catalog, mut program, mut binding, mut machine) =
+            (null_mut(), null_mut(), null_mut(), null_mut());
+        assert_eq!(
+            satisfice_catalog_from_texts(
+                &name.as_ptr(),
+                &text.as_ptr(),
+                1,
+                &mut catalog,
+                null_mut()
+            ),
+            SatisficeStatus::Ok
+        );
+        let id = cstr("stuck");
+        assert_eq!(
+            satisfice_catalog_compile(catalog, id.as_ptr(), &mut program, null_mut()),
+            SatisficeStatus::Ok
+        );
+        let names: Vec<CString> = ["/score", "/noise"].map(cstr).into();
+        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        assert_eq!(
+            satisfice_program_bind(program, ptrs.as_ptr(), 2, &mut binding, null_mut()),
+            SatisficeStatus::Ok
+        );
+        assert_eq!(satisfice_machine_new(&mut machine), SatisficeStatus::Ok);
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let status = satisfice_machine_run(
+            machine,
+            program,
+            binding,
+            cues.as_ptr(),
+            2,
+            0,
+            0,
+            d.as_mut_ptr(),
+            null_mut(),
+        );
+        assert_eq!(status, SatisficeStatus::Ok);
+        let d = d.assume_init();
+        assert!(!d.accepted);
+        assert_eq!(
+            CStr::from_ptr(d.reason_code).to_str().unwrap(),
+            "iteration_limit"
+        );
+        assert_eq!(d.choice_len, 3, "the last choice is reported");
+        assert_eq!(
+            CStr::from_ptr(d.unmet).to_str().unwrap(),
+            "a choice of 3 against the size requirement = 1"
+        );
+        satisfice_machine_free(machine);
+        satisfice_binding_free(binding);
+        satisfice_program_free(program);
+        satisfice_catalog_free(catalog);
+    }
+}

@@ -764,6 +764,14 @@ fn run_on_data(
     Ok((compiled, alternatives, outcome, trace))
 }
 
+/// The entry gap's cue names, by index (meta cues included: the engine's indices count them).
+fn gap_cue_names(program: &satisfice_engine::Program) -> Vec<String> {
+    program
+        .entry()
+        .map(|s| s.gap.cues.iter().map(|c| c.name.clone()).collect())
+        .unwrap_or_default()
+}
+
 /// The exit code of a completed run.
 fn run_exit(accepted: bool) -> u8 {
     if accepted { 0 } else { EXIT_REJECTED }
@@ -777,7 +785,8 @@ fn run_run(args: &RunArgs, io: &mut Io<'_>) -> u8 {
     match run_on_data(&checked, &args.decision, &args.data, args.seed, false) {
         Ok((compiled, names, outcome, _)) => {
             warnings_about(&checked, &decisions_of(&compiled.selections), io);
-            let r = report::RunReport::new(&args.decision, args.seed, &names, &outcome);
+            let cues = gap_cue_names(&compiled.program);
+            let r = report::RunReport::new(&args.decision, args.seed, &names, &cues, &outcome);
             io.result(|| report::render_run(&r), &r);
             run_exit(outcome.accepted)
         }
@@ -833,8 +842,14 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         selections: report::selection_reports(lib, &decisions),
         run: run
             .as_ref()
-            .map(|(names, outcome, trace, _)| report::ExplainRun {
-                outcome: report::RunReport::new(&args.decision, args.seed, names, outcome),
+            .map(|(names, outcome, trace, program)| report::ExplainRun {
+                outcome: report::RunReport::new(
+                    &args.decision,
+                    args.seed,
+                    names,
+                    &gap_cue_names(program),
+                    outcome,
+                ),
                 trace: trace.clone(),
             }),
     };

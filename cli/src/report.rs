@@ -357,21 +357,42 @@ pub struct RunReport {
     pub nested_runs: u32,
     /// Why it was rejected.
     pub reason: Option<Reason>,
+    /// For a rejected run with a last choice: the requirement that choice failed.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub unmet: Option<UnmetReport>,
+}
+
+/// What a rejected run's last choice failed: the engine's finding and the same in words,
+/// with alternatives and cues by name.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct UnmetReport {
+    /// The finding (`size`, `empty` or `quality`, with its numbers; indices into the gap).
+    #[serde(flatten)]
+    pub unmet: satisfice_engine::Unmet,
+    /// In words.
+    pub text: String,
 }
 
 /// Why a run was rejected: a stable code and the message.
 #[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
 pub struct Reason {
-    /// `no_alternatives`, `no_cues`, `iteration_limit`, `cue_failed`, `nesting_too_deep`,
-    /// `component_failed`, `guarantee_broken` or `malformed`.
+    /// `no_alternatives`, `no_cues`, `iteration_limit`, `repeats`, `cue_failed`,
+    /// `nesting_too_deep`, `component_failed`, `guarantee_broken` or `malformed`.
     pub code: String,
     /// What happened, in words.
     pub message: String,
 }
 
 impl RunReport {
-    /// A report of a decision's outcome.
-    pub fn new(decision: &str, seed: u64, names: &[String], d: &OwnedDecision) -> RunReport {
+    /// A report of a decision's outcome; `names` and `cues` name the entry gap's alternatives
+    /// and cues by index.
+    pub fn new(
+        decision: &str,
+        seed: u64,
+        names: &[String],
+        cues: &[String],
+        d: &OwnedDecision,
+    ) -> RunReport {
         let named: Vec<String> = d
             .choice
             .iter()
@@ -398,6 +419,22 @@ impl RunReport {
             reason: d.reason.as_ref().map(|r| Reason {
                 code: r.code().to_owned(),
                 message: r.to_string(),
+            }),
+            unmet: d.unmet.map(|unmet| UnmetReport {
+                unmet,
+                text: unmet.describe(
+                    |a| {
+                        names
+                            .get(a as usize)
+                            .cloned()
+                            .unwrap_or_else(|| format!("alternative {a}"))
+                    },
+                    |j| {
+                        cues.get(j as usize)
+                            .cloned()
+                            .unwrap_or_else(|| format!("cue {j}"))
+                    },
+                ),
             }),
         }
     }
@@ -428,6 +465,9 @@ pub fn render_run(r: &RunReport) -> String {
     }
     if let Some(last) = &r.last_choice {
         out.push_str(&format!("last choice, not accepted: {}\n", list(last)));
+    }
+    if let Some(unmet) = &r.unmet {
+        out.push_str(&format!("it failed: {}\n", unmet.text));
     }
     if r.nested_runs > 0 {
         out.push_str(&format!("meta-decisions run: {}\n", r.nested_runs));

@@ -199,14 +199,14 @@ impl State {
         };
         self.nested_runs = x.nested_runs;
         self.reason = result.err();
-        let (choice, iterations) = self
-            .frames
-            .first()
-            .map_or((&[][..], 0), |f| (f.taken.as_slice(), f.iterations));
+        let (choice, iterations, unmet) = self.frames.first().map_or((&[][..], 0, None), |f| {
+            (f.taken.as_slice(), f.iterations, f.unmet)
+        });
         Decision {
             choice,
             accepted: self.reason.is_none(),
             reason: self.reason.as_ref(),
+            unmet: crate::machine::unmet_of(self.reason.as_ref(), choice, unmet),
             iterations,
             nested_runs: self.nested_runs,
         }
@@ -299,6 +299,8 @@ pub struct Frame {
     validities: Vec<f64>,
     scratch: Scratch,
     accepted: bool,
+    /// What the last rejected choice failed (see [`crate::Decision::unmet`]).
+    unmet: Option<crate::Unmet>,
     iterations: u32,
     /// Where the current iteration started, from the second on ([`Frame::watch`]).
     start: crate::machine::Snapshot,
@@ -323,6 +325,7 @@ fn host_column<C: Cues + ?Sized>(
 #[doc(hidden)]
 impl Frame {
     fn reset(&mut self, cues: usize) {
+        self.unmet = None;
         self.c.clear();
         self.c_prev.clear();
         self.taken.clear();
@@ -778,6 +781,11 @@ impl Frame {
             &self.w,
             quality,
         );
+        self.unmet = if self.accepted {
+            None
+        } else {
+            components::unmet(accept, &self.taken_pos, &self.c, &self.m, &self.w, quality)
+        };
     }
 
     /// Whether ACCEPT accepted the choice.

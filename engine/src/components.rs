@@ -1115,3 +1115,44 @@ pub fn accept(
         }
     }
 }
+
+/// Which requirement ACCEPT found a choice failing (`None` when it accepts, or for `always`):
+/// the first member and threshold in order for `satisficing`. `taken` are positions in the
+/// choice set `c`, and `m` its assessments (column-major, `n` rows, one column per cue of
+/// `w`). Called only when ACCEPT rejected, so the hot path of an accepted iteration pays
+/// nothing.
+pub fn unmet(
+    accept: Accept,
+    taken: &[u32],
+    c: &[u32],
+    m: &[f64],
+    w: &[u32],
+    quality: &[QualityBound],
+) -> Option<crate::Unmet> {
+    let n = c.len();
+    match accept {
+        Accept::Always => None,
+        Accept::Size { rel, n: bound } => {
+            (!rel.holds(taken.len(), bound)).then_some(crate::Unmet::Size {
+                size: u32::try_from(taken.len()).unwrap_or(u32::MAX),
+                relation: rel,
+                bound,
+            })
+        }
+        Accept::Satisficing if taken.is_empty() => Some(crate::Unmet::Empty),
+        Accept::Satisficing => quality.iter().find_map(|q| {
+            let col = w.iter().position(|j| *j == q.cue);
+            taken.iter().find_map(|&p| {
+                let value = col.and_then(|col| m.get(col * n + p as usize).copied());
+                let fails = value.is_none_or(|v| !q.holds(v));
+                fails.then(|| crate::Unmet::Quality {
+                    alternative: c.get(p as usize).copied().unwrap_or(p),
+                    cue: q.cue,
+                    value,
+                    relation: q.rel,
+                    threshold: q.value,
+                })
+            })
+        }),
+    }
+}

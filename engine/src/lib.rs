@@ -96,6 +96,129 @@ use serde::{Deserialize, Serialize};
 /// The format version of compiled programs this engine reads and writes.
 pub const PROGRAM_FORMAT_VERSION: u32 = 1;
 
+/// The requirement the last choice of a rejected decision failed, as its ACCEPT found it: the
+/// decision's terms for "not accepted".
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(tag = "unmet", rename_all = "snake_case")]
+pub enum Unmet {
+    /// The choice's size is not one `size` accepts: `size` against `relation bound`.
+    Size {
+        /// How many alternatives the choice had.
+        size: u32,
+        /// The relation `size` requires.
+        relation: program::SizeRel,
+        /// Its bound.
+        bound: u32,
+    },
+    /// `satisficing` accepts no empty choice.
+    Empty,
+    /// A member fails a quality threshold (the first in order).
+    Quality {
+        /// The member, as an index into the entry gap's alternatives.
+        alternative: u32,
+        /// The threshold's cue, as an index into the entry gap's cues.
+        cue: u32,
+        /// The member's value on it (`None`: the cue was not in the working set, so the
+        /// threshold could not be confirmed).
+        value: Option<f64>,
+        /// The relation the threshold requires.
+        relation: program::QualityRel,
+        /// The threshold.
+        threshold: f64,
+    },
+}
+
+impl Unmet {
+    /// In words, naming alternatives and cues by `alternative` and `cue` (from their
+    /// indices): "a choice of 4 against the size requirement ≤ 3", "`amb_3` has /equipment =
+    /// 1, against the threshold ≥ 3".
+    pub fn describe(
+        &self,
+        alternative: impl Fn(u32) -> String,
+        cue: impl Fn(u32) -> String,
+    ) -> String {
+        self.display(alternative, cue).to_string()
+    }
+
+    /// [`Unmet::describe`] as something to format, which allocates nothing itself (the C ABI
+    /// writes it into a reused buffer).
+    pub fn display<A: std::fmt::Display, C: std::fmt::Display>(
+        &self,
+        alternative: impl Fn(u32) -> A,
+        cue: impl Fn(u32) -> C,
+    ) -> impl std::fmt::Display {
+        UnmetText {
+            unmet: *self,
+            alternative,
+            cue,
+        }
+    }
+}
+
+struct UnmetText<FA, FC> {
+    unmet: Unmet,
+    alternative: FA,
+    cue: FC,
+}
+
+impl<A, C, FA, FC> std::fmt::Display for UnmetText<FA, FC>
+where
+    A: std::fmt::Display,
+    C: std::fmt::Display,
+    FA: Fn(u32) -> A,
+    FC: Fn(u32) -> C,
+{
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let size_symbol = |r: program::SizeRel| match r {
+            program::SizeRel::Eq => "=",
+            program::SizeRel::Neq => "≠",
+            program::SizeRel::Lt => "<",
+            program::SizeRel::Leq => "≤",
+            program::SizeRel::Gt => ">",
+            program::SizeRel::Geq => "≥",
+        };
+        match self.unmet {
+            Unmet::Size {
+                size,
+                relation,
+                bound,
+            } => write!(
+                f,
+                "a choice of {size} against the size requirement {} {bound}",
+                size_symbol(relation)
+            ),
+            Unmet::Empty => f.write_str("an empty choice, which `satisficing` never accepts"),
+            Unmet::Quality {
+                alternative: a,
+                cue: j,
+                value,
+                relation,
+                threshold,
+            } => {
+                let symbol = match relation {
+                    program::QualityRel::Above => ">",
+                    program::QualityRel::AtLeast => "≥",
+                    program::QualityRel::Below => "<",
+                    program::QualityRel::AtMost => "≤",
+                };
+                let (alternative, cue) = ((self.alternative)(a), (self.cue)(j));
+                match value {
+                    Some(v) => write!(
+                        f,
+                        "`{alternative}` has {cue} = {v}, against the threshold {symbol} {threshold}"
+                    ),
+                    None => write!(
+                        f,
+                        "`{alternative}` was not assessed on {cue}, so the threshold {symbol} {threshold} is unconfirmed"
+                    ),
+                }
+            }
+        }
+    }
+}
+
 /// Why a decision was rejected.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[non_exhaustive]

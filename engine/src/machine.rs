@@ -31,18 +31,38 @@ use std::collections::HashMap;
 /// The outcome of a run, borrowing the machine's buffers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Decision<'m> {
-    /// The choice A', as indices into the entry gap's alternatives, in choice-set order.
-    /// Empty when the decision was rejected for want of alternatives or cues, or a cue failed;
-    /// the last choice when the iteration limit was reached.
+    /// The choice A', as indices into the entry gap's alternatives, in choice-set order. For
+    /// a rejected decision, the last choice made (empty when no iteration chose, a cue or
+    /// component failed, or meta-decisions nested too deep): a loop that ran out of
+    /// alternatives or cues, repeated itself or reached its limit reports the choice its last
+    /// ACCEPT rejected, and [`Decision::unmet`] says why.
     pub choice: &'m [u32],
     /// Whether the choice was accepted.
     pub accepted: bool,
     /// Why the decision was rejected.
     pub reason: Option<&'m RejectReason>,
+    /// For a rejected decision with a last choice: what that choice failed, as ACCEPT found
+    /// it (its size, or a member below a threshold). `None` when the decision was accepted,
+    /// had no choice, faulted, or its ACCEPT is a host component.
+    pub unmet: Option<crate::Unmet>,
     /// Iterations of the entry decision.
     pub iterations: u32,
     /// How many nested (meta-)decisions ran.
     pub nested_runs: u32,
+}
+
+/// [`Decision::unmet`] from the entry frame's last finding: kept only for a rejection that is
+/// no fault and leaves a choice.
+pub(crate) fn unmet_of(
+    reason: Option<&RejectReason>,
+    choice: &[u32],
+    unmet: Option<crate::Unmet>,
+) -> Option<crate::Unmet> {
+    match reason {
+        Some(r) if !r.is_fault() && !choice.is_empty() => unmet,
+        Some(r) if !r.is_fault() && matches!(unmet, Some(crate::Unmet::Empty)) => unmet,
+        _ => None,
+    }
 }
 
 impl Decision<'_> {
@@ -52,6 +72,7 @@ impl Decision<'_> {
             choice: self.choice.to_vec(),
             accepted: self.accepted,
             reason: self.reason.cloned(),
+            unmet: self.unmet,
             iterations: self.iterations,
             nested_runs: self.nested_runs,
         }
@@ -67,6 +88,9 @@ pub struct OwnedDecision {
     pub accepted: bool,
     /// See [`Decision::reason`].
     pub reason: Option<RejectReason>,
+    /// See [`Decision::unmet`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unmet: Option<crate::Unmet>,
     /// See [`Decision::iterations`].
     pub iterations: u32,
     /// See [`Decision::nested_runs`].
@@ -183,6 +207,8 @@ struct Frame {
     seen: Vec<bool>,
     scratch: Scratch,
     accepted: bool,
+    /// What the last rejected choice failed, as the built-in ACCEPT found it.
+    unmet: Option<crate::Unmet>,
     iterations: u32,
 }
 
@@ -199,6 +225,7 @@ impl Frame {
     }
 
     fn reset(&mut self, cues: usize) {
+        self.unmet = None;
         self.c.clear();
         self.c_prev.clear();
         self.taken.clear();
@@ -402,14 +429,14 @@ impl Machine {
         };
         self.nested_runs = run.nested_runs;
         self.reason = result.err();
-        let (choice, iterations) = self
-            .frames
-            .first()
-            .map_or((&[][..], 0), |f| (f.taken.as_slice(), f.iterations));
+        let (choice, iterations, unmet) = self.frames.first().map_or((&[][..], 0, None), |f| {
+            (f.taken.as_slice(), f.iterations, f.unmet)
+        });
         Decision {
             choice,
             accepted: self.reason.is_none(),
             reason: self.reason.as_ref(),
+            unmet: unmet_of(self.reason.as_ref(), choice, unmet),
             iterations,
             nested_runs: self.nested_runs,
         }
@@ -539,12 +566,11 @@ impl RejectReason {
         )
     }
 
-    /// Whether the decision stopped before it had a choice to report.
+    /// Whether the decision stopped before it had a choice to report. Running out of
+    /// alternatives or cues after a rejected iteration keeps that iteration's choice: it is
+    /// the last choice made, and what the decision failed is said about it.
     pub(crate) fn leaves_no_choice(&self) -> bool {
-        matches!(
-            self,
-            RejectReason::NoAlternatives | RejectReason::NoCues | RejectReason::NestingTooDeep
-        )
+        matches!(self, RejectReason::NestingTooDeep)
     }
 }
 
@@ -782,6 +808,18 @@ fn iterate<O: Observer>(
                         &frame.w,
                         &sub.gap.quality,
                     );
+                    frame.unmet = if frame.accepted {
+                        None
+                    } else {
+                        components::unmet(
+                            accept,
+                            &frame.taken_pos,
+                            &frame.c,
+                            &frame.m,
+                            &frame.w,
+                            &sub.gap.quality,
+                        )
+                    };
                     run.observer.event(Event::Accept {
                         depth,
                         accepted: frame.accepted,
@@ -1209,6 +1247,8 @@ fn host_step<O: Observer>(
                 }
             }
             frame.accepted = accepted;
+            // Only the built-in ACCEPTs say what a choice failed.
+            frame.unmet = None;
             run.observer.event(Event::Accept {
                 depth,
                 accepted: frame.accepted,

@@ -433,7 +433,7 @@ impl Reference<'_> {
             record.c = c.iter().map(|&a| a as u32).collect();
             if c.is_empty() {
                 self.keep_log(depth, record);
-                return (Err(Reject::NoAlternatives), Vec::new(), iterations);
+                return (Err(Reject::NoAlternatives), taken, iterations);
             }
             // UPDATE_CUES.
             match steps[1] {
@@ -489,7 +489,7 @@ impl Reference<'_> {
             record.w = w.iter().map(|&j| j as u32).collect();
             if w.is_empty() {
                 self.keep_log(depth, record);
-                return (Err(Reject::NoCues), Vec::new(), iterations);
+                return (Err(Reject::NoCues), taken, iterations);
             }
             // ASSESS: all cues, checked.
             let n = c.len();

@@ -417,7 +417,26 @@ fn running_out_of_cues_or_alternatives_rejects() {
         (d.accepted, d.reason, d.iterations),
         (false, Some(RejectReason::NoCues), 2)
     );
-    assert!(d.choice.is_empty());
+    // The last choice made, and what it failed, in the decision's terms.
+    assert_eq!(
+        d.choice,
+        [2],
+        "the first iteration's choice is the last one made"
+    );
+    assert_eq!(
+        d.unmet,
+        Some(satisfice_engine::Unmet::Size {
+            size: 1,
+            relation: SizeRel::Eq,
+            bound: 2
+        })
+    );
+    assert_eq!(
+        d.unmet
+            .unwrap()
+            .describe(|a| format!("#{a}"), |j| format!("cue {j}")),
+        "a choice of 1 against the size requirement = 2"
+    );
 
     let mut s = steps();
     s[6] = Step::Accept(Accept::Size {

@@ -51,6 +51,7 @@ class Decision:
     nested_runs: int
     reason: Optional[str]
     reason_message: Optional[str]
+    unmet: Optional[str]
     cue_error: Optional[BaseException]
 
 class Stream:

@@ -296,6 +296,10 @@ struct Decision {
     reason: Option<String>,
     /// The reason in words, or None.
     reason_message: Option<String>,
+    /// What the last choice of a rejected decision failed, in words ("a choice of 4 against
+    /// the size requirement ≤ 3", "`amb_3` has /equipment = 1, against the threshold ≥ 3"),
+    /// or None.
+    unmet: Option<String>,
     /// The exception a cue callable raised, which rejected the decision, or None.
     cue_error: Option<Py<PyAny>>,
 }
@@ -414,6 +418,13 @@ impl Cue for PyCue<'_> {
             }
         }
     }
+
+    // A list's values are a table: the same for the same choice set, so a loop that comes
+    // back to where it started is rejected at once (`repeats`), as with `TableCue`. A buffer
+    // or a callable may change under the run, so neither promises it.
+    fn repeatable(&self) -> bool {
+        matches!(self, PyCue::Values(_))
+    }
 }
 
 /// The reusable state of runs: reuse one Machine for every decision (it allocates no engine
@@ -490,6 +501,21 @@ impl Machine {
             nested_runs: d.nested_runs,
             reason: d.reason.map(|r| r.code().to_owned()),
             reason_message: d.reason.map(ToString::to_string),
+            unmet: d.unmet.map(|u| {
+                let cues: Vec<&str> = program.inner.cue_names().collect();
+                u.describe(
+                    |a| {
+                        names
+                            .and_then(|n| n.get(a as usize))
+                            .cloned()
+                            .unwrap_or_else(|| format!("alternative {a}"))
+                    },
+                    |j| {
+                        cues.get(j as usize)
+                            .map_or_else(|| format!("cue {j}"), |c| (*c).to_owned())
+                    },
+                )
+            }),
             cue_error: None,
         };
         drop(dyn_cues);

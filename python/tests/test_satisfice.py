@@ -154,3 +154,19 @@ def test_tournament_on_a_csv_path_and_a_data_frame():
     with pytest.raises(satisfice.SatisficeError) as e:
         satisfice.tournament(os.path.join(ROOT, "tests", "data", "tournament", "constant.csv"), "population", object="city")
     assert e.value.code == "satisfice::csv::constant-criterion"
+
+
+def test_a_rejection_says_which_requirement_the_last_choice_failed():
+    # Every alternative ties and is taken where one is required (issue #24, item 6).
+    with open(os.path.join(ROOT, "tests", "data", "selection", "repeating.toml")) as f:
+        text = f.read()
+    catalog = satisfice.Catalog.from_texts({"repeating.toml": text})
+    program = catalog.compile("stuck")
+    d = satisfice.Machine().run(program, {"/score": [2.0, 2.0, 1.0], "/noise": [0.0, 0.0, 0.0]})
+    assert not d.accepted
+    # Lists are tables: the loop comes back to where it started and is rejected at once.
+    assert d.reason == "repeats" and d.iterations == 2
+    assert d.choice == ["a", "b", "c"]
+    assert d.unmet == "a choice of 3 against the size requirement = 1"
+    ok = satisfice.Machine().run(program, {"/score": [3.0, 2.0, 1.0], "/noise": [0.0, 0.0, 0.0]})
+    assert ok.accepted and ok.unmet is None
