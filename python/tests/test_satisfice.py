@@ -168,5 +168,6 @@ def test_a_rejection_says_which_requirement_the_last_choice_failed():
     assert d.reason == "repeats" and d.iterations == 2
     assert d.choice == ["a", "b", "c"]
     assert d.unmet == "a choice of 3 against the size requirement = 1"
-    ok = satisfice.Machine().run(program, {"/score": [3.0, 2.0, 1.0], "/noise": [0.0, 0.0, 0.0]})
+    # Tallying counts positive values: only `a` has one, so it alone is taken and accepted.
+    ok = satisfice.Machine().run(program, {"/score": [1.0, 0.0, 0.0], "/noise": [0.0, 0.0, 0.0]})
     assert ok.accepted and ok.unmet is None
