@@ -372,6 +372,38 @@ fn unbounded_dot(terms: &[(f64, f64)]) -> f64 {
     acc.to_f64_saturating()
 }
 
+/// What a reference iteration starts from: choice set, choice, fetched alternatives, working
+/// set, used cues, the stream's state and the nested runs so far.
+type Snapshot = (
+    Vec<usize>,
+    Vec<usize>,
+    Vec<bool>,
+    Vec<usize>,
+    Vec<bool>,
+    u64,
+    u32,
+);
+
+fn snapshot(
+    c: &[usize],
+    taken: &[usize],
+    fetched: &[bool],
+    w: &[usize],
+    used: &[bool],
+    rng: u64,
+    nested_runs: u32,
+) -> Snapshot {
+    (
+        c.to_vec(),
+        taken.to_vec(),
+        fetched.to_vec(),
+        w.to_vec(),
+        used.to_vec(),
+        rng,
+        nested_runs,
+    )
+}
+
 impl Reference<'_> {
     /// Runs sub-program `id` at `depth`.
     fn decide(
@@ -396,12 +428,12 @@ impl Reference<'_> {
             iterations += 1;
             // Where this iteration starts, to see whether it comes back there: every cue of
             // these problems gives the same values on the same choice set.
-            let start = (
-                c.clone(),
-                taken.clone(),
-                fetched.clone(),
-                w.clone(),
-                used.clone(),
+            let start = snapshot(
+                &c,
+                &taken,
+                &fetched,
+                &w,
+                &used,
                 self.rng.0,
                 self.nested_runs,
             );
@@ -587,12 +619,12 @@ impl Reference<'_> {
             }
             // A rejected iteration (not the first) that came back to where it started would
             // be repeated by every later one.
-            let now = (
-                c.clone(),
-                taken.clone(),
-                fetched.clone(),
-                w.clone(),
-                used.clone(),
+            let now = snapshot(
+                &c,
+                &taken,
+                &fetched,
+                &w,
+                &used,
                 self.rng.0,
                 self.nested_runs,
             );
