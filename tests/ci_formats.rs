@@ -1,7 +1,7 @@
 //! `check --format github|sarif|junit`: the GitHub lines parse as workflow commands (a regex
 //! of the documented syntax), the SARIF log of the broken fixtures validates against the
-//! official SARIF 2.1.0 schema (read from ../shared, never copied here: when it is missing the
-//! test says so on stderr, and fails under `CI`), and the JUnit XML has a case per file.
+//! official SARIF 2.1.0 schema (read from ../shared, never copied here; a clone does not have
+//! it, so that test is ignored and `.ci/run` runs it), and the JUnit XML has a case per file.
 
 #![allow(
     clippy::unwrap_used,
@@ -39,7 +39,7 @@ fn github_lines_are_workflow_commands() {
 }
 
 #[test]
-fn the_sarif_log_validates_against_the_official_schema() {
+fn the_sarif_log_names_its_rules_and_places() {
     let (code, out, _) = run(&["check", "tests/data/err", "--format", "sarif"]);
     assert_eq!(code, 1);
     let log: serde_json::Value = serde_json::from_str(&out).unwrap();
@@ -68,15 +68,15 @@ fn the_sarif_log_validates_against_the_official_schema() {
         .iter()
         .filter(|r| r["locations"][0]["physicalLocation"]["region"]["startLine"].is_u64());
     assert!(located.count() > 40);
+}
+
+#[test]
+#[ignore = "reads the official SARIF schema from ../shared/data, which a clone does not have; .ci/run runs it"]
+fn the_sarif_log_is_valid_under_the_official_schema() {
+    let (_, out, _) = run(&["check", "tests/data/err", "--format", "sarif"]);
+    let log: serde_json::Value = serde_json::from_str(&out).unwrap();
     let path = std::path::Path::new("../shared/data/sarif/sarif-schema-2.1.0.json");
-    let Ok(text) = std::fs::read_to_string(path) else {
-        eprintln!(
-            "{} is missing: the SARIF log was not validated against the official schema",
-            path.display()
-        );
-        assert!(std::env::var_os("CI").is_none(), "CI must have ../shared");
-        return;
-    };
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let schema: serde_json::Value = serde_json::from_str(&text).unwrap();
     let validator = jsonschema::validator_for(&schema).unwrap();
     let errors: Vec<String> = validator

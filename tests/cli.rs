@@ -158,23 +158,11 @@ fn schema_writes_byte_identical_files() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A device (here `/dev/null`, which every Unix has) is neither a file nor a folder.
+#[cfg(unix)]
 #[test]
 fn a_path_that_is_neither_file_nor_folder_is_a_diagnostic() {
-    let fifo = std::env::temp_dir().join(format!("satisfice-fifo-{}", std::process::id()));
-    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
-    if !made.is_ok_and(|s| s.success()) {
-        // Without a FIFO this test cannot run: say so loudly, and fail where it must run.
-        eprintln!(
-            "SKIPPED a_path_that_is_neither_file_nor_folder_is_a_diagnostic: `mkfifo` is not available here"
-        );
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "`mkfifo` is missing on CI, so this test could not run"
-        );
-        return;
-    }
-    let (code, _, err) = run(&["check", &fifo.display().to_string()]);
-    let _ = std::fs::remove_file(&fifo);
+    let (code, _, err) = run(&["check", "/dev/null"]);
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::io::read"), "{err}");
     assert!(err.contains("neither a file nor a folder"), "{err}");

@@ -1,7 +1,7 @@
 //! The twelve environments of the 1999 study, read from `../shared/data/environments/` (data to
 //! measure on, not part of the repository): every one loads with the diagnostics a user would
-//! get, runs fitted and cross-validated, and gives sane accuracies. When `../shared` is missing
-//! the test says so on stderr and passes, unless `CI` is set (CI always has it).
+//! get, runs fitted and cross-validated, and gives sane accuracies. A clone does not have
+//! `../shared`, so the test is ignored by `cargo test`; `.ci/run` runs it with `--ignored`.
 
 #![allow(
     clippy::unwrap_used,
@@ -17,16 +17,11 @@ use common::run;
 const DATA: &str = "../shared/data/environments";
 
 #[test]
+#[ignore = "reads ../shared/data/environments, which a clone does not have; .ci/run runs it"]
 fn every_environment_of_the_1999_study_runs_fitted_and_cross_validated() {
     let index = std::path::Path::new(DATA).join("environments.toml");
-    let Ok(text) = std::fs::read_to_string(&index) else {
-        eprintln!(
-            "{} is missing: the 1999 study's environments were not checked",
-            index.display()
-        );
-        assert!(std::env::var_os("CI").is_none(), "CI must have ../shared");
-        return;
-    };
+    let text =
+        std::fs::read_to_string(&index).unwrap_or_else(|e| panic!("{}: {e}", index.display()));
     let doc: toml::Table = toml::from_str(&text).unwrap();
     let envs = doc["environment"].as_array().unwrap();
     assert_eq!(envs.len(), 12);

@@ -1,5 +1,5 @@
 //! `satisfice export` in its three formats for every shipped decision, the DOT rendered by
-//! graphviz when it is installed (required under `CI`), the BehaviorTree.CPP XML well-formed,
+//! graphviz (an ignored test: graphviz may be missing; `.ci/run` runs it), the BehaviorTree.CPP XML well-formed,
 //! every node declared, and read back by `satisfice import` to the same assembly: the
 //! imported heuristic compiles to the same program.
 
@@ -25,12 +25,6 @@ fn scratch(name: &str) -> std::path::PathBuf {
 
 #[test]
 fn dot_and_mermaid_draw_every_shipped_decision() {
-    let dir = scratch("dot");
-    let graphviz = std::process::Command::new("dot").arg("-V").output().is_ok();
-    if !graphviz {
-        eprintln!("graphviz (`dot`) is not installed: the DOT exports were not rendered");
-        assert!(std::env::var_os("CI").is_none(), "CI installs graphviz");
-    }
     for d in DECISIONS {
         let (code, dot, err) = run(&["export", d, "--to", "dot"]);
         assert_eq!(code, 0, "{err}");
@@ -45,21 +39,6 @@ fn dot_and_mermaid_draw_every_shipped_decision() {
             mermaid.contains("flowchart TD") && mermaid.contains("-->|accepted|"),
             "{mermaid}"
         );
-        if graphviz {
-            let path = dir.join(format!("{d}.dot"));
-            std::fs::write(&path, &dot).unwrap();
-            let out = std::process::Command::new("dot")
-                .arg("-Tsvg")
-                .arg(&path)
-                .output()
-                .unwrap();
-            assert!(
-                out.status.success(),
-                "dot failed: {}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            assert!(String::from_utf8_lossy(&out.stdout).contains("<svg"));
-        }
     }
     // The nested meta-decision is a cluster of its own, called from update_cues.
     let (_, dot, _) = run(&["export", "decide_on_room", "--to", "dot"]);
@@ -67,6 +46,29 @@ fn dot_and_mermaid_draw_every_shipped_decision() {
         dot.contains("take_the_best (at most") && dot.contains("d0_update_cues -> d1_start"),
         "{dot}"
     );
+}
+
+#[test]
+#[ignore = "needs graphviz (`dot`), which a fresh clone's machine may lack; .ci/run installs it and runs this"]
+fn graphviz_renders_every_dot_export() {
+    let dir = scratch("dot");
+    for d in DECISIONS {
+        let (code, dot, err) = run(&["export", d, "--to", "dot"]);
+        assert_eq!(code, 0, "{err}");
+        let path = dir.join(format!("{d}.dot"));
+        std::fs::write(&path, &dot).unwrap();
+        let out = std::process::Command::new("dot")
+            .arg("-Tsvg")
+            .arg(&path)
+            .output()
+            .unwrap_or_else(|e| panic!("graphviz (`dot`) is not installed: {e}"));
+        assert!(
+            out.status.success(),
+            "dot failed: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).contains("<svg"));
+    }
 }
 
 #[test]

@@ -1,7 +1,9 @@
 //! The C and C++ examples, built with the system's compilers against this build's static
 //! library and run: their decisions equal the Rust robot's on the same seeds, the C example
-//! runs clean under AddressSanitizer and UndefinedBehaviorSanitizer, and under valgrind when it
-//! is installed. Without `cc`/`c++` the test says so on stderr (and fails under `CI`).
+//! runs clean under AddressSanitizer and UndefinedBehaviorSanitizer, and under valgrind. They
+//! need `cc`, `c++` and valgrind, which a fresh clone's machine may lack, so they are ignored
+//! by `cargo test` and `.ci/run` (which installs the tools) runs them with `--ignored`; a
+//! missing tool then fails the test.
 
 #![allow(
     clippy::unwrap_used,
@@ -25,19 +27,13 @@ fn static_lib() -> PathBuf {
     exe.parent().unwrap().join("libsatisfice_c.a")
 }
 
-fn have(tool: &str) -> bool {
+/// Fails unless `tool` runs.
+fn need(tool: &str) {
     let found = Command::new(tool)
         .arg("--version")
         .output()
         .is_ok_and(|o| o.status.success());
-    if !found {
-        eprintln!("`{tool}` is not installed: its part of this test is skipped");
-        assert!(
-            std::env::var_os("CI").is_none() || tool == "valgrind",
-            "CI must have {tool}"
-        );
-    }
-    found
+    assert!(found, "`{tool}` is not installed; this test needs it");
 }
 
 /// What the Rust robot decides on the paper's world for seeds 0..5, in the examples' format.
@@ -102,10 +98,10 @@ fn run(binary: &Path, wrapper: &[&str]) -> (String, String) {
 }
 
 #[test]
+#[ignore = "needs cc and valgrind, which a fresh clone may lack; .ci/run runs it"]
 fn the_c_example_decides_as_the_rust_robot_and_runs_clean() {
-    if !have("cc") {
-        return;
-    }
+    need("cc");
+    need("valgrind");
     let expected = expected();
     let binary = build("cc", "examples/c/book_search.c", "-std=c11", &[], "c");
     let (out, _) = run(&binary, &[]);
@@ -139,29 +135,26 @@ fn the_c_example_decides_as_the_rust_robot_and_runs_clean() {
         !err.contains("ERROR: AddressSanitizer") && !err.contains("runtime error"),
         "{err}"
     );
-    if have("valgrind") {
-        let (_, err) = run(
-            &binary,
-            &[
-                "valgrind",
-                "--error-exitcode=9",
-                "--leak-check=full",
-                "--errors-for-leak-kinds=definite,indirect",
-                "--quiet",
-            ],
-        );
-        assert!(
-            !err.contains("Invalid read") && !err.contains("definitely lost"),
-            "{err}"
-        );
-    }
+    let (_, err) = run(
+        &binary,
+        &[
+            "valgrind",
+            "--error-exitcode=9",
+            "--leak-check=full",
+            "--errors-for-leak-kinds=definite,indirect",
+            "--quiet",
+        ],
+    );
+    assert!(
+        !err.contains("Invalid read") && !err.contains("definitely lost"),
+        "{err}"
+    );
 }
 
 #[test]
+#[ignore = "needs c++, which a fresh clone may lack; .ci/run runs it"]
 fn the_cpp_example_decides_as_the_rust_robot() {
-    if !have("c++") {
-        return;
-    }
+    need("c++");
     let expected = expected();
     let binary = build(
         "c++",
