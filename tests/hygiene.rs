@@ -18,6 +18,20 @@ use common::run;
 
 const DIR: &str = "tests/data/hygiene";
 
+/// `satisfice run dispatch` (the ambulance fixture) on cue data `data`, with `extra` arguments.
+fn dispatch(data: &str, extra: &[&str]) -> (u8, String, String) {
+    let mut args = vec![
+        "run",
+        "dispatch",
+        "--manifests",
+        "tests/data/selection/ambulance.toml",
+        "--data",
+        data,
+    ];
+    args.extend_from_slice(extra);
+    run(&args)
+}
+
 /// Whether `text` holds a character that would drive a terminal or reorder the text.
 fn has_control(text: &str) -> bool {
     text.chars()
@@ -98,16 +112,7 @@ fn hidden_characters_in_names_draw_a_warning() {
 
 #[test]
 fn json_data_diagnostics_point_at_the_value() {
-    let (exit, _, err) = run(&[
-        "run",
-        "dispatch",
-        "--manifests",
-        "tests/data/selection/ambulance.toml",
-        "--data",
-        &format!("{DIR}/dispatch_data.json"),
-        "--format",
-        "json",
-    ]);
+    let (exit, _, err) = dispatch(&format!("{DIR}/dispatch_data.json"), &["--format", "json"]);
     assert_eq!(exit, 1);
     let d: serde_json::Value = serde_json::from_str(err.lines().next().unwrap()).unwrap();
     assert_eq!(d["code"], "satisfice::schema::wrong-type", "{d}");
@@ -130,14 +135,7 @@ fn json_data_diagnostics_point_at_the_value() {
 
 #[test]
 fn an_alternatives_override_may_keep_the_gaps_tables() {
-    let (exit, out, err) = run(&[
-        "run",
-        "dispatch",
-        "--manifests",
-        "tests/data/selection/ambulance.toml",
-        "--data",
-        &format!("{DIR}/override_data.toml"),
-    ]);
+    let (exit, out, err) = dispatch(&format!("{DIR}/override_data.toml"), &[]);
     assert_eq!(exit, 0, "{err}");
     assert!(!err.contains("unknown-alternative"), "{err}");
     assert!(out.contains("choice: amb_1"), "{out}");
@@ -149,14 +147,7 @@ fn an_alternatives_override_may_keep_the_gaps_tables() {
         .unwrap()
         .replace("amb_8 = -25", "amb_9 = -25");
     std::fs::write(&bad, text).unwrap();
-    let (exit, _, err) = run(&[
-        "run",
-        "dispatch",
-        "--manifests",
-        "tests/data/selection/ambulance.toml",
-        "--data",
-        bad.to_str().unwrap(),
-    ]);
+    let (exit, _, err) = dispatch(bad.to_str().unwrap(), &[]);
     assert_eq!(exit, 1);
     assert!(err.contains("`amb_9` is not an alternative"), "{err}");
 }
@@ -178,14 +169,7 @@ fn a_missing_manifest_path_is_the_only_error() {
 
 #[test]
 fn data_must_be_a_file() {
-    let (exit, _, err) = run(&[
-        "run",
-        "dispatch",
-        "--manifests",
-        "tests/data/selection/ambulance.toml",
-        "--data",
-        "tests/data/selection",
-    ]);
+    let (exit, _, err) = dispatch("tests/data/selection", &[]);
     assert_eq!(exit, 1);
     assert!(err.contains("cli::data-not-a-file"), "{err}");
     assert!(err.contains("takes one cue-data file"), "{err}");

@@ -15,6 +15,7 @@ mod common;
 use common::run;
 use satisfice::compiler::Catalog;
 use satisfice::compiler::progress::{self, Progress};
+use satisfice::compiler::quality::{relative_accuracy, wadd_scores};
 
 const DIR: &str = "tests/data/selection";
 
@@ -57,28 +58,10 @@ fn table(decision: &str, data: &str) -> (Vec<String>, Vec<(f64, Vec<f64>)>) {
     (alternatives, cues)
 }
 
-/// WADD's score of every alternative: the weighted sum of its min-max normalised values.
-fn wadd(cues: &[(f64, Vec<f64>)], n: usize) -> Vec<f64> {
-    let mut score = vec![0.0; n];
-    for (w, column) in cues {
-        let lo = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        for (s, v) in score.iter_mut().zip(column) {
-            if hi > lo {
-                *s += w * (v - lo) / (hi - lo);
-            }
-        }
-    }
-    score
-}
-
-/// Relative accuracy of a choice: its members' mean WADD score against a random
-/// alternative's (0) and the best alternative's (1).
-fn relative_accuracy(score: &[f64], choice: &[usize]) -> f64 {
-    let random = score.iter().sum::<f64>() / score.len() as f64;
-    let best = score.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let chosen = choice.iter().map(|&i| score[i]).sum::<f64>() / choice.len() as f64;
-    (chosen - random) / (best - random)
+/// WADD's score of every alternative, with the gap's weights.
+fn wadd(cues: &[(f64, Vec<f64>)]) -> Vec<f64> {
+    let (weights, columns): (Vec<f64>, Vec<Vec<f64>>) = cues.iter().cloned().unzip();
+    wadd_scores(&columns, &weights)
 }
 
 /// The choice `satisfice run` makes with `seed`, as positions in the gap.
@@ -122,7 +105,7 @@ fn progress_of(decision: &str, id: &str) -> Progress {
 #[test]
 fn at_most_two_ambulances_sends_one_of_the_best() {
     let (names, cues) = table("ambulance.toml", "ambulance_data.toml");
-    let score = wadd(&cues, names.len());
+    let score = wadd(&cues);
     assert_ne!(
         progress_of("ambulance.toml", "dispatch"),
         Progress::DropsBest
@@ -147,7 +130,7 @@ fn at_most_two_ambulances_sends_one_of_the_best() {
 #[test]
 fn at_most_three_flaky_tests_narrows_to_the_flakiest() {
     let (names, cues) = table("flaky.toml", "flaky_data.toml");
-    let score = wadd(&cues, names.len());
+    let score = wadd(&cues);
     assert_eq!(progress_of("flaky.toml", "quarantine"), Progress::Narrows);
     let mut total = 0.0;
     let seeds = 10;

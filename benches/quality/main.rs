@@ -20,6 +20,7 @@ use satisfice::compiler::manifest::{
     SizeRelation, SizeRequirement, SlotChoice,
 };
 use satisfice::compiler::model::Candidate;
+use satisfice::compiler::quality::{relative_accuracy, wadd_scores};
 use satisfice::compiler::search::{Flow, Requirement, search};
 use satisfice::compiler::select::{Selection, Why};
 use satisfice::engine::{Cue, Event, Machine, Observer, Options, Rng, TableCue, ValidProgram};
@@ -117,27 +118,20 @@ impl Observer for Reads {
     }
 }
 
-/// WADD's score per alternative: the weighted sum of min-max normalised values.
+/// WADD's score per alternative, with the gap's cue weights.
 fn wadd(case: &Case) -> Vec<f64> {
-    let n = case.values[0].len();
-    let mut score = vec![0.0; n];
-    for (column, cue) in case.values.iter().zip(&case.gap.cues) {
-        let lo = column.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        for (s, v) in score.iter_mut().zip(column) {
-            if hi > lo {
-                *s += cue.weight.unwrap_or(1.0) * (v - lo) / (hi - lo);
-            }
-        }
-    }
-    score
+    let weights: Vec<f64> = case
+        .gap
+        .cues
+        .iter()
+        .map(|c| c.weight.unwrap_or(1.0))
+        .collect();
+    wadd_scores(&case.values, &weights)
 }
 
 /// Mean relative accuracy and values read of `program` on the case over `seeds` seeds.
 fn score(program: &ValidProgram, case: &Case, wadd: &[f64], seeds: u64) -> (f64, f64) {
     let binding = program.bind(program.cue_names()).unwrap();
-    let random = wadd.iter().sum::<f64>() / wadd.len() as f64;
-    let best = wadd.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let mut machine = Machine::new();
     let (mut total, mut reads) = (0.0, 0u64);
     for seed in 0..seeds {
@@ -152,13 +146,13 @@ fn score(program: &ValidProgram, case: &Case, wadd: &[f64], seeds: u64) -> (f64,
             &mut r,
         );
         reads += r.0;
-        if d.accepted && !d.choice.is_empty() && best > random {
-            let chosen =
-                d.choice.iter().map(|&a| wadd[a as usize]).sum::<f64>() / d.choice.len() as f64;
-            total += (chosen - random) / (best - random);
-        } else if best <= random {
-            total += 1.0;
-        }
+        // A rejected run chooses nothing, which scores 0.
+        let choice: Vec<usize> = if d.accepted {
+            d.choice.iter().map(|&a| a as usize).collect()
+        } else {
+            Vec::new()
+        };
+        total += relative_accuracy(wadd, &choice);
     }
     (total / seeds as f64, reads as f64 / seeds as f64)
 }

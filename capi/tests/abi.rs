@@ -76,24 +76,32 @@ struct Objects {
 
 fn objects() -> Objects {
     let mut catalog = null_mut();
-    let mut program = null_mut();
-    let mut binding = null_mut();
     unsafe {
         assert_eq!(
             satisfice_catalog_shipped(&mut catalog, null_mut()),
             SatisficeStatus::Ok
         );
-        let id = cstr("decide_on_objects");
+    }
+    compiled(
+        catalog,
+        "decide_on_objects",
+        &["/distance", "/visited", "/in_doorway", "/is_book"],
+    )
+}
+
+/// Decision `id` of `catalog` compiled, and bound to the cues `names`.
+fn compiled(catalog: *mut SatisficeCatalog, id: &str, names: &[&str]) -> Objects {
+    let (mut program, mut binding) = (null_mut(), null_mut());
+    let id = cstr(id);
+    let names: Vec<CString> = names.iter().map(|n| cstr(n)).collect();
+    let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    unsafe {
         assert_eq!(
             satisfice_catalog_compile(catalog, id.as_ptr(), &mut program, null_mut()),
             SatisficeStatus::Ok
         );
-        let names: Vec<CString> = ["/distance", "/visited", "/in_doorway", "/is_book"]
-            .map(cstr)
-            .into();
-        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
         assert_eq!(
-            satisfice_program_bind(program, ptrs.as_ptr(), 4, &mut binding, null_mut()),
+            satisfice_program_bind(program, ptrs.as_ptr(), ptrs.len(), &mut binding, null_mut()),
             SatisficeStatus::Ok
         );
     }
@@ -102,6 +110,44 @@ fn objects() -> Objects {
         program,
         binding,
     }
+}
+
+/// Cues that read `tables` (one value per alternative each).
+fn table_cues(tables: &[Vec<f64>]) -> Vec<SatisficeCue> {
+    tables
+        .iter()
+        .map(|t| SatisficeCue {
+            evaluate: Some(table),
+            user: (t as *const Vec<f64>).cast_mut().cast(),
+        })
+        .collect()
+}
+
+/// A run of `o`'s program on `cues` with seed 0, which must return `SATISFICE_STATUS_OK`.
+///
+/// # Safety
+/// `machine` and `o`'s handles are live.
+unsafe fn run_ok(
+    machine: *mut SatisficeMachine,
+    o: &Objects,
+    cues: &[SatisficeCue],
+) -> SatisficeDecision {
+    let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+    let status = unsafe {
+        satisfice_machine_run(
+            machine,
+            o.program,
+            o.binding,
+            cues.as_ptr(),
+            cues.len(),
+            0,
+            0,
+            d.as_mut_ptr(),
+            null_mut(),
+        )
+    };
+    assert_eq!(status, SatisficeStatus::Ok);
+    unsafe { d.assume_init() }
 }
 
 #[test]
@@ -113,32 +159,13 @@ fn manifests_to_a_named_choice() {
         vec![-1.0, -1.0, 1.0, 1.0, 1.0, 1.0],
         vec![0.8, -0.8, -2.0, 0.6, 0.6, 0.6],
     ];
-    let cues: Vec<SatisficeCue> = tables
-        .iter()
-        .map(|t| SatisficeCue {
-            evaluate: Some(table),
-            user: (t as *const Vec<f64>).cast_mut().cast(),
-        })
-        .collect();
+    let cues = table_cues(&tables);
     unsafe {
         assert_eq!(satisfice_program_alternative_count(o.program), 6);
         assert_eq!(satisfice_program_cue_count(o.program), 4);
         let mut machine = null_mut();
         assert_eq!(satisfice_machine_new(&mut machine), SatisficeStatus::Ok);
-        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
-        let status = satisfice_machine_run(
-            machine,
-            o.program,
-            o.binding,
-            cues.as_ptr(),
-            4,
-            0,
-            0,
-            d.as_mut_ptr(),
-            null_mut(),
-        );
-        assert_eq!(status, SatisficeStatus::Ok);
-        let d = d.assume_init();
+        let d = run_ok(machine, &o, &cues);
         assert!(d.accepted);
         let chosen: Vec<&str> = std::slice::from_raw_parts(d.choice, d.choice_len)
             .iter()
@@ -181,20 +208,7 @@ fn manifests_to_a_named_choice() {
             evaluate: Some(failing),
             user: null_mut(),
         };
-        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
-        let status = satisfice_machine_run(
-            machine,
-            o.program,
-            o.binding,
-            bad.as_ptr(),
-            4,
-            0,
-            0,
-            d.as_mut_ptr(),
-            null_mut(),
-        );
-        assert_eq!(status, SatisficeStatus::Ok);
-        let d = d.assume_init();
+        let d = run_ok(machine, &o, &bad);
         assert!(!d.accepted);
         assert_eq!(
             CStr::from_ptr(d.reason_code).to_str().unwrap(),
@@ -500,16 +514,9 @@ fn a_rejection_says_which_requirement_the_last_choice_failed() {
         .replace("max_iterations = 1000000", "max_iterations = 10");
     let (name, text) = (cstr("repeating.toml"), cstr(&text));
     let tables: Vec<Vec<f64>> = vec![vec![2.0, 2.0, 1.0], vec![0.0, 0.0, 0.0]];
-    let cues: Vec<SatisficeCue> = tables
-        .iter()
-        .map(|t| SatisficeCue {
-            evaluate: Some(table),
-            user: (t as *const Vec<f64>).cast_mut().cast(),
-        })
-        .collect();
+    let cues = table_cues(&tables);
     unsafe {
-        let (mut catalog, mut program, mut binding, mut machine) =
-            (null_mut(), null_mut(), null_mut(), null_mut());
+        let (mut catalog, mut machine) = (null_mut(), null_mut());
         assert_eq!(
             satisfice_catalog_from_texts(
                 &name.as_ptr(),
@@ -520,32 +527,9 @@ fn a_rejection_says_which_requirement_the_last_choice_failed() {
             ),
             SatisficeStatus::Ok
         );
-        let id = cstr("stuck");
-        assert_eq!(
-            satisfice_catalog_compile(catalog, id.as_ptr(), &mut program, null_mut()),
-            SatisficeStatus::Ok
-        );
-        let names: Vec<CString> = ["/score", "/noise"].map(cstr).into();
-        let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
-        assert_eq!(
-            satisfice_program_bind(program, ptrs.as_ptr(), 2, &mut binding, null_mut()),
-            SatisficeStatus::Ok
-        );
+        let o = compiled(catalog, "stuck", &["/score", "/noise"]);
         assert_eq!(satisfice_machine_new(&mut machine), SatisficeStatus::Ok);
-        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
-        let status = satisfice_machine_run(
-            machine,
-            program,
-            binding,
-            cues.as_ptr(),
-            2,
-            0,
-            0,
-            d.as_mut_ptr(),
-            null_mut(),
-        );
-        assert_eq!(status, SatisficeStatus::Ok);
-        let d = d.assume_init();
+        let d = run_ok(machine, &o, &cues);
         assert!(!d.accepted);
         assert_eq!(
             CStr::from_ptr(d.reason_code).to_str().unwrap(),
@@ -557,8 +541,8 @@ fn a_rejection_says_which_requirement_the_last_choice_failed() {
             "a choice of 3 against the size requirement = 1"
         );
         satisfice_machine_free(machine);
-        satisfice_binding_free(binding);
-        satisfice_program_free(program);
-        satisfice_catalog_free(catalog);
+        satisfice_binding_free(o.binding);
+        satisfice_program_free(o.program);
+        satisfice_catalog_free(o.catalog);
     }
 }

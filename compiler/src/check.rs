@@ -220,11 +220,12 @@ fn finish(mut loaded: Loaded, validators: &Validators, shipped: Shipped) -> Chec
     let before = diagnostics.len();
     let workspace = resolve(input, &loaded.sources, &mut diagnostics);
     if unread {
-        let mut i = 0;
-        diagnostics.retain(|d| {
-            i += 1;
-            i <= before || d.code != Code::UnknownDecision
-        });
+        let resolved = diagnostics.split_off(before);
+        diagnostics.extend(
+            resolved
+                .into_iter()
+                .filter(|d| d.code != Code::UnknownDecision),
+        );
     }
     // The built-in decisions on the built-in libraries are known clean (tests/shipped.rs);
     // on a library of the user's they are linted like the user's own decisions.

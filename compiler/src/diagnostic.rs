@@ -933,12 +933,17 @@ pub fn is_invisible(c: char) -> bool {
 /// (`\u{1b}`), so a name or message from a file can neither drive the terminal (colours, OSC
 /// titles, clearing the screen) nor reorder what is shown around it.
 pub fn printable(text: &str) -> std::borrow::Cow<'_, str> {
-    if !text.chars().any(is_control) {
+    escaped(text, is_control)
+}
+
+/// `text` with every character `hide` picks written as an escape (`\u{200b}`).
+pub fn escaped(text: &str, hide: impl Fn(char) -> bool) -> std::borrow::Cow<'_, str> {
+    if !text.chars().any(&hide) {
         return std::borrow::Cow::Borrowed(text);
     }
     let mut out = String::with_capacity(text.len() + 8);
     for c in text.chars() {
-        if is_control(c) {
+        if hide(c) {
             out.push_str(&format!("\\u{{{:x}}}", u32::from(c)));
         } else {
             out.push(c);

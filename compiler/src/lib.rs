@@ -64,6 +64,7 @@ pub mod manifest;
 pub mod model;
 pub mod output;
 pub mod progress;
+pub mod quality;
 pub mod resolve;
 pub mod schema;
 pub mod search;

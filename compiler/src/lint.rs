@@ -648,11 +648,7 @@ fn gives_up(
     let quality = &dec.gap.requirements.quality;
     let validities = progress::has_validities(&dec.gap);
     let choices: [&crate::model::Choice; 7] = std::array::from_fn(|i| &s.slots[i].choice);
-    let moves = progress::of_steps(
-        std::array::from_fn(|i| Some(&steps[i])),
-        validities,
-        progress::size_rejects(&choices),
-    );
+    let moves = progress::of_assembly(&choices, validities);
     if quality.is_empty() || moves != Progress::GivesUp {
         return;
     }

@@ -2,8 +2,9 @@
 //!
 //! Requirement reasoning says which sizes an assembly can accept; it does not say whether the
 //! loop gets anywhere once ACCEPT says no. This module classifies each UPDATE_ALTERNATIVES and
-//! UPDATE_CUES step by what it does to the next iteration ([`Motion`]) and an assembly by the
-//! two together ([`Progress`]). Selection prefers assemblies that move on (among admissible
+//! UPDATE_CUES step by what it does to the next iteration ([`Motion`]), TAKE by what it does on
+//! its own choice again ([`Retake`]), and an assembly by those together with whether ACCEPT
+//! can reject a choice for its size alone ([`Progress`]). Selection prefers assemblies that move on (among admissible
 //! ones, before the widest set of sizes), and `check` warns when the selected one gives up
 //! while the gap has quality thresholds (`lint::gives-up`) or repeats itself
 //! (`lint::no-progress`). The analysis is static: it reads the lowered steps, never data.
@@ -33,8 +34,8 @@ pub enum Motion {
 }
 
 /// What a whole assembly does after a rejected iteration, worst first. Repeating is worse
-/// than giving up: it ends the same way (rejected), only after every iteration the limit
-/// allows.
+/// than giving up: both end rejected, a repeating loop only after a second iteration (or, with
+/// cues that do not promise to repeat, at the iteration limit).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Progress {
     /// ACCEPT can reject a choice for its size alone (TAKE can take more, or fewer, than
@@ -43,7 +44,8 @@ pub enum Progress {
     /// on to worse ones. Ranked below every other level: a decision that ends rejected at
     /// least does not pass a worse choice off as the best.
     DropsBest,
-    /// Every iteration repeats the first, so a rejected choice is rejected until the limit.
+    /// Every iteration repeats the first, so a rejected choice is rejected again (the machine
+    /// rejects the decision as `repeats` once it sees that).
     Repeats,
     /// The second iteration has no alternatives or no cues: one rejection ends the decision.
     GivesUp,
@@ -65,7 +67,7 @@ impl Progress {
             Progress::DropsBest => {
                 "drops the best choice when it has the wrong size, and goes on to worse ones"
             }
-            Progress::Repeats => "repeats the same iteration until the limit",
+            Progress::Repeats => "repeats the same iteration, so it ends rejected",
             Progress::GivesUp => "gives up (no alternatives or no cues are left)",
             Progress::Changes => "changes the alternatives or cues, as the data decide",
             Progress::Narrows => "narrows the rejected choice down on the same cues",
@@ -214,6 +216,7 @@ pub fn upper_bound(
             .as_ref()
             .map_or(Motion::Unknown, |s| motion(s, validities))
     };
+    // The most any TAKE allows (one that narrows), and no size rejection yet.
     progress(
         motion_of(alternatives),
         motion_of(cues),

@@ -3,14 +3,17 @@
 //! The policy, deterministic and documented in README.md:
 //!
 //! 1. Every slot starts with its candidates: the pinned component with each combination of
-//!    its open parameters, or, for a hole (`"?"`), every choice of the library. Within a slot,
-//!    candidates are in library order, each parameter's default first.
+//!    its open (`"?"`) parameters, the others as set or at their declared defaults, or, for a
+//!    hole (`"?"`), every choice of the library. Within a slot, candidates are in library
+//!    order, each parameter's default first.
 //! 2. Preferences apply in the order written, strongest first. Each narrows its slot to the
 //!    candidates it matches, but only if some admissible assembly remains; otherwise it is
 //!    skipped (and linted as unmatched).
 //! 3. Of what is left, the admissible assemblies that make the most progress after a rejected
 //!    iteration win ([`crate::progress::Progress`]: moving on to the next-best choice beats
-//!    changing in ways the data decide, which beats repeating, which beats giving up).
+//!    narrowing the rejected choice, which beats changing in ways the data decide, which
+//!    beats giving up, which beats repeating; lowest is dropping a choice rejected for its
+//!    size alone, which may pass a worse one off as the best).
 //! 4. Of those, the ones whose set of acceptable sizes S is largest win (S always lies within
 //!    the requirement, so this picks the least strict: `size` under `leq 3` accepts 1 to 3,
 //!    not only 3); among those, the first in slot order, so every slot gets the earliest

@@ -290,7 +290,7 @@ impl From<Event<'_>> for TraceEvent {
 /// by [`Trace::new`] records every event; one made by [`Trace::bounded`] records the events
 /// of the entry decision's first iterations only (and the entry decision's `finish`), so its
 /// memory does not grow with the iteration count, and counts the iterations it left out.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Trace {
     /// The events, in order.
@@ -308,6 +308,14 @@ pub struct Trace {
 
 fn is_zero(n: &u32) -> bool {
     *n == 0
+}
+
+/// Two traces are equal when they recorded the same events and left out as many iterations,
+/// whatever bound they were made with.
+impl PartialEq for Trace {
+    fn eq(&self, other: &Trace) -> bool {
+        self.events == other.events && self.omitted_iterations == other.omitted_iterations
+    }
 }
 
 impl Trace {

@@ -433,22 +433,13 @@ impl Cx<'_> {
         let Some(first) = name.chars().find(|&c| hidden(c)) else {
             return;
         };
-        let shown: String = name
-            .chars()
-            .map(|c| {
-                if hidden(c) {
-                    format!("\\u{{{:x}}}", u32::from(c))
-                } else {
-                    c.to_string()
-                }
-            })
-            .collect();
+        let shown = crate::diagnostic::escaped(name, hidden);
         let kind = if crate::diagnostic::is_invisible(first) {
             "an invisible character"
-        } else if first as u32 >= 0x200 {
-            "a bidirectional control"
-        } else {
+        } else if matches!(first, '\u{0}'..='\u{9f}') {
             "a control character"
+        } else {
+            "a bidirectional control"
         };
         let diag = Diagnostic::warning(
             Code::InvisibleCharacter,

@@ -1,0 +1,64 @@
+//! How good a choice is, by the measure of Payne, Bettman and Johnson (1988): its relative
+//! accuracy against the weighted additive rule (WADD) over the same cues, where 1 is as good
+//! as WADD's best alternative and 0 as good as a random one. The selection-quality harness
+//! (`benches/quality`) and the selection tests score picks with it; nothing else reads it yet.
+
+/// WADD's score of every alternative: the sum over cues of the cue's weight times its value,
+/// min-max normalised per cue so that units do not weigh (a cue whose values are all equal
+/// adds nothing). `columns[j][i]` is cue `j`'s value for alternative `i`.
+pub fn wadd_scores(columns: &[Vec<f64>], weights: &[f64]) -> Vec<f64> {
+    let n = columns.first().map_or(0, Vec::len);
+    let mut score = vec![0.0; n];
+    for (column, w) in columns.iter().zip(weights) {
+        let lo = column.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = column.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if hi > lo {
+            for (s, v) in score.iter_mut().zip(column) {
+                *s += w * (v - lo) / (hi - lo);
+            }
+        }
+    }
+    score
+}
+
+/// The relative accuracy of `choice` (alternatives by index) under `scores`: the mean score of
+/// its members, 0 at the mean of all alternatives (a random pick) and 1 at the best. An empty
+/// choice (a rejected decision) is 0; when every alternative scores the same, any choice is
+/// as good as WADD's, 1. Negative when the choice is worse than random.
+pub fn relative_accuracy(scores: &[f64], choice: &[usize]) -> f64 {
+    if choice.is_empty() || scores.is_empty() {
+        return 0.0;
+    }
+    let random = scores.iter().sum::<f64>() / scores.len() as f64;
+    let best = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if best <= random {
+        return 1.0;
+    }
+    let chosen = choice
+        .iter()
+        .map(|&i| scores.get(i).copied().unwrap_or(random))
+        .sum::<f64>()
+        / choice.len() as f64;
+    (chosen - random) / (best - random)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_best_is_one_the_mean_is_zero_and_units_do_not_weigh() {
+        // Cue 2 is in large units; normalised, both cues weigh as their weights say.
+        let scores = wadd_scores(
+            &[vec![0.0, 1.0, 2.0], vec![0.0, 500.0, 1000.0]],
+            &[1.0, 1.0],
+        );
+        assert_eq!(scores, [0.0, 1.0, 2.0]);
+        assert_eq!(relative_accuracy(&scores, &[2]), 1.0);
+        assert_eq!(relative_accuracy(&scores, &[1]), 0.0);
+        assert_eq!(relative_accuracy(&scores, &[0]), -1.0);
+        assert_eq!(relative_accuracy(&scores, &[1, 2]), 0.5);
+        assert_eq!(relative_accuracy(&scores, &[]), 0.0);
+        assert_eq!(relative_accuracy(&[3.0, 3.0], &[0]), 1.0);
+    }
+}
