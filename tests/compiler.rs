@@ -440,13 +440,21 @@ accept = "?"
     assert_eq!(ids[5], "take_best");
     assert_eq!(ids[6], "satisficing");
 
-    // A gap the library cannot meet is an error value, not a panic.
+    // A gap the library cannot meet is an error value, not a panic: the paper library alone
+    // has no TAKE that may take nothing (the literature's `take_k_best` with k = 0 does).
+    let paper = satisfice::compiler::check::check_texts_as(
+        &satisfice::compiler::shipped::LIBRARY[..1],
+        satisfice::compiler::syntax::limits::Limits::default(),
+        satisfice::compiler::check::Shipped::OnlyWhenNoneGiven,
+    )
+    .into_catalog()
+    .unwrap();
     let mut impossible = gap.clone();
     impossible.requirements.size = Some(satisfice::compiler::manifest::SizeRequirement {
         rel: SizeRelation::Eq,
         n: 0,
     });
-    let err = catalog
+    let err = paper
         .assemble("impossible", &impossible, &heuristic)
         .unwrap_err();
     assert!(chain(&err).contains("no assembly of the library"), "{err}");

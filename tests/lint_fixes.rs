@@ -6,6 +6,9 @@
 //! - "drop the preference": preference N of the message is removed;
 //! - "drop the cue from the gap": the cue the message names is removed from the gap.
 //!
+//! (`lint::size-unreachable` for thresholds the data cannot meet asks for another requirement
+//! or other data, not a pin: its fixture is not here.)
+//!
 //! The edited manifest (beside any other files of the fixture) must then check with no
 //! warning and no error.
 
@@ -94,6 +97,14 @@ fn every_lint_fix_applied_as_written_checks_clean() {
             "tests/data/lint/unused_cue/take_the_best.toml".into(),
         ],
         vec!["tests/data/selection/repeating.toml".into()],
+        vec![
+            "tests/data/lint/poor_choice/decision.toml".into(),
+            "tests/data/lint/poor_choice/data.toml".into(),
+        ],
+        vec![
+            "tests/data/lint/size_unreachable/decision.toml".into(),
+            "tests/data/lint/size_unreachable/data.toml".into(),
+        ],
     ];
     let dir = std::env::temp_dir().join(format!("satisfice-lint-fixes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

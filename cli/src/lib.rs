@@ -212,6 +212,10 @@ pub struct CompileArgs {
     /// Overwrite the output even if satisfice did not write it.
     #[arg(long)]
     pub force: bool,
+    /// Cue data to measure the open slots' candidates on (selection picks the most accurate,
+    /// then the least effort); the program keeps the decision's own alternatives.
+    #[arg(long, value_name = "FILE")]
+    pub data: Option<PathBuf>,
     /// `human`: a line on stderr saying what was written; `json`: that as a JSON object on
     /// stdout (diagnostics as JSON lines on stderr).
     #[arg(long, value_enum, default_value_t = Format::Human)]
@@ -513,6 +517,7 @@ type DataRun = (
     Vec<String>,
     satisfice_engine::OwnedDecision,
     satisfice_engine::Trace,
+    satisfice_compiler::catalog::Measurement,
 );
 
 /// The decision named on the command line, or a diagnostic.
@@ -613,13 +618,23 @@ fn run_enumerate(args: &EnumerateArgs, io: &mut Io<'_>) -> u8 {
 }
 
 fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
-    let checked = match load_for(&args.manifests, &args.decision, io) {
+    let checked = match load(&args.manifests, args.data.as_deref(), io) {
         Ok(c) => c,
         Err(code) => return code,
     };
+    if let Err(diag) = find_decision(&checked, &args.decision) {
+        return io.fail(diag);
+    }
     let catalog = Catalog::new(&checked.workspace);
     // The artifact is data: host components are tied to implementations where it is loaded.
-    let compiled = match catalog.lower(&args.decision) {
+    let lowered = match &args.data {
+        Some(path) => match data_for(&checked, &args.decision, path) {
+            Ok(data) => catalog.lower_on(&args.decision, &data.item).map(|(l, _)| l),
+            Err(diag) => return io.fail(diag),
+        },
+        None => catalog.lower(&args.decision),
+    };
+    let compiled = match lowered {
         Ok(c) => c,
         Err(e) => return io.fail(assemble_diagnostic(&e)),
     };
@@ -696,41 +711,13 @@ fn run_on_data(
     traced: bool,
 ) -> Result<DataRun, Box<Diagnostic>> {
     let d = find_decision(checked, decision)?;
+    let data = data_for(checked, decision, data_path)?;
     let name = data_path.display().to_string();
-    // The data file was loaded with the manifests, perhaps under another spelling of its path.
-    let file = checked.sources.find_path(data_path);
-    let data = checked
-        .workspace
-        .data
-        .iter()
-        .find(|x| Some(x.file) == file)
-        .ok_or_else(|| {
-            Box::new(
-                Diagnostic::error(Code::BadCueData, format!("`{name}` holds no cue data"))
-                    .help("pass a `kind = \"data\"` manifest"),
-            )
-        })?;
-    if data.item.decision != decision {
-        return Err(Box::new(
-            Diagnostic::error(
-                Code::BadCueData,
-                format!(
-                    "`{name}` is data for `{}`, not `{decision}`",
-                    data.item.decision
-                ),
-            )
-            .help(format!(
-                "run `{}` with it, or pass data for `{decision}`",
-                data.item.decision
-            )),
-        ));
-    }
     let catalog = Catalog::new(&checked.workspace);
-    let compiled = match &data.item.alternatives {
-        Some(list) => catalog.compile_with_alternatives(decision, list.clone()),
-        None => catalog.compile(decision),
-    }
-    .map_err(|e| Box::new(assemble_diagnostic(&e)))?;
+    // Open slots are measured on the run's own data.
+    let (compiled, measurement) = catalog
+        .compile_on(decision, &data.item)
+        .map_err(|e| Box::new(assemble_diagnostic(&e)))?;
     let mut cues = satisfice_compiler::data::DataCues::new(&d.item.gap, &data.item);
     let binding = cues.bind(&compiled.program).map_err(|e| {
         Box::new(
@@ -761,7 +748,48 @@ fn run_on_data(
         )
     }
     .owned();
-    Ok((compiled, alternatives, outcome, trace))
+    Ok((compiled, alternatives, outcome, trace, measurement))
+}
+
+/// The data manifest loaded from `data_path`, which must be data for `decision`.
+fn data_for<'c>(
+    checked: &'c Checked,
+    decision: &str,
+    data_path: &std::path::Path,
+) -> Result<
+    &'c satisfice_compiler::resolve::Located<satisfice_compiler::manifest::DataManifest>,
+    Box<Diagnostic>,
+> {
+    let name = data_path.display().to_string();
+    // The data file was loaded with the manifests, perhaps under another spelling of its path.
+    let file = checked.sources.find_path(data_path);
+    let data = checked
+        .workspace
+        .data
+        .iter()
+        .find(|x| Some(x.file) == file)
+        .ok_or_else(|| {
+            Box::new(
+                Diagnostic::error(Code::BadCueData, format!("`{name}` holds no cue data"))
+                    .help("pass a `kind = \"data\"` manifest"),
+            )
+        })?;
+    if data.item.decision != decision {
+        return Err(Box::new(
+            Diagnostic::error(
+                Code::BadCueData,
+                format!(
+                    "`{name}` is data for `{}`, not `{decision}`",
+                    data.item.decision
+                ),
+            )
+            .help(format!(
+                "run `{}` with it, or pass data for `{decision}`",
+                data.item.decision
+            )),
+        ));
+    }
+    Ok(data)
 }
 
 /// The entry gap's cue names, by index (meta cues included: the engine's indices count them).
@@ -783,7 +811,7 @@ fn run_run(args: &RunArgs, io: &mut Io<'_>) -> u8 {
         Err(code) => return code,
     };
     match run_on_data(&checked, &args.decision, &args.data, args.seed, false) {
-        Ok((compiled, names, outcome, _)) => {
+        Ok((compiled, names, outcome, _, _)) => {
             warnings_about(&checked, &decisions_of(&compiled.selections), io);
             let cues = gap_cue_names(&compiled.program);
             let r = report::RunReport::new(&args.decision, args.seed, &names, &cues, &outcome);
@@ -805,18 +833,29 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
     };
     let catalog = Catalog::new(&checked.workspace);
     let lib = catalog.library();
-    let (compiled, run) = match &args.data {
+    let (compiled, run, measurement) = match &args.data {
         Some(path) => match run_on_data(&checked, &args.decision, path, args.seed, true) {
-            Ok((compiled, names, outcome, trace)) => {
+            Ok((compiled, names, outcome, trace, measurement)) => {
                 let program = compiled.program.into_program();
-                (compiled.selections, Some((names, outcome, trace, program)))
+                (
+                    compiled.selections,
+                    Some((names, outcome, trace, program)),
+                    Some(measurement),
+                )
             }
             Err(diag) => return io.fail(diag),
         },
-        // Without data nothing runs, so host components need no implementation.
-        None => match catalog.lower(&args.decision) {
-            Ok(l) => (l.selections, None),
-            Err(e) => return io.fail(assemble_diagnostic(&e)),
+        // Without data nothing runs, so host components need no implementation; a decision
+        // with a sample is measured on it.
+        None => match catalog.sample(&args.decision) {
+            Some(sample) => match catalog.lower_on(&args.decision, sample) {
+                Ok((l, m)) => (l.selections, None, Some(m)),
+                Err(e) => return io.fail(assemble_diagnostic(&e)),
+            },
+            None => match catalog.lower(&args.decision) {
+                Ok(l) => (l.selections, None, None),
+                Err(e) => return io.fail(assemble_diagnostic(&e)),
+            },
         },
     };
     warnings_about(&checked, &decisions_of(&compiled), io);
@@ -840,6 +879,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
         admissible,
         admissible_with_pins,
         selections: report::selection_reports(lib, &decisions),
+        measurement: measurement.as_ref().map(report::MeasurementReport::new),
         run: run
             .as_ref()
             .map(|(names, outcome, trace, program)| report::ExplainRun {
@@ -860,6 +900,9 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
             d.item.id
         );
         text.push_str(&report::render_selection(&report.selections));
+        if let Some(m) = &report.measurement {
+            text.push_str(&m.render());
+        }
         if let (Some((names, _, trace, program)), Some(r)) = (&run, &report.run) {
             text.push_str(&format!("\nrun with seed {}\n", args.seed));
             text.push_str(&report::render_trace(program, names, trace));

@@ -488,6 +488,7 @@ fn why_text(why: Why, d: &DecisionManifest) -> String {
                 .unwrap_or_default()
         ),
         Why::Default => "most progress, then widest admissible, first in library order".to_owned(),
+        Why::Measured => "scored best on the data (accuracy, then effort)".to_owned(),
     }
 }
 
@@ -684,9 +685,108 @@ pub struct ExplainReport {
     pub admissible_with_pins: u64,
     /// How each decision of the program (the entry first) was assembled.
     pub selections: Vec<SelectionReport>,
+    /// How selection used data (given with `--data`, or the decision's sample), if any.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measurement: Option<MeasurementReport>,
     /// The run on data, if data was given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub run: Option<ExplainRun>,
+}
+
+/// How selection used data: the entry decision's assemblies measured on it, or why not.
+#[derive(Clone, Debug, Serialize, schemars::JsonSchema)]
+pub struct MeasurementReport {
+    /// `measured`, `not_needed` (every slot had one candidate) or `unusable` (the data cannot
+    /// be a sample; selection used the static order).
+    pub status: String,
+    /// The selected assembly's mean relative accuracy against the weighted additive rule.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accuracy: Option<f64>,
+    /// Its mean effort per run, in elementary information operations.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub effort: Option<f64>,
+    /// The share of its runs that ended accepted.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub accepted: Option<f64>,
+    /// Admissible assemblies selection chose among (preferences applied).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub admissible: Option<usize>,
+    /// Admissible assemblies measured (before preferences).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub measured: Option<usize>,
+    /// Behaviour classes run, one assembly of each.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub evaluated: Option<usize>,
+    /// Runs per class: the data and its bootstrap copies.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub runs: Option<usize>,
+    /// Why the data could not be used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+}
+
+impl MeasurementReport {
+    /// The report of a measurement.
+    pub fn new(m: &satisfice_compiler::catalog::Measurement) -> MeasurementReport {
+        use satisfice_compiler::catalog::Measurement;
+        let mut r = MeasurementReport {
+            status: String::new(),
+            accuracy: None,
+            effort: None,
+            accepted: None,
+            admissible: None,
+            measured: None,
+            evaluated: None,
+            runs: None,
+            reason: None,
+        };
+        match m {
+            Measurement::NotNeeded => r.status = "not_needed".into(),
+            Measurement::Unusable(e) => {
+                r.status = "unusable".into();
+                r.reason = Some(e.clone());
+            }
+            Measurement::Measured(m) => {
+                r.status = "measured".into();
+                r.accuracy = Some(m.score.accuracy);
+                r.effort = Some(m.score.effort);
+                r.accepted = Some(m.score.accepted);
+                r.admissible = Some(m.admissible);
+                r.measured = Some(m.measured);
+                r.evaluated = Some(m.evaluated);
+                r.runs = Some(m.runs);
+            }
+        }
+        r
+    }
+
+    /// The report in words, one line.
+    pub fn render(&self) -> String {
+        match self.status.as_str() {
+            "measured" => format!(
+                "selection measured on the data: relative accuracy {:.3} against the weighted additive rule, {:.1} elementary operations per run, {:.0}% of runs accepted; the best of {} admissible assemblies{} ({} measured in {} behaviour classes, {} runs each)\n",
+                self.accuracy.unwrap_or(0.0),
+                self.effort.unwrap_or(0.0),
+                100.0 * self.accepted.unwrap_or(0.0),
+                self.admissible.unwrap_or(0),
+                if self.admissible == self.measured {
+                    ""
+                } else {
+                    " under the preferences"
+                },
+                self.measured.unwrap_or(0),
+                self.evaluated.unwrap_or(0),
+                self.runs.unwrap_or(0),
+            ),
+            "unusable" => format!(
+                "selection without data: {}\n",
+                self.reason
+                    .as_deref()
+                    .unwrap_or("the data cannot be a sample")
+            ),
+            _ => String::new(),
+        }
+    }
 }
 
 /// The run part of [`ExplainReport`].
@@ -877,5 +977,5 @@ pub enum RunOrExplain {
     /// `satisfice run --format json`.
     Run(RunReport),
     /// `satisfice explain --format json`.
-    Explain(ExplainReport),
+    Explain(Box<ExplainReport>),
 }

@@ -20,9 +20,9 @@ use satisfice_engine::ValidProgram;
 use satisfice_engine::components::{self, Scratch};
 use satisfice_engine::program::{
     Accept, Aggregate, AlternativesSpec, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy,
-    EliminateCount, EmptyReason, KeepPolicy, Limit, Order, Program, QualityRel, SignedPolicy,
-    SizeRel, Step, SubProgram, SubProgramId, Take, TakeCount, Transition, UpdateAlternatives,
-    UpdateCues,
+    EliminateCount, EmptyReason, KeepPolicy, Limit, Order, Program, QualityRel, Screen,
+    SignedPolicy, SizeRel, Step, SubProgram, SubProgramId, Take, TakeCount, Transition,
+    UpdateAlternatives, UpdateCues,
 };
 
 use crate::diagnostic::{Code, Diagnostic};
@@ -235,8 +235,37 @@ fn take(t: Take) -> Result<String, Box<Diagnostic>> {
                 "Take::EliminateWorst {{ n: {n}, random_ties: {random_ties}, force_take: {force_take} }}"
             )
         }
+        Take::KBest {
+            k,
+            screen: sc,
+            random_ties,
+        } => format!(
+            "Take::KBest {{ k: {k}, screen: {}, random_ties: {random_ties} }}",
+            screen(sc)
+        ),
+        Take::Screen(sc) => format!("Take::Screen({})", screen(sc)),
         _ => return Err(unsupported("take")),
     })
+}
+
+/// A screen as the generated code names it (by path: the module's imports predate it).
+fn screen(s: Screen) -> &'static str {
+    match s {
+        Screen::None => "engine::program::Screen::None",
+        Screen::Conjunctive => "engine::program::Screen::Conjunctive",
+        Screen::Disjunctive => "engine::program::Screen::Disjunctive",
+    }
+}
+
+fn size_rel(rel: SizeRel) -> &'static str {
+    match rel {
+        SizeRel::Eq => "Eq",
+        SizeRel::Neq => "Neq",
+        SizeRel::Lt => "Lt",
+        SizeRel::Leq => "Leq",
+        SizeRel::Gt => "Gt",
+        SizeRel::Geq => "Geq",
+    }
 }
 
 fn accept(a: Accept) -> Result<String, Box<Diagnostic>> {
@@ -244,15 +273,13 @@ fn accept(a: Accept) -> Result<String, Box<Diagnostic>> {
         Accept::Always => "Accept::Always".to_owned(),
         Accept::Satisficing => "Accept::Satisficing".to_owned(),
         Accept::Size { rel, n } => {
-            let rel = match rel {
-                SizeRel::Eq => "Eq",
-                SizeRel::Neq => "Neq",
-                SizeRel::Lt => "Lt",
-                SizeRel::Leq => "Leq",
-                SizeRel::Gt => "Gt",
-                SizeRel::Geq => "Geq",
-            };
-            format!("Accept::Size {{ rel: SizeRel::{rel}, n: {n} }}")
+            format!("Accept::Size {{ rel: SizeRel::{}, n: {n} }}", size_rel(rel))
+        }
+        Accept::Thresholds { rel, n } => {
+            format!(
+                "Accept::Thresholds {{ rel: SizeRel::{}, n: {n} }}",
+                size_rel(rel)
+            )
         }
         _ => return Err(unsupported("accept")),
     })
@@ -579,6 +606,13 @@ impl Writer<'_> {
                     self.line(&format!(
                         "{pad}f.order(x, {}, {e_is_m}, {fused_expr});",
                         order(o)?
+                    ));
+                }
+                Step::Take(t @ (Take::KBest { .. } | Take::Screen(_))) => {
+                    known.taken = None;
+                    self.line(&format!(
+                        "{pad}f.take_screened(x, {}, &D{i}_QUALITY);",
+                        take(t)?
                     ));
                 }
                 Step::Take(t) => {

@@ -10,8 +10,8 @@
 use satisfice_engine::SubProgramId;
 use satisfice_engine::program::{
     Accept, Aggregate, Assess, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy, EliminateCount,
-    KeepPolicy, Limit, Order, SignedPolicy, SizeRel, Step, Take, TakeCount, UpdateAlternatives,
-    UpdateCues,
+    KeepPolicy, Limit, Order, Screen, SignedPolicy, SizeRel, Step, Take, TakeCount,
+    UpdateAlternatives, UpdateCues,
 };
 
 use crate::manifest::{ParamValue, Slot};
@@ -292,15 +292,7 @@ pub const BUILTINS: &[Builtin] = &[
         nested: false,
         lower: |a| {
             Some(Step::Accept(Accept::Size {
-                rel: match a.symbol("relation")? {
-                    "eq" => SizeRel::Eq,
-                    "neq" => SizeRel::Neq,
-                    "lt" => SizeRel::Lt,
-                    "leq" => SizeRel::Leq,
-                    "gt" => SizeRel::Gt,
-                    "geq" => SizeRel::Geq,
-                    _ => return None,
-                },
+                rel: size_rel(a.symbol("relation")?)?,
                 n: a.count("n")?,
             }))
         },
@@ -378,4 +370,66 @@ pub const BUILTINS: &[Builtin] = &[
         nested: false,
         lower: |_| Some(Step::Take(Take::EliminateByAspects)),
     },
+    Builtin {
+        id: "take_k_best",
+        slot: Slot::Take,
+        params: &["k", "screen", "random_ties"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Take(Take::KBest {
+                k: a.count("k")?,
+                screen: screen(a.symbol("screen")?)?,
+                random_ties: a.boolean("random_ties")?,
+            }))
+        },
+    },
+    Builtin {
+        id: "conjunctive",
+        slot: Slot::Take,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Take(Take::Screen(Screen::Conjunctive))),
+    },
+    Builtin {
+        id: "disjunctive",
+        slot: Slot::Take,
+        params: &[],
+        nested: false,
+        lower: |_| Some(Step::Take(Take::Screen(Screen::Disjunctive))),
+    },
+    Builtin {
+        id: "thresholds",
+        slot: Slot::Accept,
+        params: &["relation", "n"],
+        nested: false,
+        lower: |a| {
+            Some(Step::Accept(Accept::Thresholds {
+                rel: size_rel(a.symbol("relation")?)?,
+                n: a.count("n")?,
+            }))
+        },
+    },
 ];
+
+/// A screen by its parameter value.
+fn screen(s: &str) -> Option<Screen> {
+    match s {
+        "none" => Some(Screen::None),
+        "conjunctive" => Some(Screen::Conjunctive),
+        "disjunctive" => Some(Screen::Disjunctive),
+        _ => None,
+    }
+}
+
+/// A size relation by its parameter value.
+fn size_rel(s: &str) -> Option<SizeRel> {
+    match s {
+        "eq" => Some(SizeRel::Eq),
+        "neq" => Some(SizeRel::Neq),
+        "lt" => Some(SizeRel::Lt),
+        "leq" => Some(SizeRel::Leq),
+        "gt" => Some(SizeRel::Gt),
+        "geq" => Some(SizeRel::Geq),
+        _ => None,
+    }
+}

@@ -34,7 +34,10 @@ use satisfice_engine::host::{Component, Components};
 use satisfice_engine::{Program, ProgramError, ValidProgram};
 
 use crate::lower::{self, LowerError, Lowerable};
-use crate::manifest::{DecisionManifest, Gap, Heuristic, SizeRelation, SizeRequirement};
+use crate::manifest::{
+    DataManifest, DecisionManifest, Gap, Heuristic, SizeRelation, SizeRequirement,
+};
+use crate::measure::{MeasureError, Measured, Sample, measure};
 use crate::model::{Candidates, Library};
 use crate::resolve::Workspace;
 use crate::select::{Plan, SelectError, Selection, select};
@@ -59,6 +62,8 @@ pub enum AssembleError {
     Cycle(Vec<String>),
     /// A meta-decision (one whose alternatives are its caller's cues) cannot be the entry.
     MetaEntry(String),
+    /// Selection with data could not measure the assemblies.
+    Measure(MeasureError),
     /// The lowered program does not validate. `satisfice check` rules out every cause a
     /// manifest can have, so this is a bug.
     Invalid(ProgramError),
@@ -85,6 +90,7 @@ impl AssembleError {
             AssembleError::Cycle(_) => Code::HoleCycle,
             AssembleError::MetaEntry(_) => Code::MetaDecision,
             AssembleError::Invalid(_) => Code::InvalidProgram,
+            AssembleError::Measure(_) => Code::BadCueData,
         }
     }
 }
@@ -106,6 +112,7 @@ impl std::fmt::Display for AssembleError {
                 "`{d}` is a meta-decision: it chooses cues for the decision that runs it, and cannot run on its own"
             ),
             AssembleError::Invalid(_) => f.write_str("the compiled program does not validate"),
+            AssembleError::Measure(e) => write!(f, "selection with data failed: {e}"),
             AssembleError::MissingComponent { id, message } => {
                 write!(f, "host component `{id}`: {message}")
             }
@@ -194,6 +201,32 @@ pub struct Catalog {
     candidates: Mutex<HashMap<SizeKey, Arc<Candidates>>>,
     /// The host components' implementations.
     components: Components,
+    /// Each decision's sample (a data manifest with `sample = true`), which selection is
+    /// measured on whenever the decision is compiled.
+    samples: BTreeMap<String, DataManifest>,
+}
+
+/// What selection with data did for a decision.
+#[derive(Clone, Debug)]
+pub enum Measurement {
+    /// Every slot has a single candidate: there was nothing to choose.
+    NotNeeded,
+    /// The assemblies were measured on the data.
+    Measured(Box<Measured>),
+    /// The data cannot be a sample (its alternatives come from the host, or a value is not a
+    /// number), or no admissible assembly can run here (host components without their
+    /// implementations): selection used the static order. Says why.
+    Unusable(String),
+}
+
+impl Measurement {
+    /// The measurement, when one was made.
+    pub fn measured(&self) -> Option<&Measured> {
+        match self {
+            Measurement::Measured(m) => Some(m),
+            _ => None,
+        }
+    }
 }
 
 impl Catalog {
@@ -208,7 +241,28 @@ impl Catalog {
                 .collect(),
             candidates: Mutex::new(HashMap::new()),
             components: Components::new(),
+            samples: ws.data.iter().filter(|d| d.item.sample).fold(
+                BTreeMap::new(),
+                |mut samples, d| {
+                    samples
+                        .entry(d.item.decision.clone())
+                        .or_insert_with(|| d.item.clone());
+                    samples
+                },
+            ),
         }
+    }
+
+    /// A decision by id, or the error that it is unknown.
+    fn decision_or_error(&self, id: &str) -> Result<&DecisionManifest, AssembleError> {
+        self.decisions
+            .get(id)
+            .ok_or_else(|| AssembleError::UnknownDecision(id.to_owned()))
+    }
+
+    /// The sample of a decision (its data manifest with `sample = true`), if it has one.
+    pub fn sample(&self, id: &str) -> Option<&DataManifest> {
+        self.samples.get(id)
     }
 
     /// Registers the implementation of host component `id` (replacing one registered
@@ -280,6 +334,82 @@ impl Catalog {
         select(&self.library, &plan, heuristic)
     }
 
+    /// Selects the assembly of a heuristic for a gap by measuring the admissible assemblies
+    /// on a sample of cue values ([`crate::measure`]): the best under the heuristic's
+    /// objective, ties in the static order.
+    pub fn select_measured(
+        &self,
+        gap: &Gap,
+        heuristic: &Heuristic,
+        sample: &Sample,
+    ) -> Result<Measured, AssembleError> {
+        let failed = |error| AssembleError::Select {
+            decision: "(measured)".into(),
+            error,
+        };
+        crate::select::requirement_of(gap).map_err(failed)?;
+        let candidates = self.candidates(gap.requirements.size).map_err(failed)?;
+        let plan =
+            Plan::with_candidates(&self.library, candidates, gap, heuristic).map_err(failed)?;
+        let narrowed = crate::select::narrow(&self.library, &plan, heuristic).map_err(failed)?;
+        // The meta-decisions the candidates run, each selected once.
+        let mut cache = HashMap::new();
+        for s in 0..7 {
+            for id in plan.slot(s).iter().filter_map(|c| c.nested.as_ref()) {
+                if cache.contains_key(id) {
+                    continue;
+                }
+                if let Some(d) = self.decisions.get(id)
+                    && let Ok(selection) = self.select(&d.gap, &d.heuristic)
+                {
+                    cache.insert(id.clone(), selection);
+                }
+            }
+        }
+        measure(
+            &self.library,
+            &plan,
+            &narrowed,
+            sample,
+            &heuristic.objective,
+            |selection| {
+                let lowered = self
+                    .lower_cached("measured", gap, heuristic.max_iterations, selection, &cache)
+                    .map_err(|e| e.to_string())?;
+                ValidProgram::with_components(lowered.program, &self.components)
+                    .map_err(|e| e.to_string())
+            },
+        )
+        .map_err(AssembleError::Measure)
+    }
+
+    /// [`Catalog::assemble`] with selection measured on a sample ([`Catalog::select_measured`]):
+    /// the program, the selections, and the measurement.
+    pub fn assemble_measured(
+        &self,
+        name: &str,
+        gap: &Gap,
+        heuristic: &Heuristic,
+        sample: &Sample,
+    ) -> Result<(Compiled, Measured), AssembleError> {
+        let measured = self
+            .select_measured(gap, heuristic, sample)
+            .map_err(|e| match e {
+                AssembleError::Select { error, .. } => AssembleError::Select {
+                    decision: name.to_owned(),
+                    error,
+                },
+                other => other,
+            })?;
+        let lowered = self.lower_from(
+            name,
+            gap,
+            heuristic.max_iterations,
+            measured.selection.clone(),
+        )?;
+        Ok((self.finish(lowered)?, measured))
+    }
+
     /// Assembles a program for a new gap and heuristic: selection for it and for every
     /// meta-decision it calls, then lowering. `name` names the entry sub-program.
     pub fn assemble(
@@ -291,47 +421,70 @@ impl Catalog {
         self.assemble_all(name, gap, heuristic).map(|c| c.program)
     }
 
-    /// Compiles a decision of the catalog.
+    /// Compiles a decision of the catalog: with selection measured on its sample when it has
+    /// one ([`Catalog::selection_on`]), else by the static order.
     pub fn compile(&self, id: &str) -> Result<Compiled, AssembleError> {
-        let d = self
-            .decisions
-            .get(id)
-            .ok_or_else(|| AssembleError::UnknownDecision(id.to_owned()))?;
-        self.assemble_all(id, &d.gap, &d.heuristic)
+        self.finish(self.lower(id)?)
     }
 
-    /// Selects and lowers a decision of the catalog without tying its host components to
-    /// implementations: the program as data (what `satisfice compile` writes).
-    pub fn lower(&self, id: &str) -> Result<Lowered, AssembleError> {
-        let d = self
-            .decisions
-            .get(id)
-            .ok_or_else(|| AssembleError::UnknownDecision(id.to_owned()))?;
-        self.lower_all(id, &d.gap, &d.heuristic)
-    }
-
-    /// Compiles a decision of the catalog with its gap's alternatives replaced.
-    pub fn compile_with_alternatives(
+    /// The selection of a decision measured on `data` (the data's alternatives, if it names
+    /// them, replace the gap's for the measurement), and what the measurement did. When the
+    /// heuristic leaves nothing open there is nothing to measure; data that cannot be a
+    /// sample leaves selection to the static order ([`Measurement::Unusable`]).
+    pub fn selection_on(
         &self,
         id: &str,
-        alternatives: Vec<String>,
-    ) -> Result<Compiled, AssembleError> {
-        let d = self
-            .decisions
-            .get(id)
-            .ok_or_else(|| AssembleError::UnknownDecision(id.to_owned()))?;
-        let mut gap = d.gap.clone();
-        gap.alternatives = crate::manifest::Alternatives::List(alternatives);
-        self.assemble_all(id, &gap, &d.heuristic)
+        data: &DataManifest,
+    ) -> Result<(Selection, Measurement), AssembleError> {
+        let d = self.decision_or_error(id)?;
+        let gap = gap_on(&d.gap, data);
+        let failed = |error| AssembleError::Select {
+            decision: id.to_owned(),
+            error,
+        };
+        crate::select::requirement_of(&gap).map_err(failed)?;
+        let candidates = self.candidates(gap.requirements.size).map_err(failed)?;
+        let plan =
+            Plan::with_candidates(&self.library, candidates, &gap, &d.heuristic).map_err(failed)?;
+        if (0..7).all(|s| plan.slot(s).len() <= 1) {
+            let selection = select(&self.library, &plan, &d.heuristic).map_err(failed)?;
+            return Ok((selection, Measurement::NotNeeded));
+        }
+        let unusable = |why: String| -> Result<(Selection, Measurement), AssembleError> {
+            let selection = select(&self.library, &plan, &d.heuristic).map_err(failed)?;
+            Ok((selection, Measurement::Unusable(why)))
+        };
+        match Sample::from_data(&gap, data) {
+            Ok(sample) => match self.select_measured(&gap, &d.heuristic, &sample) {
+                Ok(measured) => Ok((
+                    measured.selection.clone(),
+                    Measurement::Measured(Box::new(measured)),
+                )),
+                Err(AssembleError::Select { error, .. }) => Err(failed(error)),
+                Err(AssembleError::Measure(e)) => unusable(e.to_string()),
+                Err(other) => Err(other),
+            },
+            Err(e) => unusable(e.to_string()),
+        }
     }
 
-    fn assemble_all(
+    /// Compiles a decision of the catalog for a run on `data`: the data's alternatives, if it
+    /// names them, replace the gap's, and the selection is measured on the data
+    /// ([`Catalog::selection_on`]).
+    pub fn compile_on(
         &self,
-        name: &str,
-        gap: &Gap,
-        heuristic: &Heuristic,
-    ) -> Result<Compiled, AssembleError> {
-        let lowered = self.lower_all(name, gap, heuristic)?;
+        id: &str,
+        data: &DataManifest,
+    ) -> Result<(Compiled, Measurement), AssembleError> {
+        let d = self.decision_or_error(id)?;
+        let (selection, measurement) = self.selection_on(id, data)?;
+        let gap = gap_on(&d.gap, data);
+        let lowered = self.lower_from(id, &gap, d.heuristic.max_iterations, selection)?;
+        Ok((self.finish(lowered)?, measurement))
+    }
+
+    /// Ties a lowered program's host components to their implementations.
+    fn finish(&self, lowered: Lowered) -> Result<Compiled, AssembleError> {
         let program = ValidProgram::with_components(lowered.program, &self.components).map_err(
             |e| match e {
                 ProgramError::MissingComponent { id, message } => {
@@ -346,6 +499,55 @@ impl Catalog {
         })
     }
 
+    /// Selects and lowers a decision of the catalog without tying its host components to
+    /// implementations: the program as data (what `satisfice compile` writes).
+    pub fn lower(&self, id: &str) -> Result<Lowered, AssembleError> {
+        let d = self.decision_or_error(id)?;
+        match self.samples.get(id) {
+            Some(sample) => {
+                let (selection, _) = self.selection_on(id, sample)?;
+                self.lower_from(id, &d.gap, d.heuristic.max_iterations, selection)
+            }
+            None => self.lower_all(id, &d.gap, &d.heuristic),
+        }
+    }
+
+    /// [`Catalog::lower`] with the selection measured on `data` ([`Catalog::selection_on`]);
+    /// the program keeps the decision's own alternatives.
+    pub fn lower_on(
+        &self,
+        id: &str,
+        data: &DataManifest,
+    ) -> Result<(Lowered, Measurement), AssembleError> {
+        let d = self.decision_or_error(id)?;
+        let (selection, measurement) = self.selection_on(id, data)?;
+        Ok((
+            self.lower_from(id, &d.gap, d.heuristic.max_iterations, selection)?,
+            measurement,
+        ))
+    }
+
+    /// Compiles a decision of the catalog with its gap's alternatives replaced.
+    pub fn compile_with_alternatives(
+        &self,
+        id: &str,
+        alternatives: Vec<String>,
+    ) -> Result<Compiled, AssembleError> {
+        let d = self.decision_or_error(id)?;
+        let mut gap = d.gap.clone();
+        gap.alternatives = crate::manifest::Alternatives::List(alternatives);
+        self.assemble_all(id, &gap, &d.heuristic)
+    }
+
+    fn assemble_all(
+        &self,
+        name: &str,
+        gap: &Gap,
+        heuristic: &Heuristic,
+    ) -> Result<Compiled, AssembleError> {
+        self.finish(self.lower_all(name, gap, heuristic)?)
+    }
+
     /// Assembles a program for a gap from an assembly chosen by the caller (every slot's
     /// candidate given, nothing selected), with its meta-decisions selected as usual: how the
     /// tournament runs every assembly of a library. `max_iterations` bounds the entry
@@ -357,13 +559,8 @@ impl Catalog {
         selection: Selection,
         max_iterations: Option<u32>,
     ) -> Result<ValidProgram, AssembleError> {
-        let lowered = self.lower_from(name, gap, max_iterations, selection)?;
-        ValidProgram::with_components(lowered.program, &self.components).map_err(|e| match e {
-            ProgramError::MissingComponent { id, message } => {
-                AssembleError::MissingComponent { id, message }
-            }
-            other => AssembleError::Invalid(other),
-        })
+        self.finish(self.lower_from(name, gap, max_iterations, selection)?)
+            .map(|c| c.program)
     }
 
     fn lower_all(
@@ -393,6 +590,20 @@ impl Catalog {
         max_iterations: Option<u32>,
         entry: Selection,
     ) -> Result<Lowered, AssembleError> {
+        self.lower_cached(name, gap, max_iterations, entry, &HashMap::new())
+    }
+
+    /// [`Catalog::lower_from`] with the selections of nested decisions taken from
+    /// `nested_cache` where it has them (selection with data lowers thousands of assemblies
+    /// that run the same meta-decisions).
+    fn lower_cached(
+        &self,
+        name: &str,
+        gap: &Gap,
+        max_iterations: Option<u32>,
+        entry: Selection,
+        nested_cache: &HashMap<String, Selection>,
+    ) -> Result<Lowered, AssembleError> {
         if matches!(&gap.alternatives, crate::manifest::Alternatives::From(s) if s.from == crate::manifest::AlternativesFrom::ParentCues)
         {
             return Err(AssembleError::MetaEntry(name.to_owned()));
@@ -412,16 +623,21 @@ impl Catalog {
                 if order.iter().any(|(n, _)| *n == id) {
                     continue;
                 }
-                let d = self
-                    .decisions
-                    .get(&id)
-                    .ok_or_else(|| AssembleError::UnknownDecision(id.clone()))?;
-                let selection =
-                    self.select(&d.gap, &d.heuristic)
-                        .map_err(|error| AssembleError::Select {
-                            decision: id.clone(),
-                            error,
-                        })?;
+                let selection = match nested_cache.get(&id) {
+                    Some(s) => s.clone(),
+                    None => {
+                        let d = self
+                            .decisions
+                            .get(&id)
+                            .ok_or_else(|| AssembleError::UnknownDecision(id.clone()))?;
+                        self.select(&d.gap, &d.heuristic).map_err(|error| {
+                            AssembleError::Select {
+                                decision: id.clone(),
+                                error,
+                            }
+                        })?
+                    }
+                };
                 order.push((id, selection));
             }
         }
@@ -456,6 +672,15 @@ impl Catalog {
             selections: order,
         })
     }
+}
+
+/// A gap with the alternatives of `data`, if it names them.
+fn gap_on(gap: &Gap, data: &DataManifest) -> Gap {
+    let mut gap = gap.clone();
+    if let Some(list) = &data.alternatives {
+        gap.alternatives = crate::manifest::Alternatives::List(list.clone());
+    }
+    gap
 }
 
 /// A cycle of meta-decision calls among selected decisions, as the decisions along it with

@@ -74,7 +74,7 @@ impl DataCues {
 /// A cue's values in the order of `alternatives` (NaN where one has none). Values given in
 /// that order (the usual case for generated data) are copied as they are; otherwise they are
 /// indexed by name once (the first value of a name given twice, as [`CueValues::get`]).
-fn column(alternatives: &[String], values: &CueValues) -> Vec<f64> {
+pub(crate) fn column(alternatives: &[String], values: &CueValues) -> Vec<f64> {
     if values.names_are(alternatives.iter().map(String::as_str)) {
         return values.values().to_vec();
     }

@@ -184,6 +184,14 @@ codes! {
     GivesUp => "lint::gives-up",
     /// A cue of the gap that the heuristic never uses.
     UnusedCue => "lint::unused-cue",
+    /// Measured on the decision's data, the assembly it gets is far less accurate than an
+    /// admissible one.
+    PoorChoice => "lint::poor-choice",
+    /// Run on a data file for the decision, the assembly it gets ends rejected because its
+    /// choice cannot get down (or up) to the size the gap asks for with the data's cues.
+    SizeUnreachable => "lint::size-unreachable",
+    /// Two data manifests claim to be a decision's sample.
+    TwoSamples => "resolve::two-samples",
     /// A preference that matches no admissible assembly.
     UnmatchedPreference => "lint::unmatched-preference",
     /// A component the engine has no implementation of.

@@ -61,6 +61,7 @@ pub mod export;
 pub mod lint;
 pub mod lower;
 pub mod manifest;
+pub mod measure;
 pub mod model;
 pub mod output;
 pub mod progress;

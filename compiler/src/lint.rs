@@ -263,13 +263,38 @@ fn lint_decision(
     let lib = catalog.library();
     let file = d.file;
     let dec = &d.item;
-    let selection = match catalog.select(&dec.gap, &dec.heuristic) {
+    let mut selection = match catalog.select(&dec.gap, &dec.heuristic) {
         Ok(s) => s,
         Err(e) => {
             diags.push(select_error(file, dec, &e, sources));
             return None;
         }
     };
+    // With data: the decision's sample decides its selection, and every data file for it
+    // shows whether the assembly it gets is far from the best.
+    for data in ws.data.iter().filter(|x| x.item.decision == dec.id) {
+        let Ok((measured_selection, measurement)) = catalog.selection_on(&dec.id, &data.item)
+        else {
+            continue;
+        };
+        // At most one data file is a decision's sample (`resolve::two-samples`).
+        let sample = data.item.sample;
+        if let Some(m) = measurement.measured() {
+            poor_choice(lib, file, dec, data, m, sample, sources, diags);
+        }
+        size_unreachable(
+            catalog,
+            file,
+            dec,
+            data,
+            &measured_selection,
+            sources,
+            diags,
+        );
+        if sample {
+            selection = measured_selection;
+        }
+    }
     for &i in &selection.unmatched {
         let path = Path::root().key("heuristic").key("prefer").index(i);
         diags.push(
@@ -296,6 +321,246 @@ fn lint_decision(
         unused_cues(lib, ws, file, dec, &selection, &steps, sources, diags);
     }
     Some(selection)
+}
+
+/// The fewest relative accuracy a pick may have while an admissible assembly reaches
+/// [`GOOD`] before `lint::poor-choice` says so.
+const POOR: f64 = 0.5;
+/// See [`POOR`].
+const GOOD: f64 = 0.8;
+
+/// An assembly in the library's names, slot by slot.
+fn assembly_name(lib: &Library, s: &Selection) -> String {
+    s.slots
+        .iter()
+        .map(|c| lib.describe(&c.choice))
+        .collect::<Vec<_>>()
+        .join("  ")
+}
+
+/// `lint::poor-choice`: measured on `data`, the assembly the decision gets (its measured pick
+/// when the data is its sample, the static pick otherwise) is below [`POOR`] while an
+/// admissible one reaches [`GOOD`]; names that one and the pins that get it.
+#[allow(clippy::too_many_arguments)]
+fn poor_choice(
+    lib: &Library,
+    file: FileId,
+    dec: &DecisionManifest,
+    data: &Located<crate::manifest::DataManifest>,
+    m: &crate::measure::Measured,
+    sample: bool,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let (gets, score) = if sample {
+        (&m.selection, m.score)
+    } else {
+        match &m.static_pick {
+            Some((s, x)) => (s, *x),
+            None => return,
+        }
+    };
+    let Some((best, best_score)) = &m.best else {
+        return;
+    };
+    if score.accuracy >= POOR || best_score.accuracy < GOOD {
+        return;
+    }
+    let pins: Vec<String> = (0..7)
+        .filter(|&i| best.slots[i].choice != gets.slots[i].choice)
+        .map(|i| {
+            format!(
+                "`{} = {}`",
+                Slot::ALL[i].as_str(),
+                lib.manifest_form(&best.slots[i].choice, &[])
+            )
+        })
+        .collect();
+    if pins.is_empty() {
+        return;
+    }
+    let data_name = sources
+        .get(data.file)
+        .map(|f| f.name().to_owned())
+        .unwrap_or_default();
+    let how = if sample {
+        "with its preferences and objective"
+    } else {
+        "compiled without data"
+    };
+    diags.push(
+        Diagnostic::warning(
+            Code::PoorChoice,
+            format!(
+                "`{}` {how} gets an assembly of relative accuracy {:.2} on `{data_name}`, while {} reaches {:.2}",
+                dec.id,
+                score.accuracy,
+                assembly_name(lib, best),
+                best_score.accuracy
+            ),
+        )
+        .at(
+            file,
+            span(sources, file, &Path::root().key("heuristic"), Part::Key),
+            format!("gets {}", assembly_name(lib, gets)),
+        )
+        .also(
+            data.file,
+            span(sources, data.file, &Path::root().key("decision"), Part::Value),
+            "measured on this data",
+        )
+        .help(format!(
+            "set {}; then the decision gets that assembly (or, to select on this data whenever the decision is compiled, give the data `sample = true`)",
+            pins.join(" and ")
+        )),
+    );
+}
+
+/// `lint::size-unreachable`: on `data`, the size the gap asks for cannot be reached: fewer
+/// alternatives meet every quality threshold than the smallest size it accepts, or the
+/// assembly the decision gets, run as `satisfice run --data` would (seed 0), ends rejected
+/// with a choice of a size the gap does not accept.
+fn size_unreachable(
+    catalog: &Catalog,
+    file: FileId,
+    dec: &DecisionManifest,
+    data: &Located<crate::manifest::DataManifest>,
+    selection: &Selection,
+    sources: &Sources,
+    diags: &mut Vec<Diagnostic>,
+) {
+    let mut gap = dec.gap.clone();
+    if let Some(list) = &data.item.alternatives {
+        gap.alternatives = Alternatives::List(list.clone());
+    }
+    let data_name = sources
+        .get(data.file)
+        .map(|f| f.name().to_owned())
+        .unwrap_or_default();
+    let size_path = Path::root().key("gap").key("requirements").key("size");
+    let warn = |message: String, label: String, help: &str| {
+        Diagnostic::warning(Code::SizeUnreachable, message)
+            .at(file, span(sources, file, &size_path, Part::Value), label)
+            .also(
+                data.file,
+                span(
+                    sources,
+                    data.file,
+                    &Path::root().key("decision"),
+                    Part::Value,
+                ),
+                "on this data",
+            )
+            .help(help)
+    };
+    let Some(required) = crate::model::required_sizes(&gap) else {
+        return;
+    };
+    let smallest = (1..128usize).find(|&k| required.contains(k));
+    let cues = crate::data::DataCues::new(&gap, &data.item);
+    let names = cues.alternatives.clone();
+    // Thresholds first: no assembly can take more alternatives that meet them than there are.
+    if let Some(k) = smallest
+        && !required.contains(0)
+        && !gap.requirements.quality.is_empty()
+    {
+        let value = |cue: &str, a: &str| {
+            data.item
+                .cues
+                .iter()
+                .find(|c| c.id == cue)
+                .and_then(|c| c.values.as_ref())
+                .and_then(|v| v.get(a))
+        };
+        let meeting = names
+            .iter()
+            .filter(|a| {
+                gap.requirements.quality.iter().all(|q| {
+                    // A drawn cue may meet it: only given values count against.
+                    let Some(v) = value(&q.cue, a) else {
+                        return true;
+                    };
+                    match q.rel {
+                        QualityRelation::Above => v > q.value,
+                        QualityRelation::AtLeast => v >= q.value,
+                        QualityRelation::Below => v < q.value,
+                        QualityRelation::AtMost => v <= q.value,
+                    }
+                })
+            })
+            .count();
+        if meeting < k {
+            diags.push(warn(
+                format!(
+                    "on `{data_name}`, only {meeting} of the {} alternatives of `{}` meet every quality threshold, fewer than the {k} it asks for: every run ends rejected",
+                    names.len(),
+                    dec.id
+                ),
+                format!("asks for at least {k}"),
+                "allow fewer in `[gap.requirements]` (`size = { rel = \"leq\", n = ... }`), or relax the thresholds",
+            ));
+            return;
+        }
+    }
+    let Ok(program) = catalog.assemble_selection(
+        &dec.id,
+        &gap,
+        selection.clone(),
+        dec.heuristic.max_iterations,
+    ) else {
+        return;
+    };
+    let mut cues = cues;
+    let Ok(binding) = cues.bind(&program) else {
+        return;
+    };
+    let mut dyn_cues = cues.as_dyn();
+    let mut machine = satisfice_engine::Machine::new();
+    let decision = machine.run(&program, &binding, &mut dyn_cues, 0);
+    let Some(unmet @ satisfice_engine::Unmet::Size { size, .. }) = decision.unmet else {
+        return;
+    };
+    if decision.accepted {
+        return;
+    }
+    // The cues that tell the alternatives apart at all.
+    let usable = gap
+        .cues
+        .iter()
+        .filter(|c| c.meta.is_none())
+        .filter(|c| {
+            data.item
+                .cues
+                .iter()
+                .find(|d| d.id == c.id)
+                .is_some_and(|d| match &d.values {
+                    Some(v) => {
+                        let mut values = v.values().iter().copied();
+                        let first = values.next();
+                        values.any(|x| Some(x) != first)
+                    }
+                    None => true,
+                })
+        })
+        .count();
+    let total = gap.cues.iter().filter(|c| c.meta.is_none()).count();
+    let text = unmet.describe(
+        |a| names.get(a as usize).cloned().unwrap_or_default(),
+        |c| {
+            gap.cues
+                .get(c as usize)
+                .map(|c| c.id.clone())
+                .unwrap_or_default()
+        },
+    );
+    diags.push(warn(
+        format!(
+            "on `{data_name}`, `{}` cannot reach the size it asks for: it ends rejected with {text}, and {usable} of its {total} cues tell the alternatives apart",
+            dec.id
+        ),
+        format!("a choice of {size} does not meet this"),
+        "set `take = \"take_k_best\"`; then exactly the size asked for is taken, ties broken by the cues and then declared order (or allow more sizes in `[gap.requirements]`)",
+    ));
 }
 
 fn select_error(

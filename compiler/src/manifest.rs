@@ -574,6 +574,30 @@ pub struct Heuristic {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(range(min = 1))]
     pub max_iterations: Option<u32>,
+    /// What selection with data optimises (README, "How the compiler picks an assembly"):
+    /// by default the highest relative accuracy, then the least effort.
+    #[serde(default, skip_serializing_if = "Objective::is_default")]
+    pub objective: Objective,
+}
+
+/// What selection with data optimises. Without `min_accuracy`: the highest relative accuracy
+/// against the weighted additive rule, then the least effort. With it: the least effort among
+/// the assemblies that reach it (the highest accuracy when none does).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Objective {
+    /// The relative accuracy an assembly must reach before its effort counts (0 is a random
+    /// pick, 1 as good as the weighted additive rule).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(range(min = -1.0, max = 1.0))]
+    pub min_accuracy: Option<f64>,
+}
+
+impl Objective {
+    /// Whether this is the default objective (nothing written).
+    pub fn is_default(&self) -> bool {
+        *self == Objective::default()
+    }
 }
 
 impl Heuristic {
@@ -648,6 +672,10 @@ pub struct DataManifest {
     /// Replaces the gap's alternatives for this run (every name must have values).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alternatives: Option<Vec<String>>,
+    /// Whether the data is the decision's sample: selection scores the open slots on it
+    /// whenever the decision is compiled, checked or run without other data.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub sample: bool,
     /// One entry per cue of the gap.
     #[schemars(length(min = 1))]
     pub cues: Vec<CueData>,

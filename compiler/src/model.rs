@@ -29,6 +29,15 @@ impl SizeSet {
     pub const ALL: SizeSet = SizeSet(u128::MAX);
     /// No size.
     pub const EMPTY: SizeSet = SizeSet(0);
+    /// Every size but 0.
+    pub const NON_EMPTY: SizeSet = SizeSet(u128::MAX - 1);
+
+    /// How many non-empty sizes the set holds: the measure of how strict an assembly is. An
+    /// empty choice says nothing, so a TAKE that may take nothing (a screen) is no less
+    /// strict for it than one that always takes something.
+    pub fn breadth(self) -> u32 {
+        self.and(SizeSet::NON_EMPTY).count()
+    }
 
     /// `{ k : k rel n }`, or `None` when `n` is larger than [`MAX_SIZE_BOUND`].
     pub fn relation(rel: Relation, n: u32) -> Option<SizeSet> {

@@ -124,7 +124,8 @@ pub fn drops_choice(step: &Step) -> bool {
 /// What TAKE does when it decides again on the same choice set and cues.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Retake {
-    /// Takes the same again: `take_best` (one, or all tied, of the best).
+    /// Takes the same again: `take_best` (one, or all tied, of the best), `take_k_best`, the
+    /// screens.
     Same,
     /// Drops some of them: `eliminate_worst`, `eliminate_by_aspects`.
     Drops,
@@ -135,7 +136,10 @@ pub enum Retake {
 /// How a lowered TAKE step decides again on the choice it took.
 pub fn retake(step: Option<&Step>) -> Retake {
     match step {
-        Some(Step::Take(Take::TakeBest { .. })) => Retake::Same,
+        // The k best of the k best, and a screen of what passed it, are the same again.
+        Some(Step::Take(Take::TakeBest { .. } | Take::KBest { .. } | Take::Screen(_))) => {
+            Retake::Same
+        }
         Some(Step::Take(Take::EliminateWorst { .. } | Take::EliminateByAspects)) => Retake::Drops,
         _ => Retake::Unknown,
     }

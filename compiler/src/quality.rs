@@ -1,7 +1,7 @@
 //! How good a choice is, by the measure of Payne, Bettman and Johnson (1988): its relative
 //! accuracy against the weighted additive rule (WADD) over the same cues, where 1 is as good
-//! as WADD's best alternative and 0 as good as a random one. The selection-quality harness
-//! (`benches/quality`) and the selection tests score picks with it; nothing else reads it yet.
+//! as WADD's best alternative and 0 as good as a random one. Selection with data ([`crate::measure`]) scores assemblies with
+//! it, and so do the selection-quality harness (`benches/quality`) and the selection tests.
 
 /// WADD's score of every alternative: the sum over cues of the cue's weight times its value,
 /// min-max normalised per cue so that units do not weigh (a cue whose values are all equal
@@ -26,11 +26,26 @@ pub fn wadd_scores(columns: &[Vec<f64>], weights: &[f64]) -> Vec<f64> {
 /// choice (a rejected decision) is 0; when every alternative scores the same, any choice is
 /// as good as WADD's, 1. Negative when the choice is worse than random.
 pub fn relative_accuracy(scores: &[f64], choice: &[usize]) -> f64 {
+    relative_accuracy_of_size(scores, choice, 1)
+}
+
+/// The relative accuracy of `choice` against WADD's best choice of `k` alternatives (the mean
+/// score of the `k` best): the measure for a gap that asks for `k` (the smallest non-empty
+/// size its requirement accepts). A choice of more than `k` is its members' mean, so taking
+/// more than asked for dilutes it.
+pub fn relative_accuracy_of_size(scores: &[f64], choice: &[usize], k: usize) -> f64 {
     if choice.is_empty() || scores.is_empty() {
         return 0.0;
     }
     let random = scores.iter().sum::<f64>() / scores.len() as f64;
-    let best = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let best = if k <= 1 {
+        scores.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        let mut sorted = scores.to_vec();
+        sorted.sort_by(|a, b| b.total_cmp(a));
+        let k = k.min(sorted.len());
+        sorted[..k].iter().sum::<f64>() / k as f64
+    };
     if best <= random {
         return 1.0;
     }

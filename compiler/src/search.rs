@@ -218,7 +218,7 @@ impl<'c> Search<'_, 'c> {
                 }
             };
             if wanted && requirement.admits(current) {
-                let count = sizes.count();
+                let count = sizes.breadth();
                 if found.is_none_or(|(_, best)| count > best) {
                     *found = Some((*current, count));
                 }
@@ -228,10 +228,11 @@ impl<'c> Search<'_, 'c> {
         for &choice in domain {
             let narrowed = sizes.and(choice.sizes);
             // The final S lies within both, so this bounds its size.
-            let bound = narrowed.and(requirement.sizes).count();
+            let bound = narrowed.and(requirement.sizes).breadth();
             let beaten = matches!(self.goal, Goal::Widest(_))
                 && found.is_some_and(|(_, best)| bound <= best);
-            if bound == 0 || beaten || !fits(self.lib, current, slot, choice) {
+            let empty = narrowed.and(requirement.sizes).is_empty();
+            if empty || beaten || !fits(self.lib, current, slot, choice) {
                 continue;
             }
             if let Some(slot_value) = current.get_mut(slot) {

@@ -36,6 +36,9 @@ pub enum Why {
     Preferred(usize),
     /// The first admissible candidate in library order.
     Default,
+    /// Selection with data: the candidate of the assembly that scored best on the data
+    /// ([`crate::measure`]).
+    Measured,
 }
 
 /// The outcome of selection.
@@ -384,8 +387,51 @@ pub fn preference_slot(lib: &Library, preference: &SlotChoice) -> Option<Slot> {
         .map(|c| c.def.slot)
 }
 
-/// Selects an assembly for a heuristic; see the module docs for the policy.
-pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selection, SelectError> {
+/// The slots' candidates once the preferences have narrowed them, with why each slot has its
+/// candidates and which preferences matched nothing admissible.
+pub struct Narrowed<'p> {
+    /// The candidates left per slot.
+    pub domains: [Vec<&'p Candidate>; 7],
+    /// Why each slot has them.
+    pub why: [Why; 7],
+    /// Preferences that matched no admissible assembly (indices into `prefer`).
+    pub unmatched: Vec<usize>,
+}
+
+impl Narrowed<'_> {
+    /// The choices per slot, for the search.
+    pub fn choices(&self) -> [Vec<&Choice>; 7] {
+        choices(&self.domains)
+    }
+
+    /// The selection of an assembly of these domains (one choice per slot, as the search
+    /// returned it), with the candidates' nested decisions.
+    pub fn selection(&self, found: &[&Choice; 7]) -> Selection {
+        let slots: [Candidate; 7] = std::array::from_fn(|s| {
+            self.domains[s]
+                .iter()
+                .find(|c| std::ptr::eq(&c.choice, found[s]))
+                .map(|c| (*c).clone())
+                .unwrap_or_else(|| Candidate {
+                    choice: found[s].clone(),
+                    nested: None,
+                })
+        });
+        Selection {
+            slots,
+            why: self.why,
+            unmatched: self.unmatched.clone(),
+        }
+    }
+}
+
+/// Applies a heuristic's preferences to a plan (step 2 of the policy), or says why nothing
+/// is admissible.
+pub fn narrow<'p>(
+    lib: &Library,
+    plan: &'p Plan,
+    heuristic: &Heuristic,
+) -> Result<Narrowed<'p>, SelectError> {
     let mut domains: [Vec<&Candidate>; 7] = std::array::from_fn(|s| plan.slot(s).iter().collect());
     let req = &plan.requirement;
     if !feasible(lib, &domains, req) {
@@ -425,23 +471,19 @@ pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selec
             unmatched.push(i);
         }
     }
-    let found = best(lib, &choices(&domains), req)
-        .ok_or_else(|| SelectError::Infeasible(Box::new(diagnose(lib, plan))))?;
-    let slots: [Candidate; 7] = std::array::from_fn(|s| {
-        domains[s]
-            .iter()
-            .find(|c| std::ptr::eq(&c.choice, found[s]))
-            .map(|c| (*c).clone())
-            .unwrap_or_else(|| Candidate {
-                choice: found[s].clone(),
-                nested: None,
-            })
-    });
-    Ok(Selection {
-        slots,
+    Ok(Narrowed {
+        domains,
         why,
         unmatched,
     })
+}
+
+/// Selects an assembly for a heuristic without data; see the module docs for the policy.
+pub fn select(lib: &Library, plan: &Plan, heuristic: &Heuristic) -> Result<Selection, SelectError> {
+    let narrowed = narrow(lib, plan, heuristic)?;
+    let found = best(lib, &narrowed.choices(), &plan.requirement)
+        .ok_or_else(|| SelectError::Infeasible(Box::new(diagnose(lib, plan))))?;
+    Ok(narrowed.selection(&found))
 }
 
 /// Explains why a plan has no admissible assembly.

@@ -770,6 +770,47 @@ impl Frame {
         );
     }
 
+    /// TAKE of the k best or a screen, which read the thresholds and M as well as the ranks.
+    #[inline(always)]
+    pub fn take_screened(&mut self, x: &mut Ctx<'_>, take: Take, quality: &[QualityBound]) {
+        let n = self.c.len();
+        match take {
+            Take::KBest {
+                k,
+                screen,
+                random_ties,
+            } => components::k_best(
+                k,
+                screen,
+                random_ties,
+                &self.ranks,
+                &self.m,
+                n,
+                &self.w,
+                quality,
+                &mut x.rng,
+                &mut self.taken_pos,
+                &mut self.scratch,
+            ),
+            Take::Screen(screen) => {
+                components::screen(screen, &self.m, n, &self.w, quality, &mut self.taken_pos)
+            }
+            other => components::take(
+                other,
+                &self.ranks,
+                &mut x.rng,
+                &mut self.taken_pos,
+                &mut self.scratch,
+            ),
+        }
+        self.taken.clear();
+        self.taken.extend(
+            self.taken_pos
+                .iter()
+                .filter_map(|&p| self.c.get(p as usize).copied()),
+        );
+    }
+
     /// ACCEPT.
     #[inline(always)]
     pub fn accept(&mut self, accept: Accept, quality: &[QualityBound]) {

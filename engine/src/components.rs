@@ -16,7 +16,7 @@
 use crate::cue::{Cue, CueError};
 use crate::program::{
     Accept, Aggregate, BoolOp, CondorcetPolicy, CueOrder, DominatingPolicy, EliminateCount,
-    KeepPolicy, Order, QualityBound, SignedPolicy, Take, TakeCount,
+    KeepPolicy, Order, QualityBound, Screen, SignedPolicy, Take, TakeCount,
 };
 use crate::rng::Rng;
 
@@ -1011,8 +1011,125 @@ pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mu
             }
             out.extend((0..n as u32).filter(|&p| s.flags.get(p as usize) == Some(&true)));
         }
-        Take::EliminateByAspects => take_all(n, out),
+        // Without the matrix no threshold can be confirmed: only an unscreened k best is
+        // possible here (the machine runs these out of line with the matrix).
+        Take::KBest {
+            k,
+            screen: Screen::None,
+            random_ties,
+        } => k_best(
+            k,
+            Screen::None,
+            random_ties,
+            ranks,
+            &[],
+            n,
+            &[],
+            &[],
+            rng,
+            out,
+            s,
+        ),
+        Take::EliminateByAspects | Take::KBest { .. } | Take::Screen(_) => take_all(n, out),
     }
+}
+
+/// Whether the alternative at position `p` of an `n`-row assessment matrix `m` (columns the
+/// cues `w`) passes `screen` on the gap's thresholds `quality`.
+#[inline]
+pub fn passes(
+    screen: Screen,
+    p: usize,
+    m: &[f64],
+    n: usize,
+    w: &[u32],
+    quality: &[QualityBound],
+) -> bool {
+    let holds = |q: &QualityBound| {
+        w.iter()
+            .position(|c| *c == q.cue)
+            .and_then(|col| m.get(col * n + p))
+            .is_some_and(|v| q.holds(*v))
+    };
+    match screen {
+        Screen::None => true,
+        _ if quality.is_empty() => true,
+        Screen::Conjunctive => quality.iter().all(holds),
+        Screen::Disjunctive => quality.iter().any(holds),
+    }
+}
+
+/// `conjunctive` / `disjunctive`: the positions of C that pass the screen, in C order.
+pub fn screen(
+    screen: Screen,
+    m: &[f64],
+    n: usize,
+    w: &[u32],
+    quality: &[QualityBound],
+    out: &mut Vec<u32>,
+) {
+    out.clear();
+    out.extend((0..n as u32).filter(|&p| passes(screen, p as usize, m, n, w, quality)));
+}
+
+/// `take_k_best`: of the positions that pass `screen`, the `k` with the best ranks (all of
+/// them when fewer pass). Ties in rank are broken by the assessments on the working set's cues
+/// in order (a higher value first; a missing or NaN value last), then by position in C
+/// (declared order), or, with `random_ties`, by a seeded draw per tied position. Written to
+/// `out` in C order.
+#[allow(clippy::too_many_arguments)]
+pub fn k_best(
+    k: u32,
+    screen: Screen,
+    random_ties: bool,
+    ranks: &[u32],
+    m: &[f64],
+    n: usize,
+    w: &[u32],
+    quality: &[QualityBound],
+    rng: &mut Rng,
+    out: &mut Vec<u32>,
+    s: &mut Scratch,
+) {
+    out.clear();
+    s.idx.clear();
+    s.idx
+        .extend((0..n as u32).filter(|&p| passes(screen, p as usize, m, n, w, quality)));
+    let k = k as usize;
+    if s.idx.len() > k {
+        // A seeded key per position, drawn for all in C order so the draw does not depend on
+        // the sort.
+        s.scores.clear();
+        if random_ties {
+            s.scores.extend((0..n).map(|_| rng.next_f64()));
+        }
+        let cols = m.len().checked_div(n).unwrap_or(0);
+        let value = |p: u32, j: usize| {
+            m.get(j * n + p as usize)
+                .copied()
+                .filter(|v| !v.is_nan())
+                .unwrap_or(f64::NEG_INFINITY)
+        };
+        let keys = &s.scores;
+        s.idx.sort_by(|&a, &b| {
+            rank_of(ranks, a)
+                .cmp(&rank_of(ranks, b))
+                .then_with(|| {
+                    (0..cols)
+                        .map(|j| value(b, j).total_cmp(&value(a, j)))
+                        .find(|o| o.is_ne())
+                        .unwrap_or(std::cmp::Ordering::Equal)
+                })
+                .then_with(|| match (keys.get(a as usize), keys.get(b as usize)) {
+                    (Some(x), Some(y)) => x.total_cmp(y),
+                    _ => a.cmp(&b),
+                })
+                .then(a.cmp(&b))
+        });
+        s.idx.truncate(k);
+        s.idx.sort_unstable();
+    }
+    out.extend_from_slice(&s.idx);
 }
 
 /// All of C, out of line: only a direct call of [`take`] for elimination by aspects gets here.
@@ -1102,6 +1219,12 @@ pub fn accept(
     match accept {
         Accept::Always => true,
         Accept::Size { rel, n: bound } => rel.holds(taken.len(), bound),
+        Accept::Thresholds { rel, n: bound } => {
+            rel.holds(taken.len(), bound)
+                && taken
+                    .iter()
+                    .all(|&p| passes(Screen::Conjunctive, p as usize, m, n, w, quality))
+        }
         Accept::Satisficing => {
             !taken.is_empty()
                 && quality.iter().all(|q| {
@@ -1140,7 +1263,14 @@ pub fn unmet(
             })
         }
         Accept::Satisficing if taken.is_empty() => Some(crate::Unmet::Empty),
-        Accept::Satisficing => quality.iter().find_map(|q| {
+        Accept::Thresholds { rel, n: bound } if !rel.holds(taken.len(), bound) => {
+            Some(crate::Unmet::Size {
+                size: u32::try_from(taken.len()).unwrap_or(u32::MAX),
+                relation: rel,
+                bound,
+            })
+        }
+        Accept::Satisficing | Accept::Thresholds { .. } => quality.iter().find_map(|q| {
             let col = w.iter().position(|j| *j == q.cue);
             taken.iter().find_map(|&p| {
                 let value = col.and_then(|col| m.get(col * n + p as usize).copied());

@@ -652,7 +652,9 @@ fn iterate<O: Observer>(
                 step @ (Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { .. })
                 | Step::UpdateCues(UpdateCues::FetchOrdered { .. })
                 | Step::Aggregate(Aggregate::Franklin | Aggregate::LogOdds)
-                | Step::Take(Take::EliminateByAspects)
+                | Step::Take(
+                    Take::EliminateByAspects | Take::KBest { .. } | Take::Screen(_),
+                )
                 | Step::Host(_)) => extended_step(run, id, sub, depth, frame, step)?,
                 // `keep all` with every alternative fetched and room for the whole choice set
                 // leaves C as it is: nothing to copy or rebuild.
@@ -955,6 +957,46 @@ fn extended_step<O: Observer>(
                 n,
                 &frame.weights,
                 &mut run.rng,
+                &mut frame.taken_pos,
+            );
+            frame.take_positions();
+            run.observer.event(Event::Taken {
+                depth,
+                choice: &frame.taken,
+            });
+        }
+        // The k best and the screens read M and the thresholds as well as the ranks.
+        Step::Take(Take::KBest {
+            k,
+            screen,
+            random_ties,
+        }) => {
+            components::k_best(
+                k,
+                screen,
+                random_ties,
+                &frame.ranks,
+                &frame.m,
+                n,
+                &frame.w,
+                &sub.gap.quality,
+                &mut run.rng,
+                &mut frame.taken_pos,
+                &mut frame.scratch,
+            );
+            frame.take_positions();
+            run.observer.event(Event::Taken {
+                depth,
+                choice: &frame.taken,
+            });
+        }
+        Step::Take(Take::Screen(screen)) => {
+            components::screen(
+                screen,
+                &frame.m,
+                n,
+                &frame.w,
+                &sub.gap.quality,
                 &mut frame.taken_pos,
             );
             frame.take_positions();

@@ -292,7 +292,7 @@ pub enum EmptyReason {
 }
 
 /// A component step with its parameters resolved.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -316,7 +316,7 @@ pub enum Step {
 }
 
 /// A step of a host component.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct HostStep {
     /// The slot it fills.
@@ -342,7 +342,7 @@ impl Step {
 }
 
 /// A limit that may be unlimited.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Limit {
@@ -363,7 +363,7 @@ impl Limit {
 }
 
 /// UPDATE_ALTERNATIVES components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -384,7 +384,7 @@ pub enum UpdateAlternatives {
 }
 
 /// What `keep` keeps.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum KeepPolicy {
@@ -397,7 +397,7 @@ pub enum KeepPolicy {
 }
 
 /// UPDATE_CUES components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -427,7 +427,7 @@ pub enum UpdateCues {
 }
 
 /// The order in which an ordered fetch takes the unused cues.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -443,7 +443,7 @@ pub enum CueOrder {
 }
 
 /// ASSESS components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -453,7 +453,7 @@ pub enum Assess {
 }
 
 /// AGGREGATE components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -481,7 +481,7 @@ pub enum Aggregate {
 }
 
 /// The operator of `boolean`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum BoolOp {
@@ -492,7 +492,7 @@ pub enum BoolOp {
 }
 
 /// The policy of `signed`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SignedPolicy {
@@ -503,7 +503,7 @@ pub enum SignedPolicy {
 }
 
 /// ORDER components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -522,7 +522,7 @@ pub enum Order {
 }
 
 /// The policy of `condorcet`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum CondorcetPolicy {
@@ -535,7 +535,7 @@ pub enum CondorcetPolicy {
 }
 
 /// The policy of `dominating`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum DominatingPolicy {
@@ -546,7 +546,7 @@ pub enum DominatingPolicy {
 }
 
 /// How many `take_best` takes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum TakeCount {
@@ -557,7 +557,7 @@ pub enum TakeCount {
 }
 
 /// How many `eliminate_worst` removes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum EliminateCount {
@@ -568,7 +568,7 @@ pub enum EliminateCount {
 }
 
 /// TAKE components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -593,10 +593,38 @@ pub enum Take {
         /// Keep everything when elimination would leave nothing.
         force_take: bool,
     },
+    /// `take_k_best` (literature): of the alternatives the screen keeps, the `k` best by rank
+    /// (all of them when fewer); ties by the working set's cues in order (higher first),
+    /// then by declared order, or by seeded chance with `random_ties`.
+    KBest {
+        /// How many (the gap's size bound).
+        k: u32,
+        /// Which alternatives may be taken at all.
+        screen: Screen,
+        /// Ties left after the cues are broken by seeded chance instead of declared order.
+        random_ties: bool,
+    },
+    /// `conjunctive` and `disjunctive` (literature): every alternative the screen keeps.
+    Screen(Screen),
+}
+
+/// Which alternatives a screen keeps, by the gap's quality thresholds on the assessed values.
+/// A threshold on a cue outside the working set holds for no alternative (it cannot be
+/// confirmed); with no thresholds at all every screen keeps everything.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum Screen {
+    /// Keeps everything.
+    None,
+    /// Keeps the alternatives that meet every threshold (Dawes 1964's conjunctive rule).
+    Conjunctive,
+    /// Keeps the alternatives that meet at least one threshold (the disjunctive rule).
+    Disjunctive,
 }
 
 /// ACCEPT components.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -612,10 +640,18 @@ pub enum Accept {
         /// The bound.
         n: u32,
     },
+    /// `thresholds` (literature): `|A'| rel n`, and every member meets every quality
+    /// threshold (an empty choice meets them all).
+    Thresholds {
+        /// The relation.
+        rel: SizeRel,
+        /// The bound.
+        n: u32,
+    },
 }
 
 /// A relation on a choice's size.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum SizeRel {

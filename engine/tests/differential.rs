@@ -573,7 +573,25 @@ impl Reference<'_> {
             record.ranks = ranks.clone();
             // TAKE.
             let Step::Take(take) = steps[5] else { panic!() };
-            let positions = self.take(take, &ranks);
+            let positions = match take {
+                Take::KBest {
+                    k,
+                    screen,
+                    random_ties,
+                } => self.k_best(
+                    k as usize,
+                    screen,
+                    random_ties,
+                    &ranks,
+                    &m,
+                    &w,
+                    &gap.quality,
+                ),
+                Take::Screen(screen) => (0..n)
+                    .filter(|&p| passes(screen, p, &m, &w, &gap.quality))
+                    .collect(),
+                other => self.take(other, &ranks),
+            };
             taken = positions.iter().map(|&p| c[p]).collect();
             record.taken = taken.iter().map(|&a| a as u32).collect();
             // ACCEPT.
@@ -610,6 +628,20 @@ impl Reference<'_> {
                             })
                         })
                 }
+                Accept::Thresholds { rel, n: bound } => {
+                    let (s, b) = (taken.len(), bound as usize);
+                    let size = match rel {
+                        SizeRel::Eq => s == b,
+                        SizeRel::Neq => s != b,
+                        SizeRel::Lt => s < b,
+                        SizeRel::Leq => s <= b,
+                        SizeRel::Gt => s > b,
+                        SizeRel::Geq => s >= b,
+                    };
+                    size && positions
+                        .iter()
+                        .all(|&p| passes(Screen::Conjunctive, p, &m, &w, &gap.quality))
+                }
                 other => panic!("the reference does not know {other:?}"),
             };
             record.accepted = Some(accepted);
@@ -638,6 +670,50 @@ impl Reference<'_> {
         if depth == 0 {
             self.log.push(record);
         }
+    }
+
+    /// `take_k_best`: the screened positions, best rank first, ties by the cues in working-set
+    /// order (higher first), then position or a seeded key drawn for every position.
+    #[allow(clippy::too_many_arguments)]
+    fn k_best(
+        &mut self,
+        k: usize,
+        screen: Screen,
+        random_ties: bool,
+        ranks: &[u32],
+        m: &[Vec<f64>],
+        w: &[usize],
+        quality: &[QualityBound],
+    ) -> Vec<usize> {
+        let n = ranks.len();
+        let mut kept: Vec<usize> = (0..n)
+            .filter(|&p| passes(screen, p, m, w, quality))
+            .collect();
+        if kept.len() <= k {
+            return kept;
+        }
+        let keys: Vec<f64> = if random_ties {
+            (0..n)
+                .map(|_| (self.rng.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64))
+                .collect()
+        } else {
+            (0..n).map(|p| p as f64).collect()
+        };
+        kept.sort_by(|&a, &b| {
+            ranks[a]
+                .cmp(&ranks[b])
+                .then_with(|| {
+                    m.iter()
+                        .map(|col| col[b].total_cmp(&col[a]))
+                        .find(|o| o.is_ne())
+                        .unwrap_or(std::cmp::Ordering::Equal)
+                })
+                .then(keys[a].total_cmp(&keys[b]))
+                .then(a.cmp(&b))
+        });
+        kept.truncate(k);
+        kept.sort_unstable();
+        kept
     }
 
     fn take(&mut self, take: Take, ranks: &[u32]) -> Vec<usize> {
@@ -966,7 +1042,16 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
             orders.push(Order::Dominating { strict, policy });
         }
     }
-    let take = if g.chance(40) {
+    let screens = [Screen::None, Screen::Conjunctive, Screen::Disjunctive];
+    let take = if g.chance(15) {
+        Take::KBest {
+            k: g.below(4) as u32,
+            screen: g.pick(&screens),
+            random_ties: g.chance(50),
+        }
+    } else if g.chance(8) {
+        Take::Screen(g.pick(&screens[1..]))
+    } else if g.chance(40) {
         Take::TakeBest {
             n: g.pick(&[TakeCount::One, TakeCount::AllTied]),
             random_ties: g.chance(50),
@@ -982,9 +1067,13 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
             force_take: g.chance(60),
         }
     };
-    let accept = match g.below(3) {
+    let accept = match g.below(4) {
         0 => Accept::Always,
         1 => Accept::Satisficing,
+        2 => Accept::Thresholds {
+            rel: g.pick(&[SizeRel::Eq, SizeRel::Leq, SizeRel::Geq]),
+            n: g.below(4) as u32,
+        },
         _ => Accept::Size {
             rel: g.pick(&[
                 SizeRel::Eq,
@@ -1009,6 +1098,30 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
         Step::Take(take),
         Step::Accept(accept),
     ]
+}
+
+/// Whether position `p` passes a screen: the thresholds on the assessed values, a threshold on
+/// a cue outside W holding for no one; with no thresholds every screen passes everyone.
+fn passes(screen: Screen, p: usize, m: &[Vec<f64>], w: &[usize], quality: &[QualityBound]) -> bool {
+    let holds = |q: &QualityBound| {
+        w.iter()
+            .position(|&j| j == q.cue as usize)
+            .is_some_and(|col| {
+                let v = m[col][p];
+                match q.rel {
+                    QualityRel::Above => v > q.value,
+                    QualityRel::AtLeast => v >= q.value,
+                    QualityRel::Below => v < q.value,
+                    QualityRel::AtMost => v <= q.value,
+                }
+            })
+    };
+    match screen {
+        Screen::None => true,
+        _ if quality.is_empty() => true,
+        Screen::Conjunctive => quality.iter().all(holds),
+        Screen::Disjunctive => quality.iter().any(holds),
+    }
 }
 
 fn quality(g: &mut Gen, cues: usize) -> Vec<QualityBound> {

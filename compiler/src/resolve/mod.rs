@@ -206,6 +206,24 @@ pub fn resolve(input: Input<'_>, sources: &Sources, diags: &mut Vec<Diagnostic>)
     for m in manifests {
         if let Manifest::Data(file, data) = m {
             if cx.check_data(&ws, &failed, &unloaded, *file, data) {
+                // A decision has one sample: selection cannot measure on two at once.
+                if data.sample
+                    && let Some(first) = ws
+                        .data
+                        .iter()
+                        .find(|d| d.item.sample && d.item.decision == data.decision)
+                {
+                    let at = Path::root().key("sample");
+                    let diag = Diagnostic::error(
+                        Code::TwoSamples,
+                        format!("decision `{}` has two samples", data.decision),
+                    )
+                    .at(*file, cx.value_span(*file, &at), "a second sample")
+                    .also(first.file, cx.value_span(first.file, &at), "the first sample")
+                    .help("keep `sample = true` on one data file (selection measures on it) and drop it from the other");
+                    cx.push(diag);
+                    continue;
+                }
                 ws.data.push(Located {
                     file: *file,
                     path: Path::root(),

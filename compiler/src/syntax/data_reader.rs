@@ -143,6 +143,7 @@ impl<'a> Reader<'a> {
             kind: kind?,
             decision: decision?,
             alternatives,
+            sample: false,
             cues,
         })
     }
