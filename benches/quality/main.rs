@@ -1,12 +1,18 @@
 //! The quality of selection (issue #24, item 9): a seeded generator of decisions with open
 //! slots, size caps, thresholds and data (ties, skewed cues, few usable cues), and, for each,
-//! the relative accuracy of the compiler's pick against the weighted additive rule (Payne,
-//! Bettman and Johnson 1988: 1 = WADD's choice, 0 = a random pick; a rejected run counts 0)
-//! beside the best of a sample of the decision's admissible assemblies. Effort is the cue
-//! values read per run (elementary information operations of reading).
+//! the relative accuracy against the weighted additive rule (Payne, Bettman and Johnson
+//! 1988: 1 = WADD's choice of the size the gap asks for, 0 = a random pick; a rejected run
+//! counts 0) of the compiler's pick without data (the static order) and with the decision's
+//! data (`Catalog::assemble_measured`), beside the best admissible assembly (the measurement's
+//! best, which runs every behaviour class). Effort is the elementary information operations
+//! per run (`measure::Effort`: values read, values compared, iterations).
 //!
-//! `cargo run --release --example selection_quality [DECISIONS] [SAMPLE]` (defaults 200 and
-//! 200) prints the per-decision rows to stderr and the summary RESULTS.md quotes to stdout.
+//! The first 200 decisions are the corpus RESULTS.md's "before" row was measured on; decisions
+//! 201 to 250 add sizes of two and more with thresholds (`eq 2`, `geq 2`, `leq 3`), which the
+//! libraries could not meet before `take_k_best` and `thresholds`.
+//!
+//! `cargo run --release --example selection_quality [DECISIONS]` (default 250) prints the
+//! per-decision rows to stderr and the summary RESULTS.md quotes to stdout.
 
 #![allow(
     clippy::unwrap_used,
@@ -19,11 +25,8 @@ use satisfice::compiler::manifest::{
     Alternatives, CueDecl, Gap, Heuristic, QualityRelation, QualityRequirement, Requirements,
     SizeRelation, SizeRequirement, SlotChoice,
 };
-use satisfice::compiler::model::Candidate;
-use satisfice::compiler::quality::{relative_accuracy, wadd_scores};
-use satisfice::compiler::search::{Flow, Requirement, search};
-use satisfice::compiler::select::{Selection, Why};
-use satisfice::engine::{Cue, Event, Machine, Observer, Options, Rng, TableCue, ValidProgram};
+use satisfice::compiler::measure::Sample;
+use satisfice::engine::Rng;
 
 /// One generated decision: its gap, heuristic and cue values (per cue, per alternative).
 struct Case {
@@ -32,8 +35,9 @@ struct Case {
     values: Vec<Vec<f64>>,
 }
 
-/// A decision drawn from `rng`.
-fn case(rng: &mut Rng) -> Case {
+/// A decision drawn from `rng`; `later` draws the decisions after the first 200, with
+/// sizes of two and more and a threshold.
+fn case(rng: &mut Rng, later: bool) -> Case {
     let n = 4 + rng.below(9) as usize;
     let k = 2 + rng.below(4) as usize;
     let mut values = Vec::new();
@@ -54,20 +58,30 @@ fn case(rng: &mut Rng) -> Case {
         };
         values.push(column);
     }
-    let size = match rng.below(5) {
-        0 => None,
-        1 => Some((SizeRelation::Eq, 1)),
-        2 => Some((SizeRelation::Leq, 2 + rng.below(3) as u32)),
-        3 => Some((SizeRelation::Leq, 1)),
-        _ => Some((SizeRelation::Geq, 1)),
+    let size = if later {
+        match rng.below(3) {
+            0 => Some((SizeRelation::Eq, 2)),
+            1 => Some((SizeRelation::Geq, 2)),
+            _ => Some((SizeRelation::Leq, 3)),
+        }
+    } else {
+        match rng.below(5) {
+            0 => None,
+            1 => Some((SizeRelation::Eq, 1)),
+            2 => Some((SizeRelation::Leq, 2 + rng.below(3) as u32)),
+            3 => Some((SizeRelation::Leq, 1)),
+            _ => Some((SizeRelation::Geq, 1)),
+        }
     };
-    let quality = (rng.below(4) == 0).then(|| QualityRequirement {
+    // A threshold at the median of the first cue (at its lower third for the later
+    // decisions, so that two or more alternatives meet it).
+    let quality = (later || rng.below(4) == 0).then(|| QualityRequirement {
         cue: "/c1".into(),
         rel: QualityRelation::AtLeast,
         value: {
             let mut sorted = values[0].clone();
             sorted.sort_by(f64::total_cmp);
-            sorted[n / 2]
+            sorted[if later { n / 3 } else { n / 2 }]
         },
     });
     let gap = Gap {
@@ -90,8 +104,22 @@ fn case(rng: &mut Rng) -> Case {
         "update_alternatives = \"?\"\nupdate_cues = \"?\"\nassess = \"all_cues\"\naggregate = \"?\"\norder = \"?\"\ntake = \"?\"\naccept = \"?\"\n",
     )
     .unwrap();
+    let mut gap = gap;
     if rng.below(4) == 0 {
+        // Elimination by aspects reads aspects, which an alternative has or lacks: each cue
+        // becomes 1 above its median and 0 else, and a threshold asks for the aspect.
         heuristic.take = SlotChoice::Name("eliminate_by_aspects".into());
+        for column in &mut values {
+            let mut sorted = column.clone();
+            sorted.sort_by(f64::total_cmp);
+            let median = sorted[sorted.len() / 2];
+            for v in column.iter_mut() {
+                *v = f64::from(u8::from(*v > median));
+            }
+        }
+        for q in &mut gap.requirements.quality {
+            q.value = 1.0;
+        }
     }
     if rng.below(5) == 0 {
         heuristic.update_cues = SlotChoice::Name("by_validity".into());
@@ -103,128 +131,148 @@ fn case(rng: &mut Rng) -> Case {
     }
 }
 
-/// Counts the cue values the entry decision's assessments read.
+/// One row of the summary.
 #[derive(Default)]
-struct Reads(u64);
-
-impl Observer for Reads {
-    fn event(&mut self, event: Event<'_>) {
-        if let Event::Assessed {
-            depth: 0, matrix, ..
-        } = event
-        {
-            self.0 += matrix.len() as u64;
-        }
-    }
+struct Column {
+    accuracy: Vec<f64>,
+    effort: Vec<f64>,
 }
 
-/// WADD's score per alternative, with the gap's cue weights.
-fn wadd(case: &Case) -> Vec<f64> {
-    let weights: Vec<f64> = case
-        .gap
-        .cues
-        .iter()
-        .map(|c| c.weight.unwrap_or(1.0))
-        .collect();
-    wadd_scores(&case.values, &weights)
-}
-
-/// Mean relative accuracy and values read of `program` on the case over `seeds` seeds.
-fn score(program: &ValidProgram, case: &Case, wadd: &[f64], seeds: u64) -> (f64, f64) {
-    let binding = program.bind(program.cue_names()).unwrap();
-    let mut machine = Machine::new();
-    let (mut total, mut reads) = (0.0, 0u64);
-    for seed in 0..seeds {
-        let mut cues: Vec<TableCue> = case.values.iter().cloned().map(TableCue::new).collect();
-        let mut dyn_cues: Vec<&mut dyn Cue> = cues.iter_mut().map(|c| c as &mut dyn Cue).collect();
-        let mut r = Reads::default();
-        let d = machine.run_with(
-            program,
-            &binding,
-            Options::seed(seed),
-            &mut dyn_cues,
-            &mut r,
-        );
-        reads += r.0;
-        // A rejected run chooses nothing, which scores 0.
-        let choice: Vec<usize> = if d.accepted {
-            d.choice.iter().map(|&a| a as usize).collect()
-        } else {
-            Vec::new()
-        };
-        total += relative_accuracy(wadd, &choice);
+impl Column {
+    fn summary(&self, best: &[f64]) -> String {
+        let m = self.accuracy.len() as f64;
+        let mean = self.accuracy.iter().sum::<f64>() / m;
+        let mut sorted = self.accuracy.clone();
+        sorted.sort_by(f64::total_cmp);
+        let p5 = sorted[(sorted.len() as f64 * 0.05) as usize];
+        let below = self.accuracy.iter().filter(|&&a| a < 0.5).count() as f64 / m;
+        let poor = self
+            .accuracy
+            .iter()
+            .zip(best)
+            .filter(|(a, b)| **a < 0.5 && **b >= 0.8)
+            .count();
+        let effort = self.effort.iter().sum::<f64>() / m;
+        format!(
+            "mean {mean:.3}  p5 {p5:.3}  below 0.5 {:.1}%  below 0.5 where the best reaches 0.8: {poor}  effort {effort:.1}",
+            100.0 * below
+        )
     }
-    (total / seeds as f64, reads as f64 / seeds as f64)
 }
 
 fn main() {
-    let mut args = std::env::args().skip(1);
-    let decisions: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
-    let sample: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(200);
+    let decisions: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(250);
     let catalog = Catalog::shipped().unwrap();
-    let lib = catalog.library();
     let mut rng = Rng::new(0x5E1E_C710_2024);
-    let mut picks = Vec::new();
-    let mut poor_where_good = 0;
-    let mut efforts = Vec::new();
-    let mut bests = Vec::new();
+    // Per part of the corpus (the first 200, the later ones): static, measured, best.
+    let mut parts: [[Column; 3]; 2] = Default::default();
+    let mut bests: [Vec<f64>; 2] = Default::default();
+    let mut left_out = [0usize; 2];
+    let mut time = std::time::Duration::ZERO;
     for i in 0..decisions {
-        let case = case(&mut rng);
-        let w = wadd(&case);
+        let later = i >= 200;
+        let case = case(&mut rng, later);
         let Ok(program) = catalog.assemble("generated", &case.gap, &case.heuristic) else {
             eprintln!("{i}: no admissible assembly");
+            left_out[usize::from(later)] += 1;
             continue;
         };
-        let (accuracy, effort) = score(&program, &case, &w, 5);
-        // A sample of the admissible assemblies under the decision's pins, evenly spaced.
-        let requirement = Requirement::of(&case.gap).unwrap();
-        let plan = satisfice::compiler::select::Plan::new(lib, &case.gap, &case.heuristic).unwrap();
-        let domains: [Vec<&satisfice::compiler::model::Choice>; 7] =
-            std::array::from_fn(|s| plan.slot(s).iter().map(|c| &c.choice).collect());
-        let mut admissible = Vec::new();
-        search(lib, &domains, |a| {
-            if requirement.admits(a) {
-                admissible.push(a.map(Clone::clone));
-            }
-            Flow::Continue
-        });
-        let step = admissible.len().div_ceil(sample).max(1);
-        let mut best = accuracy;
-        for a in admissible.iter().step_by(step) {
-            let selection = Selection {
-                slots: std::array::from_fn(|s| Candidate {
-                    choice: a[s].clone(),
-                    nested: lib.nested_default(a[s].component),
-                }),
-                why: [Why::Default; 7],
-                unmatched: Vec::new(),
-            };
-            if let Ok(p) = catalog.assemble_selection("sample", &case.gap, selection, None) {
-                best = best.max(score(&p, &case, &w, 3).0);
-            }
+        let names: Vec<String> = case.gap.cues.iter().map(|c| c.id.clone()).collect();
+        let pairs: Vec<(&str, &[f64])> = names
+            .iter()
+            .zip(&case.values)
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        let sample = Sample::new(&case.gap, &pairs).unwrap();
+        let start = std::time::Instant::now();
+        let (_, measured) = catalog
+            .assemble_measured("generated", &case.gap, &case.heuristic, &sample)
+            .unwrap();
+        time += start.elapsed();
+        // Every figure is the measurement's own: each assembly on the data and its resampled
+        // copies, one seed per run. The static pick must be the one `assemble` makes.
+        let (static_selection, fixed) = measured.static_pick.clone().unwrap();
+        let static_program = catalog
+            .assemble_selection("generated", &case.gap, static_selection, None)
+            .unwrap();
+        assert_eq!(
+            static_program.program().subprograms[0].states,
+            program.program().subprograms[0].states,
+            "{i}: the measured static pick is not the static selection"
+        );
+        let picked = measured.score;
+        let best = measured.best.as_ref().map_or(picked, |(_, b)| *b);
+        let (fixed, fixed_effort, picked, picked_effort, best) = (
+            fixed.accuracy,
+            fixed.effort,
+            picked.accuracy,
+            picked.effort,
+            best.accuracy,
+        );
+        if std::env::var("QDEBUG").is_ok() {
+            eprintln!(
+                "  cues {:?} size {:?} quality {:?} take {:?} uc {:?} values {:?}",
+                case.gap
+                    .cues
+                    .iter()
+                    .map(|c| (c.validity, c.weight))
+                    .collect::<Vec<_>>(),
+                case.gap.requirements.size,
+                case.gap.requirements.quality,
+                case.heuristic.take,
+                case.heuristic.update_cues,
+                case.values
+            );
+            eprintln!(
+                "  picked {:?}",
+                measured
+                    .selection
+                    .slots
+                    .iter()
+                    .map(|c| catalog.library().describe(&c.choice))
+                    .collect::<Vec<_>>()
+            );
         }
         eprintln!(
-            "{i}: pick {accuracy:.3} (reads {effort:.1}), best of {} sampled {best:.3}",
-            admissible.len().div_ceil(step)
+            "{i}: static {fixed:.3} (effort {fixed_effort:.1}), measured {picked:.3} (effort {picked_effort:.1}), best {best:.3}; {} admissible, {} classes",
+            measured.admissible, measured.evaluated
         );
-        if accuracy < 0.5 && best >= 0.8 {
-            poor_where_good += 1;
-        }
-        picks.push(accuracy);
-        efforts.push(effort);
-        bests.push(best);
+        let part = &mut parts[usize::from(later)];
+        part[0].accuracy.push(fixed);
+        part[0].effort.push(fixed_effort);
+        part[1].accuracy.push(picked);
+        part[1].effort.push(picked_effort);
+        part[2].accuracy.push(best);
+        bests[usize::from(later)].push(best);
     }
-    let m = picks.len() as f64;
-    let mean = picks.iter().sum::<f64>() / m;
-    let mut sorted = picks.clone();
-    sorted.sort_by(f64::total_cmp);
-    let p5 = sorted[(sorted.len() as f64 * 0.05) as usize];
-    let below = picks.iter().filter(|&&a| a < 0.5).count() as f64 / m;
-    let best_mean = bests.iter().sum::<f64>() / m;
-    let effort = efforts.iter().sum::<f64>() / m;
+    let all: [Column; 3] = std::array::from_fn(|c| Column {
+        accuracy: parts.iter().flat_map(|p| p[c].accuracy.clone()).collect(),
+        effort: parts.iter().flat_map(|p| p[c].effort.clone()).collect(),
+    });
+    let all_best: Vec<f64> = bests.concat();
+    let labelled = [
+        ("decisions 1-200", &parts[0], &bests[0], left_out[0]),
+        ("decisions 201-", &parts[1], &bests[1], left_out[1]),
+        ("all", &all, &all_best, left_out[0] + left_out[1]),
+    ];
+    for (label, columns, best, out) in labelled {
+        if columns[0].accuracy.is_empty() {
+            continue;
+        }
+        println!(
+            "{label}: {} decisions ({out} without an admissible assembly)",
+            columns[0].accuracy.len()
+        );
+        println!("  static order:  {}", columns[0].summary(best));
+        println!("  with data:     {}", columns[1].summary(best));
+        let best_mean = best.iter().sum::<f64>() / best.len() as f64;
+        println!("  best admissible, mean {best_mean:.3}");
+    }
     println!(
-        "decisions {}  mean {mean:.3}  p5 {p5:.3}  below 0.5 {:.1}%  below 0.5 where a sampled admissible reaches 0.8: {poor_where_good}  best sampled mean {best_mean:.3}  values read {effort:.1}",
-        picks.len(),
-        100.0 * below
+        "selection with data: {:.1} ms per decision on average",
+        time.as_secs_f64() * 1000.0 / all_best.len().max(1) as f64
     );
 }

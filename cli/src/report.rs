@@ -717,7 +717,7 @@ pub struct MeasurementReport {
     /// Behaviour classes run, one assembly of each.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub evaluated: Option<usize>,
-    /// Runs per class: the data and its bootstrap copies.
+    /// Runs per class: the data and its resampled copies.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub runs: Option<usize>,
     /// Why the data could not be used.

@@ -5,8 +5,10 @@
 //! picks by the static order ([`crate::progress`]). Given a [`Sample`], [`measure`] instead
 //! enumerates every admissible assembly of the narrowed slots, groups them into classes that
 //! behave alike on any data ([`behaviour`]), lowers one assembly per class through the
-//! catalog, and runs it on the sample and on bootstrap copies of it ([`COPIES`]: the
-//! alternatives drawn with replacement, so one lucky draw does not win). Each run scores the
+//! catalog, and runs it on the sample and on resampled copies of it ([`COPIES`]: the
+//! alternatives in seeded random orders, so an assembly that owes its choice to the order
+//! it met the alternatives in does not win by that luck). Each run has its own seed, so one
+//! lucky draw of a random tie-break or cue order does not win either. Each run scores the
 //! relative accuracy of its choice against the weighted additive rule (WADD) over the same cues
 //! ([`crate::quality`]) and its effort in elementary information operations ([`Effort`]).
 //! The chosen class is the best under the decision's [`Objective`]; ties go to the static
@@ -26,11 +28,11 @@ use crate::manifest::{Gap, Objective};
 
 use crate::model::{Choice, Library, SizeSet};
 use crate::progress::{self, Progress};
-use crate::quality::{relative_accuracy_of_size, wadd_scores};
+use crate::quality::{relative_accuracy_within, wadd_scores};
 use crate::search::{Flow, Requirement, search, sizes_of};
 use crate::select::{Narrowed, Plan, Selection, Why};
 
-/// Bootstrap copies of the sample each assembly also runs on (beside the sample itself).
+/// Resampled copies of the sample each assembly also runs on (beside the sample itself).
 pub const COPIES: usize = 4;
 
 /// Two accuracies closer than this are equal (they come from sums of a few floating-point
@@ -45,6 +47,8 @@ pub struct Sample {
     columns: Vec<Vec<f64>>,
     weights: Vec<f64>,
     alternatives: usize,
+    /// The gap's quality thresholds, by column.
+    thresholds: Vec<(usize, crate::manifest::QualityRelation, f64)>,
 }
 
 /// Why cue values cannot be a sample for a gap.
@@ -135,11 +139,23 @@ impl Sample {
                 found: alternatives,
             });
         }
+        let thresholds = gap
+            .requirements
+            .quality
+            .iter()
+            .filter_map(|q| {
+                names
+                    .iter()
+                    .position(|n| *n == q.cue)
+                    .map(|c| (c, q.rel, q.value))
+            })
+            .collect();
         Ok(Sample {
             names,
             columns,
             weights,
             alternatives,
+            thresholds,
         })
     }
 
@@ -180,18 +196,49 @@ impl Sample {
         self.alternatives
     }
 
-    /// The columns of one copy: copy 0 is the sample, copy `c > 0` draws the alternatives
-    /// with replacement (seeded by `c`).
+    /// Which alternatives of `columns` meet every quality threshold (`None` without any).
+    pub fn feasible(&self, columns: &[Vec<f64>]) -> Option<Vec<bool>> {
+        use crate::manifest::QualityRelation as R;
+        if self.thresholds.is_empty() {
+            return None;
+        }
+        let n = columns.first().map_or(0, Vec::len);
+        Some(
+            (0..n)
+                .map(|i| {
+                    self.thresholds.iter().all(|&(c, rel, value)| {
+                        columns
+                            .get(c)
+                            .and_then(|col| col.get(i))
+                            .is_some_and(|&v| match rel {
+                                R::Above => v > value,
+                                R::AtLeast => v >= value,
+                                R::Below => v < value,
+                                R::AtMost => v <= value,
+                            })
+                    })
+                })
+                .collect(),
+        )
+    }
+
+    /// The columns of one copy: copy 0 is the sample, copy `c > 0` has the alternatives in a
+    /// seeded random order (a resample without replacement). The values stay what the data
+    /// says; what changes is everything an assembly may owe to the order it meets them in
+    /// (the first of tied alternatives, the first batch of a limited capacity).
     fn copy(&self, c: usize) -> Vec<Vec<f64>> {
         if c == 0 {
             return self.columns.clone();
         }
         let mut rng = Rng::new(0xB007_5742 ^ c as u64);
-        let n = self.alternatives as u64;
-        let picks: Vec<usize> = (0..n).map(|_| rng.below(n) as usize).collect();
+        let mut order: Vec<usize> = (0..self.alternatives).collect();
+        for i in (1..order.len()).rev() {
+            let j = rng.below(i as u64 + 1) as usize;
+            order.swap(i, j);
+        }
         self.columns
             .iter()
-            .map(|col| picks.iter().map(|&i| col[i]).collect())
+            .map(|col| order.iter().map(|&i| col[i]).collect())
             .collect()
     }
 }
@@ -455,10 +502,14 @@ fn selection_of(plan: &Plan, narrowed: &Narrowed<'_>, found: &[&Choice; 7]) -> S
     }
 }
 
+/// A copy of the sample: its columns, WADD's scores and which alternatives meet the
+/// thresholds.
+type Copy = (Vec<Vec<f64>>, Vec<f64>, Option<Vec<bool>>);
+
 /// Runs one program on every copy; returns its score.
 fn score(
     program: &ValidProgram,
-    copies: &[(Vec<Vec<f64>>, Vec<f64>)],
+    copies: &[Copy],
     names: &[String],
     k: usize,
     machine: &mut Machine,
@@ -468,7 +519,7 @@ fn score(
         .map_err(|e| MeasureError::Assemble(e.to_string()))?;
     let (mut accuracy, mut effort, mut accepted) = (0.0, 0u64, 0usize);
     let mut choice = Vec::new();
-    for (c, (columns, wadd)) in copies.iter().enumerate() {
+    for (c, (columns, wadd, feasible)) in copies.iter().enumerate() {
         let mut cues: Vec<TableCue> = columns.iter().cloned().map(TableCue::new).collect();
         let mut dyn_cues: Vec<&mut dyn Cue> = cues.iter_mut().map(|t| t as &mut dyn Cue).collect();
         let mut counted = Effort::default();
@@ -484,7 +535,7 @@ fn score(
             accepted += 1;
             choice.clear();
             choice.extend(d.choice.iter().map(|&a| a as usize));
-            accuracy += relative_accuracy_of_size(wadd, &choice, k);
+            accuracy += relative_accuracy_within(wadd, &choice, k, feasible.as_deref());
         }
     }
     let runs = copies.len().max(1) as f64;
@@ -548,11 +599,12 @@ pub fn measure(
         Flow::Continue
     });
     let k = reference_size(&requirement);
-    let copies: Vec<(Vec<Vec<f64>>, Vec<f64>)> = (0..=COPIES)
+    let copies: Vec<Copy> = (0..=COPIES)
         .map(|c| {
             let columns = sample.copy(c);
             let wadd = wadd_scores(&columns, &sample.weights);
-            (columns, wadd)
+            let feasible = sample.feasible(&columns);
+            (columns, wadd, feasible)
         })
         .collect();
     // A class that cannot be lowered here (a host component without an implementation) is

@@ -34,14 +34,39 @@ pub fn relative_accuracy(scores: &[f64], choice: &[usize]) -> f64 {
 /// size its requirement accepts). A choice of more than `k` is its members' mean, so taking
 /// more than asked for dilutes it.
 pub fn relative_accuracy_of_size(scores: &[f64], choice: &[usize], k: usize) -> f64 {
+    relative_accuracy_within(scores, choice, k, None)
+}
+
+/// [`relative_accuracy_of_size`] for a gap with quality thresholds: only the alternatives
+/// that meet them (`feasible[i]`) can be chosen, so WADD's reference is its best `k` of
+/// those and a random pick is a random one of those. With fewer than `k` feasible, the
+/// reference is all of them; with none, every choice scores 0.
+pub fn relative_accuracy_within(
+    scores: &[f64],
+    choice: &[usize],
+    k: usize,
+    feasible: Option<&[bool]>,
+) -> f64 {
     if choice.is_empty() || scores.is_empty() {
         return 0.0;
     }
-    let random = scores.iter().sum::<f64>() / scores.len() as f64;
+    let pool: Vec<f64> = match feasible {
+        Some(f) => scores
+            .iter()
+            .zip(f)
+            .filter(|(_, ok)| **ok)
+            .map(|(s, _)| *s)
+            .collect(),
+        None => scores.to_vec(),
+    };
+    if pool.is_empty() {
+        return 0.0;
+    }
+    let random = pool.iter().sum::<f64>() / pool.len() as f64;
     let best = if k <= 1 {
-        scores.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        pool.iter().copied().fold(f64::NEG_INFINITY, f64::max)
     } else {
-        let mut sorted = scores.to_vec();
+        let mut sorted = pool;
         sorted.sort_by(|a, b| b.total_cmp(a));
         let k = k.min(sorted.len());
         sorted[..k].iter().sum::<f64>() / k as f64
@@ -75,5 +100,21 @@ mod tests {
         assert_eq!(relative_accuracy(&scores, &[1, 2]), 0.5);
         assert_eq!(relative_accuracy(&scores, &[]), 0.0);
         assert_eq!(relative_accuracy(&[3.0, 3.0], &[0]), 1.0);
+        // The best two of three: 2 and 1.
+        assert_eq!(relative_accuracy_of_size(&scores, &[1, 2], 2), 1.0);
+        // Only 0 and 1 meet the thresholds: 1 is the best of them, the mean is 0.5.
+        let feasible = [true, true, false];
+        assert_eq!(
+            relative_accuracy_within(&scores, &[1], 1, Some(&feasible)),
+            1.0
+        );
+        assert_eq!(
+            relative_accuracy_within(&scores, &[0], 1, Some(&feasible)),
+            -1.0
+        );
+        assert_eq!(
+            relative_accuracy_within(&scores, &[0], 1, Some(&[false; 3])),
+            0.0
+        );
     }
 }
