@@ -12,8 +12,13 @@
 
 mod common;
 
+#[path = "../benches/quality/corpus.rs"]
+mod corpus;
+
 use common::run;
 use satisfice::compiler::Catalog;
+use satisfice::compiler::manifest::{SizeRelation, SizeRequirement};
+use satisfice::compiler::measure::Sample;
 use satisfice::compiler::progress::{self, Progress};
 use satisfice::compiler::quality::{relative_accuracy, wadd_scores};
 
@@ -182,3 +187,121 @@ fn long_loops_cost_no_memory_per_iteration() {
     assert_eq!(iterations, 100);
     assert_eq!(events.last().unwrap()["event"], "finish");
 }
+
+/// "Exactly two, each at least 3 kW" (issue #24): admissible with the shipped libraries, and
+/// so are "at most three" and "at least two" with the threshold; with data the pick takes
+/// the two best of the stations that meet it.
+#[test]
+fn exactly_two_with_a_threshold_is_expressible_and_met() {
+    let catalog = Catalog::from_paths(&[format!("{DIR}/pair.toml")]).unwrap();
+    let d = catalog.decision("charge_two").unwrap().clone();
+    for (rel, n) in [
+        (SizeRelation::Eq, 2),
+        (SizeRelation::Leq, 3),
+        (SizeRelation::Geq, 2),
+    ] {
+        let mut gap = d.gap.clone();
+        gap.requirements.size = Some(SizeRequirement { rel, n });
+        let selection = catalog
+            .select(&gap, &d.heuristic)
+            .unwrap_or_else(|e| panic!("{rel:?} {n}: {e}"));
+        assert!(
+            selection.slots.iter().any(|c| c.choice.enforces_quality),
+            "{rel:?} {n}: nothing enforces the threshold"
+        );
+    }
+    let (names, cues) = table("pair.toml", "pair_data.toml");
+    let rate = &cues[1].1;
+    for seed in 0..3 {
+        let choice = choose("pair.toml", "pair_data.toml", "charge_two", seed, &names);
+        assert_eq!(choice.len(), 2, "{choice:?}");
+        assert!(choice.iter().all(|&a| rate[a] >= 3.0), "{choice:?}");
+        // The two best by WADD of those that meet the threshold: st_b and st_e.
+        assert_eq!(choice, [1, 4], "seed {seed}");
+    }
+}
+
+/// Selection with data picks the most accurate admissible assembly; its static pick is the
+/// one selection without data makes; and on the ambulances and flaky tests it is as good as
+/// the weighted additive rule allows.
+#[test]
+fn selection_with_data_picks_the_most_accurate_admissible_assembly() {
+    for (decision, data, id, at_least) in [
+        ("ambulance.toml", "ambulance_data.toml", "dispatch", 0.99),
+        ("flaky.toml", "flaky_data.toml", "quarantine", 0.9),
+        ("pair.toml", "pair_data.toml", "charge_two", 0.99),
+    ] {
+        let catalog =
+            Catalog::from_paths(&[format!("{DIR}/{decision}"), format!("{DIR}/{data}")]).unwrap();
+        let d = catalog.decision(id).unwrap().clone();
+        let manifest: satisfice::compiler::manifest::DataManifest =
+            toml::from_str(&std::fs::read_to_string(format!("{DIR}/{data}")).unwrap()).unwrap();
+        let sample = Sample::from_data(&d.gap, &manifest).unwrap();
+        let m = catalog
+            .select_measured(&d.gap, &d.heuristic, &sample)
+            .unwrap();
+        let (_, best) = m.best.clone().unwrap();
+        assert!(
+            m.score.accuracy >= best.accuracy - 1e-9,
+            "{id}: {} below the best {}",
+            m.score.accuracy,
+            best.accuracy
+        );
+        assert!(m.score.accuracy >= at_least, "{id}: {}", m.score.accuracy);
+        let (static_pick, _) = m.static_pick.clone().unwrap();
+        let selected = catalog.select(&d.gap, &d.heuristic).unwrap();
+        let choices = |s: &satisfice::compiler::select::Selection| -> Vec<_> {
+            s.slots.iter().map(|c| c.choice.clone()).collect()
+        };
+        assert_eq!(choices(&static_pick), choices(&selected), "{id}");
+        assert!(m.evaluated <= m.measured && m.evaluated > 0, "{id}");
+    }
+}
+
+/// A sample of the generated corpus (`benches/quality`, RESULTS.md "Quality of selection"):
+/// the pick with data is never worse than the static pick, never below 0.5 where an
+/// admissible assembly reaches 0.8, and its mean over the sample is at least 0.9. The
+/// accuracies of the first decisions are pinned, so a change to selection or scoring that
+/// moves them shows here.
+#[test]
+fn a_sample_of_the_corpus_scores_as_measured() {
+    let catalog = Catalog::shipped().unwrap();
+    let mut rng = satisfice::engine::Rng::new(corpus::SEED);
+    let cases: Vec<(usize, corpus::Case)> = (0..205)
+        .map(|i| (i, corpus::case(&mut rng, i >= 200)))
+        .filter(|(i, _)| *i < 5 || *i >= 201)
+        .collect();
+    let mut picks = Vec::new();
+    let mut pinned = Vec::new();
+    for (i, case) in cases {
+        let sample = case.sample();
+        let m = catalog
+            .select_measured(&case.gap, &case.heuristic, &sample)
+            .unwrap();
+        let (_, fixed) = m.static_pick.clone().unwrap();
+        let (_, best) = m.best.clone().unwrap();
+        assert!(m.score.accuracy >= fixed.accuracy - 1e-9, "{i}");
+        assert!(!(m.score.accuracy < 0.5 && best.accuracy >= 0.8), "{i}");
+        picks.push(m.score.accuracy);
+        pinned.push(format!(
+            "{i}: {:.3} -> {:.3}",
+            fixed.accuracy, m.score.accuracy
+        ));
+    }
+    let mean = picks.iter().sum::<f64>() / picks.len() as f64;
+    assert!(mean >= 0.9, "mean {mean}: {picks:?}");
+    assert_eq!(pinned, PINNED);
+}
+
+/// The static pick's and the measured pick's accuracies of the sample (see above).
+const PINNED: [&str; 9] = [
+    "0: 0.376 -> 1.000",
+    "1: 0.210 -> 1.000",
+    "2: 0.152 -> 1.000",
+    "3: 0.528 -> 1.000",
+    "4: 0.690 -> 1.000",
+    "201: 1.000 -> 1.000",
+    "202: 0.000 -> 1.000",
+    "203: 0.631 -> 1.000",
+    "204: 0.800 -> 1.000",
+];

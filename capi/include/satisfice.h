@@ -199,6 +199,26 @@ enum SatisficeStatus satisfice_catalog_assemble(const struct SatisficeCatalog *c
                                                 struct SatisficeProgram **out,
                                                 struct SatisficeError **error);
 
+// [`satisfice_catalog_assemble`] with the open slots measured on cue values: `n_cues`
+// names (the gap's cues that are not meta cues, in any order) and, for cue `j`, the values of
+// the `n_alternatives` alternatives at `values[j * n_alternatives .. (j + 1) *
+// n_alternatives]`, in gap order. Selection picks the admissible assembly with the highest
+// relative accuracy against the weighted additive rule, then the least effort (README,
+// "How the compiler picks an assembly"). A missing cue, a count that does not match the
+// gap, or a value that is not a finite number is `INVALID_ARGUMENT`.
+//
+// # Safety
+// `catalog` is a handle; `decision_toml` a string; `cue_names` `n_cues` strings; `values`
+// `n_cues * n_alternatives` doubles; `out` writable; `error` null or writable.
+enum SatisficeStatus satisfice_catalog_assemble_with_data(const struct SatisficeCatalog *catalog,
+                                                          const char *decision_toml,
+                                                          const char *const *cue_names,
+                                                          const double *values,
+                                                          size_t n_cues,
+                                                          size_t n_alternatives,
+                                                          struct SatisficeProgram **out,
+                                                          struct SatisficeError **error);
+
 // Frees a catalog. Programs made from it stay valid. Null is ignored.
 //
 // # Safety

@@ -220,6 +220,32 @@ class Catalog {
         detail::check(status, e);
         return Program(p);
     }
+    // Assembles it with the open slots measured on cue values: for each cue of the gap, its
+    // name and one value per alternative in gap order (satisfice_catalog_assemble_with_data).
+    Program assemble(const std::string& decision_toml,
+                     const std::vector<std::pair<std::string, std::vector<double>>>& cues) const {
+        std::vector<const char*> names;
+        std::vector<double> values;
+        const std::size_t alternatives = cues.empty() ? 0 : cues.front().second.size();
+        for (const auto& cue : cues) {
+            if (cue.second.size() != alternatives) {
+                throw Error(SATISFICE_STATUS_INVALID_ARGUMENT,
+                            "satisfice: every cue needs one value per alternative",
+                            {{"capi::invalid-argument", "error",
+                              "every cue needs one value per alternative",
+                              "give each cue as many values as the gap has alternatives", "", 0, 0}});
+            }
+            names.push_back(cue.first.c_str());
+            values.insert(values.end(), cue.second.begin(), cue.second.end());
+        }
+        SatisficeProgram* p = nullptr;
+        SatisficeError* e = nullptr;
+        const SatisficeStatus status = satisfice_catalog_assemble_with_data(
+            handle_.get(), decision_toml.c_str(), names.data(), values.data(), names.size(),
+            alternatives, &p, &e);
+        detail::check(status, e);
+        return Program(p);
+    }
 
   private:
     explicit Catalog(SatisficeCatalog* handle)

@@ -739,6 +739,28 @@ pub unsafe extern "C" fn satisfice_catalog_compile(
     })
 }
 
+/// A decision manifest's TOML text, parsed, or the diagnostic of its syntax error.
+fn decision_from(body: &str) -> Result<DecisionManifest, Failure> {
+    toml::from_str(body).map_err(|e| {
+        let mut sources = Sources::default();
+        let file = sources.add(satisfice_compiler::source::SourceFile::new(
+            "decision", body,
+        ));
+        let span = e.span().unwrap_or(0..0);
+        Failure {
+            status: SatisficeStatus::Error,
+            diagnostics: vec![
+                Diagnostic::error(Code::Syntax, e.message().to_owned())
+                    .at(file, span, "here")
+                    .help(
+                        "write a decision manifest: kind = \"decision\", id, [gap] and [heuristic]",
+                    ),
+            ],
+            sources,
+        }
+    })
+}
+
 /// Assembles a decision at run time from a decision manifest's TOML text (`kind =
 /// "decision"`, its gap and heuristic), against the catalog's components and meta-decisions.
 ///
@@ -756,25 +778,78 @@ pub unsafe extern "C" fn satisfice_catalog_assemble(
         let catalog = unsafe { get(catalog) }.map_err(handle_failure("the catalog"))?;
         // SAFETY: per the contract.
         let body = unsafe { text(decision_toml, "the decision's TOML") }?;
-        let decision: DecisionManifest = toml::from_str(body).map_err(|e| {
-            let mut sources = Sources::default();
-            let file = sources.add(satisfice_compiler::source::SourceFile::new("decision", body));
-            let span = e.span().unwrap_or(0..0);
-            Failure {
-                status: SatisficeStatus::Error,
-                diagnostics: vec![
-                    Diagnostic::error(Code::Syntax, e.message().to_owned())
-                        .at(file, span, "here")
-                        .help("write a decision manifest: kind = \"decision\", id, [gap] and [heuristic]"),
-                ],
-                sources,
-            }
-        })?;
+        let decision = decision_from(body)?;
         let program = catalog
             .assemble(&decision.id, &decision.gap, &decision.heuristic)
             .map_err(|e| assemble_failure(&e))?;
         // SAFETY: per the contract.
         unsafe { put(out, program_handle(program), "out") }
+    })
+}
+
+/// [`satisfice_catalog_assemble`] with the open slots measured on cue values: `n_cues`
+/// names (the gap's cues that are not meta cues, in any order) and, for cue `j`, the values of
+/// the `n_alternatives` alternatives at `values[j * n_alternatives .. (j + 1) *
+/// n_alternatives]`, in gap order. Selection picks the admissible assembly with the highest
+/// relative accuracy against the weighted additive rule, then the least effort (README,
+/// "How the compiler picks an assembly"). A missing cue, a count that does not match the
+/// gap, or a value that is not a finite number is `INVALID_ARGUMENT`.
+///
+/// # Safety
+/// `catalog` is a handle; `decision_toml` a string; `cue_names` `n_cues` strings; `values`
+/// `n_cues * n_alternatives` doubles; `out` writable; `error` null or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn satisfice_catalog_assemble_with_data(
+    catalog: *const SatisficeCatalog,
+    decision_toml: *const c_char,
+    cue_names: *const *const c_char,
+    values: *const f64,
+    n_cues: usize,
+    n_alternatives: usize,
+    out: *mut *mut SatisficeProgram,
+    error: *mut *mut SatisficeError,
+) -> SatisficeStatus {
+    guard(error, || {
+        // SAFETY: per the contract.
+        let catalog = unsafe { get(catalog) }.map_err(handle_failure("the catalog"))?;
+        // SAFETY: per the contract.
+        let body = unsafe { text(decision_toml, "the decision's TOML") }?;
+        // SAFETY: per the contract.
+        let names = unsafe { texts(cue_names, n_cues, "the cue names") }?;
+        let count = n_cues.checked_mul(n_alternatives).ok_or_else(|| {
+            Failure::status(
+                SatisficeStatus::InvalidArgument,
+                "the cue and alternative counts",
+            )
+        })?;
+        let all: &[f64] = if count == 0 {
+            &[]
+        } else if values.is_null() {
+            return Err(Failure::status(SatisficeStatus::NullArgument, "the values"));
+        } else {
+            // SAFETY: per the contract, `values` holds `n_cues * n_alternatives` doubles.
+            unsafe { std::slice::from_raw_parts(values, count) }
+        };
+        let decision = decision_from(body)?;
+        let columns: Vec<(&str, &[f64])> = names
+            .iter()
+            .zip(all.chunks(n_alternatives.max(1)))
+            .map(|(n, c)| (*n, c))
+            .collect();
+        let sample =
+            satisfice_compiler::measure::Sample::new(&decision.gap, &columns).map_err(|e| {
+                Failure::new(
+                    SatisficeStatus::InvalidArgument,
+                    Diagnostic::error(Code::BadCueData, e.to_string()).help(
+                        "give every cue of the gap one finite value per alternative, in gap order",
+                    ),
+                )
+            })?;
+        let (compiled, _) = catalog
+            .assemble_measured(&decision.id, &decision.gap, &decision.heuristic, &sample)
+            .map_err(|e| assemble_failure(&e))?;
+        // SAFETY: per the contract.
+        unsafe { put(out, program_handle(compiled.program), "out") }
     })
 }
 

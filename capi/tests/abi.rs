@@ -546,3 +546,93 @@ fn a_rejection_says_which_requirement_the_last_choice_failed() {
         satisfice_catalog_free(o.catalog);
     }
 }
+
+/// Assembling with cue values measures the open slots on them: on the supplier data of
+/// `tests/data/lint/poor_choice`, the static pick (a majority vote over the cues) and the
+/// measured one (the heavy cue first, one cue at a time) differ; bad values are
+/// `INVALID_ARGUMENT`.
+#[test]
+fn assembling_with_data_measures_the_open_slots() {
+    unsafe {
+        let mut shipped = null_mut();
+        satisfice_catalog_shipped(&mut shipped, null_mut());
+        let text = cstr(include_str!(
+            "../../tests/data/lint/poor_choice/decision.toml"
+        ));
+        let names: Vec<CString> = ["/price", "/colour", "/logo", "/font"]
+            .iter()
+            .map(|n| cstr(n))
+            .collect();
+        let pointers: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+        let rising = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let mut values = vec![10.0, 8.0, 6.0, 4.0, 2.0, 0.0];
+        for _ in 0..3 {
+            values.extend_from_slice(&rising);
+        }
+        let json_of = |program: *mut SatisficeProgram| {
+            let mut json = null_mut();
+            satisfice_program_to_json(program, &mut json, null_mut());
+            let text = CStr::from_ptr(json).to_str().unwrap().to_owned();
+            satisfice_string_free(json);
+            text
+        };
+        let (mut measured, mut fixed) = (null_mut(), null_mut());
+        assert_eq!(
+            satisfice_catalog_assemble_with_data(
+                shipped,
+                text.as_ptr(),
+                pointers.as_ptr(),
+                values.as_ptr(),
+                4,
+                6,
+                &mut measured,
+                null_mut()
+            ),
+            SatisficeStatus::Ok
+        );
+        satisfice_catalog_assemble(shipped, text.as_ptr(), &mut fixed, null_mut());
+        let (measured_json, fixed_json) = (json_of(measured), json_of(fixed));
+        assert_ne!(measured_json, fixed_json);
+        let compact: String = measured_json.split_whitespace().collect();
+        assert!(
+            compact.contains("\"iter_add\":{\"at_most\":1}"),
+            "{measured_json}"
+        );
+        satisfice_program_free(measured);
+        satisfice_program_free(fixed);
+        // Three cues for a gap of four, and a value that is not a number.
+        let mut error = null_mut();
+        let mut program = null_mut();
+        assert_eq!(
+            satisfice_catalog_assemble_with_data(
+                shipped,
+                text.as_ptr(),
+                pointers.as_ptr(),
+                values.as_ptr(),
+                3,
+                6,
+                &mut program,
+                &mut error
+            ),
+            SatisficeStatus::InvalidArgument
+        );
+        assert_eq!(codes(error), ["satisfice::resolve::bad-cue-data"]);
+        values[3] = f64::NAN;
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_assemble_with_data(
+                shipped,
+                text.as_ptr(),
+                pointers.as_ptr(),
+                values.as_ptr(),
+                4,
+                6,
+                &mut program,
+                &mut error
+            ),
+            SatisficeStatus::InvalidArgument
+        );
+        assert_eq!(codes(error), ["satisfice::resolve::bad-cue-data"]);
+        satisfice_catalog_free(shipped);
+    }
+}

@@ -922,7 +922,18 @@ fn gives_up(
             .iter()
             .all(|q| matches!(q.rel, QualityRelation::AtLeast | QualityRelation::Above))
         && matches!(steps[3], Step::Aggregate(Aggregate::Identity));
-    if best_is_first {
+    // A TAKE that screens by every threshold never takes a choice that fails one.
+    let screened = matches!(
+        steps[5],
+        Step::Take(
+            satisfice_engine::program::Take::Screen(satisfice_engine::program::Screen::Conjunctive)
+                | satisfice_engine::program::Take::KBest {
+                    screen: satisfice_engine::program::Screen::Conjunctive,
+                    ..
+                }
+        )
+    );
+    if best_is_first || screened {
         return;
     }
     let mut diag = Diagnostic::warning(

@@ -204,9 +204,27 @@ impl<'c> Search<'_, 'c> {
     ) {
         let requirement = self.requirement;
         if let (Goal::Widest(level), 2) = (self.goal, slot) {
-            let reachable =
-                progress::upper_bound(current[0], current[1], requirement.validities, self.always);
+            let reachable = progress::upper_bound(
+                current[0],
+                current[1],
+                requirement.validities,
+                self.always && self.accept_route(current, sizes),
+            );
             if reachable < level {
+                return;
+            }
+        }
+        // With every slot but ACCEPT fixed: a level the first two slots cannot reach on their
+        // own is reached only through an ACCEPT that never rejects, whose S is then what the
+        // slots before it produce: that must lie within the requirement, and they must enforce
+        // any threshold (`always` and `size` enforce none).
+        if let (Goal::Widest(level), 6) = (self.goal, slot) {
+            let alone =
+                progress::upper_bound(current[0], current[1], requirement.validities, false);
+            let through_accept = level == Progress::MovesOn
+                && sizes.within(requirement.sizes)
+                && (!requirement.quality || current[..6].iter().any(|c| c.enforces_quality));
+            if alone < level && !through_accept {
                 return;
             }
         }
@@ -243,6 +261,28 @@ impl<'c> Search<'_, 'c> {
                 return;
             }
         }
+    }
+}
+
+impl Search<'_, '_> {
+    /// With UPDATE_ALTERNATIVES and UPDATE_CUES fixed (`sizes` what they allow): whether an
+    /// ACCEPT that never rejects can still make an admissible assembly. Its S is then what the
+    /// first six slots produce, so some TAKE must bring that within the requirement and, with
+    /// thresholds, some slot must enforce them. Exact when ASSESS, AGGREGATE and ORDER
+    /// guarantee nothing (the shipped libraries); otherwise it assumes the route is open.
+    fn accept_route(&self, current: &[&Choice; 7], sizes: SizeSet) -> bool {
+        let middle = self.domains[2..5].iter().flatten();
+        if middle
+            .clone()
+            .any(|c| c.sizes != SizeSet::ALL || c.enforces_quality)
+        {
+            return true;
+        }
+        let enforced = current[..2].iter().any(|c| c.enforces_quality);
+        self.domains[5].iter().any(|t| {
+            sizes.and(t.sizes).within(self.requirement.sizes)
+                && (!self.requirement.quality || enforced || t.enforces_quality)
+        })
     }
 }
 

@@ -143,8 +143,17 @@ impl Catalog {
             .map_err(|e| assemble_error(py, &e))
     }
 
-    /// Assembles a decision manifest's TOML text at run time against the catalog.
-    fn assemble(&self, py: Python<'_>, decision_toml: &str) -> PyResult<Program> {
+    /// Assembles a decision manifest's TOML text at run time against the catalog. With
+    /// `cues` (each cue of the gap by name, one value per alternative in gap order), the open
+    /// slots are measured on those values: the most accurate admissible assembly against the
+    /// weighted additive rule, then the least effort.
+    #[pyo3(signature = (decision_toml, cues = None))]
+    fn assemble(
+        &self,
+        py: Python<'_>,
+        decision_toml: &str,
+        cues: Option<std::collections::BTreeMap<String, Vec<f64>>>,
+    ) -> PyResult<Program> {
         let decision: DecisionManifest = toml::from_str(decision_toml).map_err(|e| {
             let mut sources = Sources::default();
             let file = sources.add(SourceFile::new("decision", decision_toml));
@@ -158,9 +167,22 @@ impl Catalog {
                 &sources,
             )
         })?;
+        let Some(cues) = cues else {
+            return self
+                .inner
+                .assemble(&decision.id, &decision.gap, &decision.heuristic)
+                .map(Program::new)
+                .map_err(|e| assemble_error(py, &e));
+        };
+        let columns: Vec<(&str, &[f64])> = cues
+            .iter()
+            .map(|(n, v)| (n.as_str(), v.as_slice()))
+            .collect();
+        let sample = satisfice_compiler::measure::Sample::new(&decision.gap, &columns)
+            .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
         self.inner
-            .assemble(&decision.id, &decision.gap, &decision.heuristic)
-            .map(Program::new)
+            .assemble_measured(&decision.id, &decision.gap, &decision.heuristic, &sample)
+            .map(|(c, _)| Program::new(c.program))
             .map_err(|e| assemble_error(py, &e))
     }
 }

@@ -171,3 +171,24 @@ def test_a_rejection_says_which_requirement_the_last_choice_failed():
     # Tallying counts positive values: only `a` has one, so it alone is taken and accepted.
     ok = satisfice.Machine().run(program, {"/score": [1.0, 0.0, 0.0], "/noise": [0.0, 0.0, 0.0]})
     assert ok.accepted and ok.unmet is None
+
+
+def test_assembling_with_cue_values_measures_the_open_slots():
+    # tests/data/lint/poor_choice: without data the open slots vote over the cues and take the
+    # supplier the weighted additive rule ranks last; measured on the values, the pick takes
+    # the one it ranks first.
+    with open(os.path.join(ROOT, "tests", "data", "lint", "poor_choice", "decision.toml")) as f:
+        toml = f.read()
+    cues = {
+        "/price": [10.0, 8.0, 6.0, 4.0, 2.0, 0.0],
+        "/colour": [0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+        "/logo": [0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+        "/font": [0.0, 1.0, 2.0, 3.0, 4.0, 5.0],
+    }
+    catalog = satisfice.Catalog.shipped()
+    fixed = satisfice.Machine().run(catalog.assemble(toml), cues)
+    measured = satisfice.Machine().run(catalog.assemble(toml, cues=cues), cues)
+    assert fixed.choice == ["s6"]
+    assert measured.choice == ["s1"]
+    with pytest.raises(ValueError, match="/font"):
+        catalog.assemble(toml, cues={k: v for k, v in cues.items() if k != "/font"})
