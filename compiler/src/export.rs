@@ -1,7 +1,8 @@
 //! Pictures and other tools' formats of a compiled decision: Graphviz DOT and Mermaid (the
 //! loop as a flat state machine, nested meta-decisions as subgraphs) and BehaviorTree.CPP v4
 //! XML (the paper prototype's tree: a retry loop around a sequence of seven action nodes,
-//! meta-decisions as sub-trees, with a `TreeNodesModel` so that Groot2 opens it), and the way
+//! meta-decisions as sub-trees, with a `TreeNodesModel` declaring every node and port, which is
+//! what Groot2 reads for custom nodes; no test opens it in Groot2), and the way
 //! back from such XML to the assembly ([`import_btcpp`]).
 
 use crate::catalog::Compiled;

@@ -51,7 +51,7 @@ __all__ = [
 def _columns(frame: Any) -> list[str]:
     columns = getattr(frame, "columns", None)
     if columns is None:
-        raise TypeError("give a pandas or polars DataFrame, or a CSV path")
+        raise TypeError("give a data frame (pandas is tested) or a CSV path")
     return [str(c) for c in columns]
 
 
@@ -88,7 +88,7 @@ def tournament(
     shuffle: bool = False,
     name: Optional[str] = None,
 ) -> dict:
-    """The ecological-rationality tournament on a data frame (pandas or polars) or a CSV path.
+    """The ecological-rationality tournament on a data frame (pandas is tested) or a CSV path.
 
     Every assembly of the paper library and the named heuristics (take-the-best, Minimalist,
     Dawes, Franklin, regression) are scored on every pair of objects: which has the larger
