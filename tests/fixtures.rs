@@ -293,8 +293,9 @@ fn every_code_has_a_test() {
     }
     // Exercised by tests/exports.rs: a tree `import` cannot read.
     covered.push(Code::NotOurTree.as_str().to_owned());
-    // Exercised by capi/tests/abi.rs: misuse of the C ABI.
+    // Exercised by capi/tests/abi.rs: misuse of the C ABI, and an artifact that is not one.
     covered.push(Code::InvalidArgument.as_str().to_owned());
+    covered.push(Code::BadArtifact.as_str().to_owned());
     // Bugs, not input: no manifest can produce them (a test would have to break satisfice).
     for code in [Code::InvalidProgram, Code::Internal] {
         covered.push(code.as_str().to_owned());

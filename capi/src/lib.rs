@@ -739,23 +739,14 @@ pub unsafe extern "C" fn satisfice_catalog_compile(
     })
 }
 
-/// A decision manifest's TOML text, parsed, or the diagnostic of its syntax error.
+/// A decision manifest's TOML text, loaded as `check` loads a file (syntax, schema, types),
+/// or the diagnostics of what is wrong with it.
 fn decision_from(body: &str) -> Result<DecisionManifest, Failure> {
-    toml::from_str(body).map_err(|e| {
-        let mut sources = Sources::default();
-        let file = sources.add(satisfice_compiler::source::SourceFile::new(
-            "decision", body,
-        ));
-        let span = e.span().unwrap_or(0..0);
+    satisfice_compiler::check::decision_text("decision", body).map_err(|boxed| {
+        let (diagnostics, sources) = *boxed;
         Failure {
             status: SatisficeStatus::Error,
-            diagnostics: vec![
-                Diagnostic::error(Code::Syntax, e.message().to_owned())
-                    .at(file, span, "here")
-                    .help(
-                        "write a decision manifest: kind = \"decision\", id, [gap] and [heuristic]",
-                    ),
-            ],
+            diagnostics,
             sources,
         }
     })
@@ -901,7 +892,7 @@ fn from_json(json: &str, name: &str) -> Result<ValidProgram, Failure> {
         Failure::new(
             SatisficeStatus::Error,
             Diagnostic::error(
-                Code::InvalidProgram,
+                Code::BadArtifact,
                 format!("`{name}` is not a valid program: {e}"),
             )
             .help("load a file written by `satisfice compile` or `satisfice_program_save`"),

@@ -411,6 +411,25 @@ fn bad_manifests_give_every_diagnostic_with_its_place() {
             SatisficeStatus::Error
         );
         assert_eq!(codes(error), ["satisfice::syntax::toml"]);
+        // A value the schema rules out is the diagnostic `check` gives, not a bug report.
+        let zero = include_str!("../../heuristics/decisions/decide_on_room.toml")
+            .replace("max_iterations = 16", "max_iterations = 0");
+        assert!(zero.contains("max_iterations = 0"));
+        let text = cstr(&zero);
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_catalog_assemble(shipped, text.as_ptr(), &mut program, &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::schema::invalid-value"]);
+        // An artifact that is not one is the caller's mistake, with its own code.
+        let json = cstr("{\"format_version\": 1}");
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_program_from_json(json.as_ptr(), &mut program, &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::program::bad-artifact"]);
         satisfice_catalog_free(shipped);
     }
 }

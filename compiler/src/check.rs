@@ -296,3 +296,49 @@ fn internal(message: String) -> Checked {
         ],
     }
 }
+
+/// A decision manifest's text, loaded as `check` loads a file (TOML syntax, the schema, the
+/// types) but not resolved against any library: what the C and Python `assemble` take, so
+/// that a value the schema rules out (`max_iterations = 0`) is the same diagnostic there as
+/// in `check`. On failure: the diagnostics, and the sources they point into.
+pub fn decision_text(
+    name: &str,
+    text: &str,
+) -> Result<DecisionManifest, Box<(Vec<Diagnostic>, Sources)>> {
+    let validators = validators().map_err(|e| {
+        Box::new((
+            vec![
+                Diagnostic::error(Code::Internal, e)
+                    .help("this is a bug in satisfice; please report it"),
+            ],
+            Sources::default(),
+        ))
+    })?;
+    let mut loaded = Loaded::with_limits(Limits::default());
+    let file = loaded.load_text(name, text.to_owned(), validators);
+    if loaded
+        .diagnostics
+        .iter()
+        .any(|d| d.severity == Severity::Error)
+    {
+        return Err(Box::new((loaded.diagnostics, loaded.sources)));
+    }
+    loaded
+        .manifests
+        .into_iter()
+        .find_map(|m| match m {
+            Manifest::Decision(_, d) => Some(*d),
+            _ => None,
+        })
+        .ok_or_else(|| {
+            let span = 0..text.len().min(1);
+            Box::new((
+                vec![
+                    Diagnostic::error(Code::Syntax, format!("`{name}` holds no decision"))
+                        .at(file, span, "not a decision manifest")
+                        .help("write a decision manifest: kind = \"decision\", id, [gap] and [heuristic]"),
+                ],
+                loaded.sources,
+            ))
+        })
+}

@@ -198,6 +198,9 @@ codes! {
     NoImplementation => "lower::no-implementation",
     /// A compiled program that does not validate (a bug).
     InvalidProgram => "lower::invalid-program",
+    /// A program artifact given to load that is not one: JSON of another shape, an
+    /// artifact edited by hand so that it no longer validates, another format version.
+    BadArtifact => "program::bad-artifact",
     /// A program with host components, which `compile --emit rust` cannot write as Rust.
     AotHostComponent => "aot::host-component",
     /// Something that should not happen did (a bug in satisfice).

@@ -13,7 +13,7 @@ use satisfice_compiler::Catalog as RustCatalog;
 use satisfice_compiler::check::{Checked, check_paths, check_texts};
 use satisfice_compiler::diagnostic::{Code, Diagnostic, Severity, error_chain, render_plain};
 use satisfice_compiler::manifest::DecisionManifest;
-use satisfice_compiler::source::{SourceFile, Sources};
+use satisfice_compiler::source::Sources;
 use satisfice_engine::{
     Binding, Cue, CueError, Machine as RustMachine, Options, Rng, Trace, ValidProgram,
 };
@@ -154,19 +154,14 @@ impl Catalog {
         decision_toml: &str,
         cues: Option<std::collections::BTreeMap<String, Vec<f64>>>,
     ) -> PyResult<Program> {
-        let decision: DecisionManifest = toml::from_str(decision_toml).map_err(|e| {
-            let mut sources = Sources::default();
-            let file = sources.add(SourceFile::new("decision", decision_toml));
-            error(
-                py,
-                &[Diagnostic::error(Code::Syntax, e.message().to_owned()).at(
-                    file,
-                    e.span().unwrap_or(0..0),
-                    "here",
-                )],
-                &sources,
-            )
-        })?;
+        // Loaded as `check` loads a file: syntax, schema, types.
+        let decision: DecisionManifest =
+            satisfice_compiler::check::decision_text("decision", decision_toml).map_err(
+                |boxed| {
+                    let (diagnostics, sources) = *boxed;
+                    error(py, &diagnostics, &sources)
+                },
+            )?;
         let Some(cues) = cues else {
             return self
                 .inner
@@ -261,7 +256,8 @@ impl Program {
             .map_err(|e| {
                 one(
                     py,
-                    Diagnostic::error(Code::InvalidProgram, format!("not a valid program: {e}")),
+                    Diagnostic::error(Code::BadArtifact, format!("not a valid program: {e}"))
+                        .help("load text written by `Program.to_json` or `satisfice compile`"),
                 )
             })
     }

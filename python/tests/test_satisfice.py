@@ -192,3 +192,12 @@ def test_assembling_with_cue_values_measures_the_open_slots():
     assert measured.choice == ["s1"]
     with pytest.raises(ValueError, match="/font"):
         catalog.assemble(toml, cues={k: v for k, v in cues.items() if k != "/font"})
+
+
+def test_assembling_checks_the_decision_as_check_does():
+    # A value the schema rules out gets check's diagnostic, not "a bug in satisfice".
+    toml = open(os.path.join(HEURISTICS, "decisions", "decide_on_room.toml")).read()
+    assert "max_iterations = 16" in toml
+    with pytest.raises(satisfice.SatisficeError) as e:
+        satisfice.Catalog.shipped().assemble(toml.replace("max_iterations = 16", "max_iterations = 0"))
+    assert e.value.code == "satisfice::schema::invalid-value"
