@@ -1,6 +1,7 @@
 """The Python package against the paper and the Rust robot: run from the repository's root
 after `pip install ./python` (`.ci/run` does it in a fresh virtual environment)."""
 
+import importlib
 import json
 import os
 import subprocess
@@ -10,6 +11,15 @@ import pytest
 import satisfice
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..")
+
+
+def need(module):
+    """The module, or a skip pytest reports; under CI (which installs it) a missing one fails."""
+    if os.environ.get("CI"):
+        return importlib.import_module(module)
+    return pytest.importorskip(module)
+
+
 HEURISTICS = os.path.join(ROOT, "heuristics")
 
 
@@ -59,7 +69,7 @@ def test_decide_on_room_takes_3_or_4_iterations():
 
 
 def test_numpy_arrays_are_read_in_place():
-    np = pytest.importorskip("numpy")
+    np = need("numpy")
     program = satisfice.Catalog.shipped().compile("decide_on_objects")
     cues = {k: np.asarray(v, dtype=np.float64) for k, v in paper_objects().items()}
     d = satisfice.Machine().run(program, cues)
@@ -147,7 +157,7 @@ def test_tournament_on_a_csv_path_and_a_data_frame():
     report = satisfice.tournament(csv, "population", object="city", named_only=True, shuffle=True)
     assert report["environment"]["objects"] == 10
     assert [n["name"] for n in report["named"]][0] == "take_the_best"
-    pd = pytest.importorskip("pandas")
+    pd = need("pandas")
     frame = pd.read_csv(csv)
     from_frame = satisfice.tournament(frame, "population", object="city", named_only=True, shuffle=True, name="cities")
     assert from_frame["named"] == report["named"]
