@@ -234,6 +234,9 @@ fn several_mistakes_in_one_file_are_reported_together() {
 #[test]
 fn every_code_has_a_test() {
     use satisfice::compiler::diagnostic::Code;
+    // Evidence, found mechanically: a fixture's `# expect:` line, a committed output a test
+    // compares exactly (`.snap`, `.out` under tests/data), or a string literal in a test
+    // source that names the code (what a test asserts a diagnostic's code against).
     let mut covered: Vec<String> = Vec::new();
     for entry in entries("tests/data/err")
         .into_iter()
@@ -241,71 +244,67 @@ fn every_code_has_a_test() {
     {
         covered.extend(expectations(&entry).into_iter().map(|(code, _)| code));
     }
-    // Exercised by tests/cli.rs instead of a fixture: they concern paths, command lines or
-    // outputs, not file contents.
-    for code in [
-        Code::NotFound,
-        Code::NoManifests,
-        Code::ReadFailed,
-        Code::NoImplementation,
-        Code::NoSuchDecision,
-        Code::OutputExists,
-        Code::JsonSyntax,
-        Code::WriteFailed,
-        Code::MetaDecision,
-        Code::UnknownRoom,
-        Code::StaleSchema,
-        Code::HostComponentRun,
-        Code::AotHostComponent,
-        // Exercised by tests/hygiene.rs: `--data` naming a folder.
-        Code::DataNotAFile,
-        // Exercised by cli/tests/binary.rs (an environment variable sets the limit).
-        Code::TooLarge,
-        // Exercised by tests/limits.rs at their edges (a fixture past the default limits
-        // would be megabytes) and by cli/tests/binary.rs through their variables.
-        Code::TooManyAlternatives,
-        Code::TooManyCues,
-        Code::TooManyCueValues,
-        Code::TooManyDecisions,
-        Code::TooManyPairValues,
-        Code::TooManyItems,
-        Code::TooManyDiagnostics,
-    ] {
-        covered.push(code.as_str().to_owned());
+    let mut outputs = String::new();
+    let mut literals: Vec<String> = Vec::new();
+    let mut stack: Vec<PathBuf> = [
+        "tests",
+        "cli/tests",
+        "capi/tests",
+        "engine/tests",
+        "tournament/tests",
+        "python/tests",
+    ]
+    .iter()
+    .map(PathBuf::from)
+    .collect();
+    while let Some(path) = stack.pop() {
+        if path.is_dir() {
+            for entry in std::fs::read_dir(&path).unwrap() {
+                stack.push(entry.unwrap().path());
+            }
+            continue;
+        }
+        let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+        let Ok(text) = std::fs::read_to_string(&path) else {
+            continue;
+        };
+        match extension {
+            "snap" | "out" => outputs.push_str(&text),
+            // This file names every code; it is no evidence of any.
+            "rs" | "py" if !path.ends_with("tests/fixtures.rs") => {
+                for line in text.lines() {
+                    // The parts between quotes.
+                    literals.extend(line.split('"').skip(1).step_by(2).map(str::to_owned));
+                }
+            }
+            _ => {}
+        }
     }
-    // Exercised by tests/tournament.rs: CSV environments and the tournament's command line.
-    for code in [
-        Code::CsvSyntax,
-        Code::CsvEmpty,
-        Code::UnknownColumn,
-        Code::DuplicateColumn,
-        Code::NotANumber,
-        Code::TooFewObjects,
-        Code::ConstantCriterion,
-        Code::NoCues,
-        Code::MissingCriterion,
-        Code::BadShard,
-        Code::MergeMismatch,
-        Code::EmptyField,
-        Code::SortedRows,
-    ] {
-        covered.push(code.as_str().to_owned());
-    }
-    // Exercised by tests/exports.rs: a tree `import` cannot read.
-    covered.push(Code::NotOurTree.as_str().to_owned());
-    // Exercised by capi/tests/abi.rs: misuse of the C ABI, and an artifact that is not one.
-    covered.push(Code::InvalidArgument.as_str().to_owned());
-    covered.push(Code::BadArtifact.as_str().to_owned());
     // Bugs, not input: no manifest can produce them (a test would have to break satisfice).
-    for code in [Code::InvalidProgram, Code::Internal] {
-        covered.push(code.as_str().to_owned());
-    }
+    let bugs = [Code::InvalidProgram, Code::Internal];
+    let mut missing = Vec::new();
     for code in Code::ALL {
-        assert!(
-            covered.iter().any(|c| c == code.as_str()),
-            "{code} has no fixture in tests/data/err"
-        );
+        let name = code.as_str();
+        // Tests often name a code without the `satisfice::` prefix.
+        let short = name.strip_prefix("satisfice::").unwrap_or(name);
+        let evidence = covered.iter().any(|c| c == name)
+            || outputs.contains(name)
+            || literals.iter().any(|l| l.contains(short));
+        if !evidence && !bugs.contains(code) {
+            missing.push(name);
+        }
+        // A bug code that a test produces would no longer be a bug.
+        if bugs.contains(code) {
+            assert!(
+                !covered.iter().any(|c| c == name),
+                "{name} is expected by a fixture: then it is no bug code"
+            );
+        }
     }
+    assert!(
+        missing.is_empty(),
+        "no fixture, committed output or test names these codes: {missing:?}"
+    );
 }
 
 #[test]
