@@ -1,7 +1,8 @@
-//! The engine depends on nothing of the compiler: its dependency tree in `Cargo.lock` (normal,
-//! build, dev and optional dependencies alike) holds none of the compiler's crates. (schemars,
-//! behind the engine's optional `schema` feature, is allowed: it only describes the program
-//! format.)
+//! The crate graph is the pipeline (ARCHITECTURE.md): the engine depends on nothing of the
+//! compiler, and the compiler and the tournament on nothing of the command line. Each crate's
+//! dependency tree in `Cargo.lock` (normal, build, dev and optional dependencies alike) is
+//! walked. (schemars, behind the engine's optional `schema` feature, is allowed: it only
+//! describes the program format.)
 
 #![allow(
     clippy::unwrap_used,
@@ -23,8 +24,8 @@ const FORBIDDEN: &[&str] = &[
     "clap",
 ];
 
-#[test]
-fn the_engine_depends_on_none_of_the_compilers_crates() {
+/// Every crate `root` depends on, directly or not, by `Cargo.lock`.
+fn closure(root: &str) -> BTreeSet<String> {
     let lock: toml::Table = std::fs::read_to_string("Cargo.lock")
         .expect("Cargo.lock")
         .parse()
@@ -53,13 +54,19 @@ fn the_engine_depends_on_none_of_the_compilers_crates() {
         deps.entry(name).or_default().extend(list);
     }
     let mut seen = BTreeSet::new();
-    let mut stack = vec!["satisfice-engine".to_owned()];
+    let mut stack = vec![root.to_owned()];
     while let Some(name) = stack.pop() {
         if !seen.insert(name.clone()) {
             continue;
         }
         stack.extend(deps.get(&name).cloned().unwrap_or_default());
     }
+    seen
+}
+
+#[test]
+fn the_engine_depends_on_none_of_the_compilers_crates() {
+    let seen = closure("satisfice-engine");
     assert!(
         seen.contains("serde"),
         "the walk found the engine's dependencies: {seen:?}"
@@ -69,5 +76,39 @@ fn the_engine_depends_on_none_of_the_compilers_crates() {
             !seen.contains(*bad),
             "satisfice-engine depends (directly or not) on `{bad}`"
         );
+    }
+}
+
+#[test]
+fn the_compiler_and_the_tournament_depend_on_nothing_of_the_command_line() {
+    let command_line = [
+        "satisfice-cli",
+        "clap",
+        "satisfice-book-search",
+        "satisfice",
+    ];
+    for krate in ["satisfice-compiler", "satisfice-tournament"] {
+        let seen = closure(krate);
+        assert!(
+            seen.contains("satisfice-engine"),
+            "the walk found {krate}'s dependencies: {seen:?}"
+        );
+        for bad in command_line {
+            assert!(
+                !seen.contains(bad),
+                "{krate} depends (directly or not) on `{bad}`"
+            );
+        }
+    }
+    // The tournament is a library on the compiler; the compiler does not know it.
+    assert!(!closure("satisfice-compiler").contains("satisfice-tournament"));
+    // The command line sits on top: it reaches every library crate.
+    let cli = closure("satisfice-cli");
+    for krate in [
+        "satisfice-compiler",
+        "satisfice-tournament",
+        "satisfice-book-search",
+    ] {
+        assert!(cli.contains(krate), "satisfice-cli does not reach {krate}");
     }
 }
