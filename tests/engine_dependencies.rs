@@ -112,3 +112,40 @@ fn the_compiler_and_the_tournament_depend_on_nothing_of_the_command_line() {
         assert!(cli.contains(krate), "satisfice-cli does not reach {krate}");
     }
 }
+
+/// The versions `Cargo.lock` at `path` locks, by package.
+fn locked(path: &str) -> BTreeMap<String, BTreeSet<String>> {
+    let lock: toml::Table = std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .parse()
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut out: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    for p in lock["package"].as_array().expect("packages") {
+        out.entry(p["name"].as_str().expect("name").to_owned())
+            .or_default()
+            .insert(p["version"].as_str().expect("version").to_owned());
+    }
+    out
+}
+
+/// The Python bindings and the fuzz targets are workspaces of their own, with lockfiles of
+/// their own: a dependency they share with the root must be locked at a version the root also
+/// locks, so that the three never test different code of the same crate.
+#[test]
+fn the_other_lockfiles_lock_only_versions_the_root_locks() {
+    let root = locked("Cargo.lock");
+    for other in ["python/Cargo.lock", "fuzz/Cargo.lock"] {
+        let drifted: Vec<String> = locked(other)
+            .into_iter()
+            .filter_map(|(name, versions)| {
+                let ours = root.get(&name)?;
+                (!versions.is_subset(ours)).then(|| format!("{name} {versions:?} (root {ours:?})"))
+            })
+            .collect();
+        assert!(
+            drifted.is_empty(),
+            "{other} locks versions the root does not (`cargo update --manifest-path {} -p NAME --precise VERSION`): {drifted:?}",
+            other.replace("Cargo.lock", "Cargo.toml")
+        );
+    }
+}
