@@ -480,12 +480,7 @@ fn size_unreachable(
                     let Some(v) = value(&q.cue, a) else {
                         return true;
                     };
-                    match q.rel {
-                        QualityRelation::Above => v > q.value,
-                        QualityRelation::AtLeast => v >= q.value,
-                        QualityRelation::Below => v < q.value,
-                        QualityRelation::AtMost => v <= q.value,
-                    }
+                    q.rel.holds(v, q.value)
                 })
             })
             .count();

@@ -198,7 +198,6 @@ impl Sample {
 
     /// Which alternatives of `columns` meet every quality threshold (`None` without any).
     pub fn feasible(&self, columns: &[Vec<f64>]) -> Option<Vec<bool>> {
-        use crate::manifest::QualityRelation as R;
         if self.thresholds.is_empty() {
             return None;
         }
@@ -210,12 +209,7 @@ impl Sample {
                         columns
                             .get(c)
                             .and_then(|col| col.get(i))
-                            .is_some_and(|&v| match rel {
-                                R::Above => v > value,
-                                R::AtLeast => v >= value,
-                                R::Below => v < value,
-                                R::AtMost => v <= value,
-                            })
+                            .is_some_and(|&v| rel.holds(v, value))
                     })
                 })
                 .collect(),
@@ -458,8 +452,6 @@ pub struct Measured {
 #[derive(Clone, Debug, PartialEq)]
 #[non_exhaustive]
 pub enum MeasureError {
-    /// The sample does not fit the gap.
-    Sample(SampleError),
     /// An assembly could not be lowered (host components have no implementation here, or a
     /// nested decision is missing).
     Assemble(String),
@@ -468,7 +460,6 @@ pub enum MeasureError {
 impl std::fmt::Display for MeasureError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            MeasureError::Sample(e) => e.fmt(f),
             MeasureError::Assemble(e) => f.write_str(e),
         }
     }
@@ -656,23 +647,19 @@ pub fn measure(
             }
         }
     }
+    // The entries that could be scored, each with its score.
     let pick = |only_preferred: bool, objective: &Objective| {
         entries
             .iter()
-            .filter(|e| (!only_preferred || e.preferred) && scores[e.class].is_some())
-            .min_by(|a, b| match (&scores[a.class], &scores[b.class]) {
-                (Some(x), Some(y)) => objective.prefers(x, y).then_with(|| a.rank.cmp(&b.rank)),
-                _ => a.rank.cmp(&b.rank),
-            })
+            .filter(|e| !only_preferred || e.preferred)
+            .filter_map(|e| scores[e.class].map(|x| (e, x)))
+            .min_by(|(a, x), (b, y)| objective.prefers(x, y).then_with(|| a.rank.cmp(&b.rank)))
     };
-    let Some(chosen) = pick(true, objective) else {
+    let Some((chosen, score)) = pick(true, objective) else {
         return Err(MeasureError::Assemble(
             "no admissible assembly can run here (host components need their implementations)"
                 .into(),
         ));
-    };
-    let Some(score) = scores[chosen.class] else {
-        return Err(MeasureError::Assemble("no score".into()));
     };
     let mut selection = selection_of(plan, narrowed, &chosen.assembly);
     for (s, why) in selection.why.iter_mut().enumerate() {
@@ -682,7 +669,7 @@ pub fn measure(
     }
     let scored =
         |e: &Entry<'_>| scores[e.class].map(|x| (selection_of(plan, narrowed, &e.assembly), x));
-    let best = pick(false, &Objective::default()).and_then(scored);
+    let best = pick(false, &Objective::default()).and_then(|(e, _)| scored(e));
     let static_pick = entries
         .iter()
         .filter(|e| e.preferred)

@@ -762,12 +762,7 @@ impl Frame {
                 &mut self.scratch,
             );
         }
-        self.taken.clear();
-        self.taken.extend(
-            self.taken_pos
-                .iter()
-                .filter_map(|&p| self.c.get(p as usize).copied()),
-        );
+        self.take_positions();
     }
 
     /// TAKE of the k best or a screen, which read the thresholds and M as well as the ranks.
@@ -803,12 +798,7 @@ impl Frame {
                 &mut self.scratch,
             ),
         }
-        self.taken.clear();
-        self.taken.extend(
-            self.taken_pos
-                .iter()
-                .filter_map(|&p| self.c.get(p as usize).copied()),
-        );
+        self.take_positions();
     }
 
     /// ACCEPT.
@@ -833,6 +823,17 @@ impl Frame {
     #[inline(always)]
     pub fn accepted(&self) -> bool {
         self.accepted
+    }
+
+    /// A' as alternatives, from TAKE's positions in C.
+    #[inline(always)]
+    fn take_positions(&mut self) {
+        self.taken.clear();
+        self.taken.extend(
+            self.taken_pos
+                .iter()
+                .filter_map(|&p| self.c.get(p as usize).copied()),
+        );
     }
 
     fn state(&self) -> crate::machine::FrameState<'_> {

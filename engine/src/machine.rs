@@ -966,39 +966,35 @@ fn extended_step<O: Observer>(
             });
         }
         // The k best and the screens read M and the thresholds as well as the ranks.
-        Step::Take(Take::KBest {
-            k,
-            screen,
-            random_ties,
-        }) => {
-            components::k_best(
-                k,
-                screen,
-                random_ties,
-                &frame.ranks,
-                &frame.m,
-                n,
-                &frame.w,
-                &sub.gap.quality,
-                &mut run.rng,
-                &mut frame.taken_pos,
-                &mut frame.scratch,
-            );
-            frame.take_positions();
-            run.observer.event(Event::Taken {
-                depth,
-                choice: &frame.taken,
-            });
-        }
-        Step::Take(Take::Screen(screen)) => {
-            components::screen(
-                screen,
-                &frame.m,
-                n,
-                &frame.w,
-                &sub.gap.quality,
-                &mut frame.taken_pos,
-            );
+        Step::Take(take @ (Take::KBest { .. } | Take::Screen(_))) => {
+            match take {
+                Take::KBest {
+                    k,
+                    screen,
+                    random_ties,
+                } => components::k_best(
+                    k,
+                    screen,
+                    random_ties,
+                    &frame.ranks,
+                    &frame.m,
+                    n,
+                    &frame.w,
+                    &sub.gap.quality,
+                    &mut run.rng,
+                    &mut frame.taken_pos,
+                    &mut frame.scratch,
+                ),
+                Take::Screen(screen) => components::screen(
+                    screen,
+                    &frame.m,
+                    n,
+                    &frame.w,
+                    &sub.gap.quality,
+                    &mut frame.taken_pos,
+                ),
+                _ => {}
+            }
             frame.take_positions();
             run.observer.event(Event::Taken {
                 depth,
