@@ -11,11 +11,9 @@
     reason = "tests fail by panicking"
 )]
 
-#[path = "../benches/common/mod.rs"]
-mod common;
+use crate::bench_common as common;
 
-#[path = "../benches/aot.rs"]
-mod aot;
+use crate::bench_aot as aot;
 
 use common::{
     Distance, Hand, OBJ_BOOK, OBJ_DOORWAY, OBJ_VISITED, ROOM_DOORWAY, ROOM_HABITS, ROOM_VISITED,

@@ -7,7 +7,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use common::run;
 
@@ -126,7 +126,7 @@ fn schema_writes_byte_identical_files() {
     let dir_s = dir.display().to_string();
     let (code, _, err) = run(&["schema", "--dir", &dir_s]);
     assert_eq!(code, 0, "{err}");
-    for f in satisfice_cli::schema_files() {
+    for f in satisfice_cli::schema_files().unwrap() {
         let written = std::fs::read(dir.join(f.file_name)).expect("written schema");
         let committed = std::fs::read(std::path::Path::new("schemas").join(f.file_name))
             .expect("committed schema");
@@ -329,4 +329,59 @@ fn command_line_failures_have_codes_of_their_own() {
     let (code, _, err) = run(&["demo", "--book", "garage", "--trials", "1"]);
     assert_eq!(code, 1);
     assert!(err.contains("satisfice::cli::unknown-room"), "{err}");
+}
+
+/// A writer that fails every write with `kind`.
+struct Failing(std::io::ErrorKind);
+
+impl std::io::Write for Failing {
+    fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+        Err(std::io::Error::new(self.0, "refused"))
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// Output that cannot be written is an `io::write` error and exit 1 (it was ignored, and the
+/// command exited 0 with its output lost); a closed pipe (`| head`) keeps the command's code;
+/// diagnostics that cannot be written still make the exit non-zero.
+#[test]
+fn write_failures_are_errors() {
+    let run = |args: &[&str], out: &mut dyn std::io::Write, err: &mut dyn std::io::Write| {
+        let mut argv = vec!["satisfice"];
+        argv.extend_from_slice(args);
+        satisfice_cli::run(argv, out, err, false)
+    };
+    let mut err = Vec::new();
+    let code = run(
+        &["enumerate"],
+        &mut Failing(std::io::ErrorKind::StorageFull),
+        &mut err,
+    );
+    let err = String::from_utf8(err).unwrap();
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("satisfice::io::write"), "{err}");
+    let mut err = Vec::new();
+    let code = run(
+        &["enumerate"],
+        &mut Failing(std::io::ErrorKind::BrokenPipe),
+        &mut err,
+    );
+    assert_eq!(code, 0, "{}", String::from_utf8_lossy(&err));
+    assert!(err.is_empty());
+    // A check with errors whose diagnostics cannot be written exits 1 as before; one whose
+    // summary line cannot be written exits non-zero though the check was clean.
+    let code = run(
+        &["check", "tests/data/err/unknown_names.toml"],
+        &mut Vec::new(),
+        &mut Failing(std::io::ErrorKind::StorageFull),
+    );
+    assert_eq!(code, 1);
+    let code = run(
+        &["check", "heuristics/"],
+        &mut Vec::new(),
+        &mut Failing(std::io::ErrorKind::StorageFull),
+    );
+    assert_eq!(code, 1);
 }

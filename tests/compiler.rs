@@ -339,7 +339,7 @@ fn run_room(program: &ValidProgram, seed: u64) -> (satisfice::engine::OwnedDecis
             &mut trace,
         )
         .owned();
-    (outcome, trace.to_json())
+    (outcome, trace.to_json().unwrap())
 }
 
 #[test]
@@ -379,7 +379,7 @@ fn a_compiled_artifact_runs_exactly_like_the_program_in_memory() {
     let catalog = Catalog::new(&checked.workspace);
     for id in ["decide_on_room", "decide_on_objects"] {
         let program = catalog.compile(id).unwrap().program;
-        let loaded = ValidProgram::from_json(&program.to_json()).unwrap();
+        let loaded = ValidProgram::from_json(&program.to_json().unwrap()).unwrap();
         assert_eq!(loaded, program);
         if id == "decide_on_room" {
             for seed in 0..20 {

@@ -8,7 +8,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use satisfice_book_search::{ROOMS, Robot, Step, World};
 

@@ -28,7 +28,7 @@ fn trace_with(machine: &mut Machine, program: &ValidProgram, seed: u64) -> Strin
         &mut cues,
         &mut trace,
     );
-    trace.to_json()
+    trace.to_json().unwrap()
 }
 
 /// The JSON trace of one run with a fresh machine.

@@ -1,5 +1,5 @@
 //! The modules the benches run ahead of time (`benches/generated/`) are what the compiler
-//! writes for the benches' programs today (`SATISFICE_BLESS=1 cargo test --test generated`
+//! writes for the benches' programs today (`SATISFICE_BLESS=1 cargo test --test integration generated::`
 //! writes them again; `tests/baselines.rs` checks they decide as the machine does), and the
 //! build-script helper writes what `compile --emit rust` does.
 
@@ -10,8 +10,7 @@
     reason = "tests fail by panicking"
 )]
 
-#[path = "../benches/common/mod.rs"]
-mod common;
+use crate::bench_common as common;
 
 use satisfice::compiler::aot::{RustOptions, rust_module};
 
@@ -21,7 +20,7 @@ fn the_generated_bench_modules_are_fresh() {
     for (name, program) in common::generated_programs() {
         let options = RustOptions {
             engine: "::satisfice_engine".into(),
-            command: "SATISFICE_BLESS=1 cargo test --test generated".into(),
+            command: "SATISFICE_BLESS=1 cargo test --test integration generated::".into(),
         };
         let text = rust_module(&program, &options).unwrap();
         let path = dir.join(format!("{name}.rs"));
@@ -31,7 +30,7 @@ fn the_generated_bench_modules_are_fresh() {
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
             committed == text,
-            "{} is stale: run `SATISFICE_BLESS=1 cargo test --test generated`",
+            "{} is stale: run `SATISFICE_BLESS=1 cargo test --test integration generated::`",
             path.display()
         );
     }

@@ -106,6 +106,7 @@ const LOOSE: Limits = Limits {
     cue_values: usize::MAX,
     decisions: usize::MAX,
     diagnostics: usize::MAX,
+    file_bytes: u64::MAX,
 };
 
 #[test]
@@ -125,6 +126,7 @@ fn alternatives_cues_and_cue_values_are_read_up_to_their_limits() {
         cue_values: 15,
         decisions: 1,
         diagnostics: usize::MAX,
+        file_bytes: u64::MAX,
     };
     assert!(limit_codes(&texts, at).is_empty());
     // One under: the gap's and the data's alternatives (its `values` tables) are refused.

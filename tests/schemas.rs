@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 
 #[test]
 fn committed_schemas_are_fresh() {
-    for file in satisfice_cli::schema_files() {
+    for file in satisfice_cli::schema_files().unwrap() {
         let path = Path::new("schemas").join(file.file_name);
         let committed = std::fs::read_to_string(&path).unwrap_or_default();
         assert!(
@@ -66,7 +66,7 @@ fn shipped_manifests_start_with_a_schema_line_for_their_kind() {
 
 #[test]
 fn every_schema_has_an_id() {
-    for file in satisfice_cli::schema_files() {
+    for file in satisfice_cli::schema_files().unwrap() {
         let v: serde_json::Value = serde_json::from_str(&file.text).unwrap();
         let id = v["$id"].as_str().unwrap_or_default();
         assert!(

@@ -10,7 +10,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 #[path = "../benches/quality/corpus.rs"]
 mod corpus;

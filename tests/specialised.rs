@@ -186,7 +186,7 @@ fn run(
         Watch::Trace => {
             let mut trace = Trace::new();
             let d = machine.run_with(program, &binding, options, &mut cues, &mut trace);
-            format!("{:?}\n{}", d.owned(), trace.to_json())
+            format!("{:?}\n{}", d.owned(), trace.to_json().unwrap())
         }
         Watch::Unranked(wants) => {
             let mut seen = Unranked {
@@ -194,7 +194,7 @@ fn run(
                 wants,
             };
             let d = machine.run_with(program, &binding, options, &mut cues, &mut seen);
-            format!("{:?}\n{}", d.owned(), seen.trace.to_json())
+            format!("{:?}\n{}", d.owned(), seen.trace.to_json().unwrap())
         }
         Watch::Nothing => {
             let d = machine.run_with(program, &binding, options, &mut cues, &mut NoObserver);

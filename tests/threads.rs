@@ -13,11 +13,9 @@
     reason = "tests fail by panicking"
 )]
 
-#[path = "../benches/common/mod.rs"]
-mod common;
+use crate::bench_common as common;
 
-#[path = "../benches/aot.rs"]
-mod aot;
+use crate::bench_aot as aot;
 
 use common::WorldCues;
 use satisfice::compiler::Catalog;

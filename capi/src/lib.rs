@@ -434,6 +434,20 @@ impl Failure {
     }
 }
 
+/// A program as JSON text, or the failure a bug in serde_json's use would be.
+fn program_json(program: &satisfice_engine::Program) -> Result<String, Failure> {
+    program.to_json().map_err(|e| {
+        Failure::new(
+            SatisficeStatus::Error,
+            Diagnostic::error(
+                Code::Internal,
+                format!("the program could not be written as JSON: {e}"),
+            )
+            .help("this is a bug in satisfice; please report it"),
+        )
+    })
+}
+
 fn handle_failure(what: &str) -> impl Fn(SatisficeStatus) -> Failure + '_ {
     move |status| Failure::status(status, what)
 }
@@ -935,7 +949,7 @@ pub unsafe extern "C" fn satisfice_program_save(
         let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
         // SAFETY: per the contract.
         let path = unsafe { text(path, "the path") }?;
-        let body = data.program.program().to_json() + "\n";
+        let body = program_json(data.program.program())? + "\n";
         satisfice_compiler::output::write_atomically(std::path::Path::new(path), &body).map_err(
             |e| {
                 Failure::new(
@@ -961,7 +975,16 @@ pub unsafe extern "C" fn satisfice_program_to_json(
     guard(error, || {
         // SAFETY: per the contract.
         let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
-        let json = CString::new(data.program.program().to_json()).unwrap_or_default();
+        let json = CString::new(program_json(data.program.program())?).map_err(|e| {
+            Failure::new(
+                SatisficeStatus::Error,
+                Diagnostic::error(
+                    Code::Internal,
+                    format!("the program's JSON holds a NUL byte: {e}"),
+                )
+                .help("this is a bug in satisfice; please report it"),
+            )
+        })?;
         // SAFETY: per the contract.
         unsafe { put(out, json.into_raw(), "out") }
     })

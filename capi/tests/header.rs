@@ -1,6 +1,6 @@
 //! `include/satisfice.h` is what cbindgen generates from `src/lib.rs` with `cbindgen.toml`:
 //! the test fails when the committed header is stale. `SATISFICE_BLESS=1 cargo test -p
-//! satisfice-capi --test header` rewrites it.
+//! satisfice-capi --test integration header::` rewrites it.
 
 #![allow(
     clippy::unwrap_used,
@@ -31,7 +31,7 @@ fn the_committed_header_is_what_cbindgen_generates() {
     let committed = std::fs::read_to_string(&path).unwrap_or_default();
     assert!(
         committed == generated,
-        "capi/include/satisfice.h is stale: run `SATISFICE_BLESS=1 cargo test -p satisfice-capi --test header`"
+        "capi/include/satisfice.h is stale: run `SATISFICE_BLESS=1 cargo test -p satisfice-capi --test integration header::`"
     );
     for function in [
         "satisfice_catalog_open",

@@ -31,7 +31,7 @@ pub mod tournament;
 
 use render::render_human;
 use satisfice_compiler::catalog::{AssembleError, Catalog, Compiled};
-use satisfice_compiler::check::{Checked, check_paths};
+use satisfice_compiler::check::{Checked, Shipped, check_paths_with};
 use satisfice_compiler::ci;
 use satisfice_compiler::diagnostic::{
     Code, Diagnostic, Severity, error_chain, render_json, unknown_name_help,
@@ -39,6 +39,7 @@ use satisfice_compiler::diagnostic::{
 use satisfice_compiler::model::Library;
 use satisfice_compiler::schema;
 use satisfice_compiler::source::Sources;
+use satisfice_compiler::syntax::limits::Limits;
 
 /// The exit code of a run that completed with a rejected decision.
 pub const EXIT_REJECTED: u8 = 3;
@@ -363,12 +364,11 @@ where
                 e.render().to_string()
             };
             // Help and version go to stdout with exit 0; usage errors to stderr with exit 2.
-            let _ = if code == 0 {
-                write!(out, "{text}")
-            } else {
-                write!(err, "{text}")
-            };
-            return u8::try_from(code).unwrap_or(2);
+            let (mut out, mut err) = (Stream::new(out), Stream::new(err));
+            let stream = if code == 0 { &mut out } else { &mut err };
+            stream.print(format_args!("{text}"));
+            let code = u8::try_from(code).unwrap_or(2);
+            return finish(code, &mut out, &mut err, false);
         }
     };
     let format = match &cli.command {
@@ -386,12 +386,38 @@ where
         }
     };
     let mut io = Io {
-        out,
-        err,
+        out: Stream::new(out),
+        err: Stream::new(err),
         colour,
         format,
+        failed: false,
+        limits: Limits::DEFAULT,
+        max_pair_values: satisfice_tournament::env::MAX_PAIR_VALUES,
     };
-    match cli.command {
+    // The environment's limits, read here and only here: the libraries never read it.
+    let limits = Limits::from_env().and_then(|l| {
+        let pairs = satisfice_compiler::syntax::limits::env_limit(
+            "SATISFICE_MAX_PAIR_VALUES",
+            satisfice_tournament::env::MAX_PAIR_VALUES,
+        )?;
+        Ok((l, pairs))
+    });
+    match limits {
+        Ok((limits, pairs)) => {
+            io.limits = limits;
+            io.max_pair_values = pairs;
+        }
+        Err(e) => {
+            let code = io.fail(
+                Diagnostic::error(Code::BadLimit, e.to_string()).help(format!(
+                    "set `{}` to a whole number, or unset it for the built-in limit",
+                    e.var
+                )),
+            );
+            return finish(code, &mut io.out, &mut io.err, io.failed);
+        }
+    }
+    let code = match cli.command {
         Command::Check(args) => run_check(&args, &mut io),
         Command::Schema(args) => run_schema(&args, &mut io),
         Command::Enumerate(args) => run_enumerate(&args, &mut io),
@@ -402,15 +428,87 @@ where
         Command::Tournament(args) => tournament::run(&args, &mut io),
         Command::Export(args) => run_export(&args, &mut io),
         Command::Import(args) => run_import(&args, &mut io),
+    };
+    finish(code, &mut io.out, &mut io.err, io.failed)
+}
+
+/// The exit code once a command's output is flushed: a write that failed (a full disk, a closed
+/// stream) is reported as `io::write` on stderr and exits 1, so no output is lost silently. A
+/// reader that closed stdout early (`satisfice ... | head`) is not an error: the command exits
+/// with its own code, as other command-line tools do.
+fn finish(code: u8, out: &mut Stream<'_>, err: &mut Stream<'_>, failed: bool) -> u8 {
+    out.flush();
+    let lost = match out.error.take() {
+        Some(e) if e.kind() == std::io::ErrorKind::BrokenPipe => None,
+        other => other,
+    };
+    if let Some(e) = lost {
+        let diag = Diagnostic::error(Code::WriteFailed, format!("cannot write the output: {e}"))
+            .help("check the disk space and where stdout goes; the output is incomplete");
+        err.print(format_args!(
+            "{}",
+            render_human(&[diag], &Sources::default(), false)
+        ));
+        err.flush();
+        return 1;
+    }
+    err.flush();
+    // Diagnostics that could not be written leave the user nothing to go on: exit non-zero.
+    if failed || err.error.is_some() {
+        return code.max(1);
+    }
+    code
+}
+
+/// An output stream that keeps its first write error, so [`finish`] reports it once instead
+/// of every print site handling it (and none ignoring it).
+pub(crate) struct Stream<'a> {
+    inner: &'a mut dyn Write,
+    error: Option<std::io::Error>,
+}
+
+impl<'a> Stream<'a> {
+    fn new(inner: &'a mut dyn Write) -> Stream<'a> {
+        Stream { inner, error: None }
+    }
+
+    /// Writes `args`, unless an earlier write failed (what follows would be out of order).
+    pub(crate) fn print(&mut self, args: std::fmt::Arguments<'_>) {
+        if self.error.is_none() {
+            if let Err(e) = self.inner.write_fmt(args) {
+                self.error = Some(e);
+            }
+        }
+    }
+
+    /// [`Stream::print`] and a newline.
+    pub(crate) fn println(&mut self, args: std::fmt::Arguments<'_>) {
+        self.print(args);
+        self.print(format_args!("\n"));
+    }
+
+    fn flush(&mut self) {
+        if self.error.is_none() {
+            if let Err(e) = self.inner.flush() {
+                self.error = Some(e);
+            }
+        }
     }
 }
 
 /// The output streams of one command, and how diagnostics are shown.
 pub(crate) struct Io<'a> {
-    out: &'a mut dyn Write,
-    err: &'a mut dyn Write,
+    out: Stream<'a>,
+    err: Stream<'a>,
     colour: bool,
     format: Format,
+    /// Set when a result could not be produced after the command's code was decided; the
+    /// command then exits non-zero.
+    failed: bool,
+    /// The limits on what is read (the environment's, `Limits::from_env`).
+    limits: Limits,
+    /// The most pair values a tournament environment may have (`SATISFICE_MAX_PAIR_VALUES`).
+    max_pair_values: u64,
 }
 
 impl Io<'_> {
@@ -423,7 +521,7 @@ impl Io<'_> {
             Format::Human => render_human(diags, sources, self.colour),
             Format::Json => render_json(diags, sources),
         };
-        let _ = write!(self.err, "{text}");
+        self.err.print(format_args!("{text}"));
     }
 
     /// Prints one diagnostic that has no place in a file and returns exit code 1.
@@ -439,9 +537,21 @@ impl Io<'_> {
             // Names come from files: a control character in one is shown escaped, never sent
             // to the terminal.
             Format::Human => satisfice_compiler::diagnostic::printable(&human()).into_owned(),
-            Format::Json => format!("{}\n", serde_json::to_string(&json).unwrap_or_default()),
+            Format::Json => match serde_json::to_string(&json) {
+                Ok(line) => format!("{line}\n"),
+                Err(e) => {
+                    self.failed = true;
+                    let diag = Diagnostic::error(
+                        Code::Internal,
+                        format!("the result could not be written as JSON: {e}"),
+                    )
+                    .help("this is a bug in satisfice; please report it with the command");
+                    self.diagnostics(&[diag], &Sources::default());
+                    return;
+                }
+            },
         };
-        let _ = write!(self.out, "{text}");
+        self.out.print(format_args!("{text}"));
     }
 }
 
@@ -471,7 +581,7 @@ fn load(
         }
         paths.push(d.to_path_buf());
     }
-    let checked = check_paths(&paths);
+    let checked = check_paths_with(&paths, io.limits, Shipped::Add);
     if checked.failed(false) {
         io.diagnostics(&checked.diagnostics, &checked.sources);
         return Err(1);
@@ -640,10 +750,18 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
     };
     warnings_about(&checked, &decisions_of(&compiled.selections), io);
     let (text, what): (String, &str) = match args.emit {
-        Emit::Program => (
-            compiled.program.to_json() + "\n",
-            "is not a program artifact",
-        ),
+        Emit::Program => match compiled.program.to_json() {
+            Ok(json) => (json + "\n", "is not a program artifact"),
+            Err(e) => {
+                return io.fail(
+                    Diagnostic::error(
+                        Code::Internal,
+                        format!("the program could not be written as JSON: {e}"),
+                    )
+                    .help("this is a bug in satisfice; please report it with the manifests"),
+                );
+            }
+        },
         Emit::Rust => {
             let options = satisfice_compiler::aot::RustOptions {
                 engine: args.engine_path.clone(),
@@ -658,7 +776,7 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
     let count = compiled.program.subprograms.len();
     let Some(output) = &args.output else {
         // No file: the program goes to stdout, and nothing else does.
-        let _ = io.out.write_all(text.as_bytes());
+        io.out.print(format_args!("{text}"));
         return 0;
     };
     // Never overwrite a file satisfice did not write unless told to.
@@ -680,8 +798,7 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
     });
     match io.format {
         Format::Human => {
-            let _ = writeln!(
-                io.err,
+            io.err.println(format_args!(
                 "wrote {} ({count} decision{}, {})",
                 output.display(),
                 plural(count),
@@ -689,7 +806,7 @@ fn run_compile(args: &CompileArgs, io: &mut Io<'_>) -> u8 {
                     Emit::Program => format!("format version {}", compiled.program.format_version),
                     Emit::Rust => "a Rust module".to_owned(),
                 }
-            );
+            ));
         }
         Format::Json => io.result(String::new, summary),
     }
@@ -915,7 +1032,7 @@ fn run_explain(args: &ExplainArgs, io: &mut Io<'_>) -> u8 {
 }
 
 fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
-    let checked = check_paths(&args.paths);
+    let checked = check_paths_with(&args.paths, io.limits, Shipped::Add);
     let deny = args.deny == Some(Deny::Warnings);
     let (diags, sources) = (&checked.diagnostics, &checked.sources);
     // Under `--deny warnings` a warning fails the check, so the formats CI reads report it
@@ -940,13 +1057,16 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
     };
     match args.format {
         CheckFormat::Json => {
-            let _ = write!(io.out, "{}", render_json(diags, sources));
+            io.out
+                .print(format_args!("{}", render_json(diags, sources)));
         }
         CheckFormat::Github => {
-            let _ = write!(io.out, "{}", ci::render_github(ci_diags, sources));
+            io.out
+                .print(format_args!("{}", ci::render_github(ci_diags, sources)));
         }
         CheckFormat::Sarif => {
-            let _ = write!(io.out, "{}", ci::render_sarif(ci_diags, sources));
+            io.out
+                .print(format_args!("{}", ci::render_sarif(ci_diags, sources)));
         }
         CheckFormat::Junit => {
             let files: Vec<String> = sources
@@ -954,7 +1074,10 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
                 .take(checked.user_files)
                 .map(|(_, f)| f.name().to_owned())
                 .collect();
-            let _ = write!(io.out, "{}", ci::render_junit(ci_diags, sources, &files));
+            io.out.print(format_args!(
+                "{}",
+                ci::render_junit(ci_diags, sources, &files)
+            ));
         }
         CheckFormat::Human => {
             io.diagnostics(&checked.diagnostics, &checked.sources);
@@ -965,13 +1088,12 @@ fn run_check(args: &CheckArgs, io: &mut Io<'_>) -> u8 {
                 .count();
             let warnings = checked.diagnostics.len() - errors;
             let files = checked.user_files;
-            let _ = writeln!(
-                io.err,
+            io.err.println(format_args!(
                 "checked {files} file{}: {errors} error{}, {warnings} warning{}",
                 plural(files),
                 plural(errors),
                 plural(warnings)
-            );
+            ));
         }
     }
     u8::from(checked.failed(deny))
@@ -1013,23 +1135,32 @@ fn plural(n: usize) -> &'static str {
 }
 
 /// Every schema `satisfice schema` writes: the compiler's and the tournament report's.
-pub fn schema_files() -> Vec<schema::SchemaFile> {
-    let mut files = schema::all();
-    files.push(schema::file_from_json(
+pub fn schema_files() -> Result<Vec<schema::SchemaFile>, serde_json::Error> {
+    let mut files = schema::all()?;
+    files.push(schema::generate::<report::RunOrExplain>(
         "run.schema.json",
-        &serde_json::to_string(&schemars::schema_for!(report::RunOrExplain)).unwrap_or_default(),
         |_| {},
-    ));
-    files.push(schema::file_from_json(
+    )?);
+    files.push(schema::generate::<satisfice_tournament::report::Report>(
         "tournament.schema.json",
-        &satisfice_tournament::report::schema(),
         |_| {},
-    ));
-    files
+    )?);
+    Ok(files)
 }
 
 fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
-    let files = schema_files();
+    let files = match schema_files() {
+        Ok(f) => f,
+        Err(e) => {
+            return io.fail(
+                Diagnostic::error(
+                    Code::Internal,
+                    format!("a schema could not be written: {e}"),
+                )
+                .help("this is a bug in satisfice; please report it"),
+            );
+        }
+    };
     if args.check {
         let mut stale = Vec::new();
         for f in &files {
@@ -1075,7 +1206,7 @@ fn run_schema(args: &SchemaArgs, io: &mut Io<'_>) -> u8 {
         ) {
             return io.fail(d);
         }
-        let _ = writeln!(io.err, "wrote {}", path.display());
+        io.err.println(format_args!("wrote {}", path.display()));
     }
     0
 }
@@ -1108,31 +1239,32 @@ fn run_export(args: &ExportArgs, io: &mut Io<'_>) -> u8 {
         ExportFormat::Btcpp => satisfice_compiler::export::btcpp(lib, &compiled),
     };
     let Some(path) = &args.output else {
-        let _ = write!(io.out, "{text}");
+        io.out.print(format_args!("{text}"));
         return 0;
     };
     let ours = |t: &str| t.lines().take(3).any(|l| l.contains(EXPORT_MARK));
     if let Err(d) = write_output(path, &text, args.force, ours, "satisfice did not write it") {
         return io.fail(d);
     }
-    let _ = writeln!(io.err, "wrote {}", path.display());
+    io.err.println(format_args!("wrote {}", path.display()));
     0
 }
 
 fn run_import(args: &ImportArgs, io: &mut Io<'_>) -> u8 {
     let mut sources = Sources::default();
-    let (file, text) = match satisfice_compiler::syntax::load::read_text(&mut sources, &args.file) {
-        Ok(t) => t,
-        Err(d) => {
-            io.diagnostics(&[*d], &sources);
-            return 1;
-        }
-    };
+    let (file, text) =
+        match satisfice_compiler::syntax::load::read_text(&mut sources, &args.file, &io.limits) {
+            Ok(t) => t,
+            Err(d) => {
+                io.diagnostics(&[*d], &sources);
+                return 1;
+            }
+        };
     match args.from {
         ImportFormat::Btcpp => match satisfice_compiler::export::import_btcpp(&text, file) {
             Ok(decisions) => {
                 let tables: Vec<String> = decisions.iter().map(|d| d.heuristic_toml()).collect();
-                let _ = write!(io.out, "{}", tables.join("\n"));
+                io.out.print(format_args!("{}", tables.join("\n")));
                 0
             }
             Err(d) => {
@@ -1165,33 +1297,31 @@ fn run_demo(args: &DemoArgs, io: &mut Io<'_>) -> u8 {
         Ok(r) => r,
         Err(e) => return io.fail(internal(e)),
     };
-    let _ = writeln!(
-        io.out,
+    io.out.println(format_args!(
         "Started: Decide-On-Objects compiled, Decide-On-Room assembled at run time in {:.1} µs\n",
         robot.assembly_time.as_secs_f64() * 1e6
-    );
+    ));
     let step = (args.trials / 10).max(1);
     let show_progress = args.trials >= 1000;
-    let err = &mut *io.err;
+    let err = &mut io.err;
     let experiment = robot.experiment(args.trials, args.seed, |done| {
         if show_progress && (done % step == 0 || done == args.trials) {
-            let _ = writeln!(err, "  experiment: {done}/{} trials", args.trials);
+            err.println(format_args!("  experiment: {done}/{} trials", args.trials));
         }
     });
     match experiment {
         Ok(e) => {
-            let _ = write!(io.out, "{}", e.render());
+            io.out.print(format_args!("{}", e.render()));
         }
         Err(e) => return io.fail(internal(e)),
     }
     let world = World::paper(book);
     let where_ = book.map_or("nowhere".to_owned(), |r| format!("object_5 in the {r}"));
-    let _ = writeln!(
-        io.out,
+    io.out.println(format_args!(
         "\nOne mission (the book is {where_}, seed {}):",
         args.seed
-    );
+    ));
     let mission = robot.mission(world, args.seed);
-    let _ = write!(io.out, "{}", mission.render());
+    io.out.print(format_args!("{}", mission.render()));
     0
 }

@@ -164,7 +164,7 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         Err(d) => return io.fail(d),
     };
     let mut sources = Sources::default();
-    let (file, text) = match read_text(&mut sources, csv) {
+    let (file, text) = match read_text(&mut sources, csv, &io.limits) {
         Ok(t) => t,
         Err(d) => {
             io.diagnostics(&[*d], &sources);
@@ -180,7 +180,7 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         object: args.object.clone(),
         exclude: args.exclude.clone(),
     };
-    let env = match Environment::from_csv(name, &text, file, &columns) {
+    let env = match Environment::from_csv_limited(name, &text, file, &columns, io.max_pair_values) {
         Ok((env, warnings)) => {
             io.diagnostics(&warnings, &sources);
             env
@@ -276,7 +276,7 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         ) {
             return io.fail(d);
         }
-        let _ = writeln!(io.err, "wrote {}", path.display());
+        io.err.println(format_args!("wrote {}", path.display()));
     }
     if let Some(path) = &args.emit_decision {
         let Some(winner) = outcome.field.first() else {
@@ -308,7 +308,7 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
         ) {
             return io.fail(d);
         }
-        let _ = writeln!(io.err, "wrote {}", path.display());
+        io.err.println(format_args!("wrote {}", path.display()));
     }
     if format == TournamentFormat::Text {
         let r = &outcome.report;
@@ -316,36 +316,46 @@ pub(crate) fn run(args: &TournamentArgs, io: &mut Io<'_>) -> u8 {
             Mode::Fit => 1,
             Mode::Cv => u64::from(r.repeats),
         };
-        let _ = writeln!(
-            io.err,
+        io.err.println(format_args!(
             "ran {} assemblies x {} fit{} in {:.2} s",
             r.assemblies,
             fits,
             if fits == 1 { "" } else { "s" },
             r.seconds
-        );
+        ));
     }
-    print(&outcome.report, &outcome.field, format, io);
-    0
+    print(&outcome.report, &outcome.field, format, io)
 }
 
-/// Prints a report in a format.
+/// Prints a report in a format; returns the exit code.
 fn print(
     report: &Report,
     field: &[report::FieldResult],
     format: TournamentFormat,
     io: &mut Io<'_>,
-) {
+) -> u8 {
     let text = match format {
         // Column and object names come from the CSV: shown escaped, never sent to the
         // terminal.
         TournamentFormat::Text => {
             satisfice_compiler::diagnostic::printable(&report::render_text(report)).into_owned()
         }
-        TournamentFormat::Json => report::to_json(report),
+        TournamentFormat::Json => match report::to_json(report) {
+            Ok(text) => text,
+            Err(e) => {
+                return io.fail(
+                    Diagnostic::error(
+                        Code::Internal,
+                        format!("the report could not be written as JSON: {e}"),
+                    )
+                    .help("this is a bug in satisfice; please report it with the command"),
+                );
+            }
+        },
         TournamentFormat::Csv => report::render_csv(field),
     };
-    let _ = write!(io.out, "{text}");
+    io.out.print(format_args!("{text}"));
+    0
 }
 
 /// The field: every assembly of the given libraries, or of the paper library.
@@ -354,8 +364,9 @@ fn field(manifests: &[PathBuf], io: &mut Io<'_>) -> Result<Tournament, u8> {
         Tournament::paper()
     } else {
         // The field is the libraries given, and only those.
-        let checked = satisfice_compiler::check::check_paths_as(
+        let checked = satisfice_compiler::check::check_paths_with(
             manifests,
+            io.limits,
             satisfice_compiler::check::Shipped::OnlyWhenNoneGiven,
         );
         if checked.failed(false) {
@@ -394,7 +405,7 @@ fn run_merge(args: &MergeArgs, io: &mut Io<'_>) -> u8 {
     let mut shards = Vec::new();
     let mut errors = Vec::new();
     for path in &args.files {
-        let (file, text) = match read_text(&mut sources, path) {
+        let (file, text) = match read_text(&mut sources, path, &io.limits) {
             Ok(t) => t,
             Err(d) => {
                 errors.push(*d);
@@ -427,8 +438,7 @@ fn run_merge(args: &MergeArgs, io: &mut Io<'_>) -> u8 {
         Ok(merged) => {
             let field = merged.field.clone().unwrap_or_default();
             let full = report::rank(field);
-            print(&merged, &full, args.format, io);
-            0
+            print(&merged, &full, args.format, io)
         }
         Err(e) => {
             let named = |i: usize| {

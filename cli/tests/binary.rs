@@ -252,3 +252,64 @@ fn the_pair_value_limit_is_set_by_its_environment_variable() {
     assert!(stderr.contains("SATISFICE_MAX_PAIR_VALUES"), "{stderr}");
     assert!(over.stdout.is_empty(), "no report on failure");
 }
+
+/// A limit's variable set to something that is not a number stops the command with
+/// `cli::bad-limit` before anything is read (it used to be ignored without a word), for every
+/// variable the command line reads.
+#[test]
+fn a_malformed_limit_is_refused() {
+    for var in [
+        "SATISFICE_MAX_ALTERNATIVES",
+        "SATISFICE_MAX_CUES",
+        "SATISFICE_MAX_CUE_VALUES",
+        "SATISFICE_MAX_DECISIONS",
+        "SATISFICE_MAX_DIAGNOSTICS",
+        "SATISFICE_MAX_FILE_BYTES",
+        "SATISFICE_MAX_PAIR_VALUES",
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
+            .args(["check", "heuristics/"])
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .env(var, "lots")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{var}: {stderr}");
+        assert!(
+            stderr.contains("satisfice::cli::bad-limit"),
+            "{var}: {stderr}"
+        );
+        assert!(stderr.contains(var) && stderr.contains("lots"), "{stderr}");
+        assert!(
+            !stderr.contains("checked"),
+            "{var}: the check ran: {stderr}"
+        );
+    }
+    // Unset or a number: the check runs.
+    let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
+        .args(["check", "heuristics/"])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .env("SATISFICE_MAX_CUES", " 8192 ")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+}
+
+/// A full disk on stdout is an `io::write` error and exit 1, never exit 0 with the output
+/// lost; a reader that closed the pipe early is not an error.
+#[test]
+fn a_failed_write_is_an_error() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        panic!("/dev/full is missing: this test needs Linux's full device");
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
+        .args(["demo", "--trials", "10"])
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .stdout(full)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("satisfice::io::write"), "{stderr}");
+    assert!(stderr.contains("No space left"), "{stderr}");
+}

@@ -71,6 +71,17 @@ pub fn rust_module(program: &Program, options: &RustOptions) -> Result<String, B
     Writer::new(&valid, options).module()
 }
 
+/// A program that serde_json could not write (a bug: a program is plain data).
+fn internal_json(e: &serde_json::Error) -> Box<Diagnostic> {
+    Box::new(
+        Diagnostic::error(
+            Code::Internal,
+            format!("the program could not be written as JSON: {e}"),
+        )
+        .help("this is a bug in satisfice; please report it with the manifests"),
+    )
+}
+
 /// Why [`generate`] failed, in words (each diagnostic on a line of its own).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct GenerateError(pub String);
@@ -316,6 +327,7 @@ impl Writer<'_> {
         let command = self.options.command.clone();
         let engine = self.options.engine.clone();
         let frames = (program.max_depth as usize).min(program.subprograms.len()) + 1;
+        let json = program.to_json().map_err(|e| internal_json(&e))?;
         let named = match &entry.gap.alternatives {
             AlternativesSpec::Named(names) => Some(names.clone()),
             _ => None,
@@ -363,7 +375,7 @@ impl Writer<'_> {
         ));
         self.line(&format!(
             "/// The program's identity, under which Take-The-Last remembers its cue orders.\n#[allow(dead_code)]\nconst PROGRAM: u64 = {:#018x};",
-            fnv1a(&program.to_json())
+            fnv1a(&json)
         ));
         self.line(&format!(
             "#[allow(dead_code)]\nconst MAX_DEPTH: u32 = {};",

@@ -126,20 +126,25 @@ pub enum Shipped {
 
 /// [`check_paths`], loading the shipped libraries as `shipped` says.
 pub fn check_paths_as(paths: &[PathBuf], shipped: Shipped) -> Checked {
+    check_paths_with(paths, Limits::DEFAULT, shipped)
+}
+
+/// [`check_paths_as`] under the given limits instead of the built-in ones.
+pub fn check_paths_with(paths: &[PathBuf], limits: Limits, shipped: Shipped) -> Checked {
     let validators = match validators() {
         Ok(v) => v,
         Err(message) => return internal(message),
     };
-    let loaded = Loaded::from_paths(paths, validators);
+    let loaded = Loaded::from_paths(paths, limits, validators);
     finish(loaded, validators, shipped)
 }
 
 /// Checks manifests given as `(name, text)` pairs, as if they were files.
 pub fn check_texts(texts: &[(&str, &str)]) -> Checked {
-    check_texts_with(texts, Limits::from_env())
+    check_texts_with(texts, Limits::DEFAULT)
 }
 
-/// [`check_texts`] under the given count limits instead of the environment's.
+/// [`check_texts`] under the given limits instead of the built-in ones.
 pub fn check_texts_with(texts: &[(&str, &str)], limits: Limits) -> Checked {
     check_texts_as(texts, limits, Shipped::Add)
 }
@@ -314,7 +319,7 @@ pub fn decision_text(
             Sources::default(),
         ))
     })?;
-    let mut loaded = Loaded::with_limits(Limits::default());
+    let mut loaded = Loaded::with_limits(Limits::DEFAULT);
     let file = loaded.load_text(name, text.to_owned(), validators);
     if loaded
         .diagnostics

@@ -185,9 +185,8 @@ pub fn render_sarif(diags: &[Diagnostic], sources: &Sources) -> String {
             "results": results,
         }],
     });
-    let mut text = serde_json::to_string_pretty(&log).unwrap_or_default();
-    text.push('\n');
-    text
+    // `Value`'s alternate `Display` pretty-prints and cannot fail.
+    format!("{log:#}\n")
 }
 
 /// JUnit XML: one test suite, a test case per checked file (`files`, the user's files, by

@@ -219,6 +219,8 @@ codes! {
     StaleSchema => "cli::stale-schema",
     /// `--data` names a folder: it takes one cue-data file.
     DataNotAFile => "cli::data-not-a-file",
+    /// A `SATISFICE_MAX_*` environment variable set to something that is not a number.
+    BadLimit => "cli::bad-limit",
 }
 
 impl fmt::Display for Code {

@@ -11,7 +11,7 @@
 
 use schemars::JsonSchema;
 
-use crate::manifest::{DataManifest, DecisionManifest, LibraryManifest};
+use crate::manifest::{DataManifest, DecisionManifest, LibraryManifest, ParamValue};
 
 /// One generated schema: its file name in `schemas/` and its JSON text.
 #[derive(Clone, Debug)]
@@ -22,22 +22,25 @@ pub struct SchemaFile {
     pub text: String,
 }
 
-fn generate<T: JsonSchema>(
+/// The schema of `T` as a file, `edit` applied. It fails only if serde_json does, which a
+/// derived schema (a JSON object) never makes it do; callers report it rather than write an
+/// empty schema.
+pub fn generate<T: JsonSchema>(
     file_name: &'static str,
     edit: impl FnOnce(&mut serde_json::Value),
-) -> SchemaFile {
-    let text = serde_json::to_string(&schemars::schema_for!(T)).unwrap_or_default();
-    file_from_json(file_name, &text, edit)
+) -> Result<SchemaFile, serde_json::Error> {
+    // Through `Serialize`, which puts `$schema`, `title` and `description` first.
+    let value = serde_json::to_value(schemars::schema_for!(T))?;
+    Ok(file_from_json(file_name, value, edit))
 }
 
-/// A schema file from a schema's JSON text: `$id` added after `$schema`, `edit` applied,
-/// pretty-printed with a final newline. Parsing the text keeps the order of its keys.
+/// A schema file from a schema: `$id` added after `$schema`, `edit` applied, pretty-printed
+/// with a final newline, keys in the schema's order.
 pub fn file_from_json(
     file_name: &'static str,
-    text: &str,
+    mut schema: serde_json::Value,
     edit: impl FnOnce(&mut serde_json::Value),
 ) -> SchemaFile {
-    let mut schema: serde_json::Value = serde_json::from_str(text).unwrap_or_default();
     if let Some(object) = schema.as_object_mut() {
         // `$id` right after `$schema`, as editors show it.
         let mut ordered = serde_json::Map::new();
@@ -51,8 +54,8 @@ pub fn file_from_json(
         *object = ordered;
     }
     edit(&mut schema);
-    let mut text = serde_json::to_string_pretty(&schema).unwrap_or_default();
-    text.push('\n');
+    // `Value`'s alternate `Display` pretty-prints and cannot fail.
+    let text = format!("{schema:#}\n");
     SchemaFile { file_name, text }
 }
 
@@ -65,14 +68,16 @@ pub fn schema_id(file_name: &str) -> String {
 }
 
 /// Every schema the project generates, in a fixed order.
-pub fn all() -> Vec<SchemaFile> {
+pub fn all() -> Result<Vec<SchemaFile>, serde_json::Error> {
     let shipped = shipped_components();
-    vec![
-        generate::<LibraryManifest>("library.schema.json", |s| library_completion(s, &shipped)),
-        generate::<DecisionManifest>("decision.schema.json", |s| decision_completion(s, &shipped)),
-        generate::<DataManifest>("data.schema.json", |_| {}),
-        generate::<satisfice_engine::Program>("program.schema.json", |_| {}),
-    ]
+    Ok(vec![
+        generate::<LibraryManifest>("library.schema.json", |s| library_completion(s, &shipped))?,
+        generate::<DecisionManifest>("decision.schema.json", |s| {
+            decision_completion(s, &shipped);
+        })?,
+        generate::<DataManifest>("data.schema.json", |_| {})?,
+        generate::<satisfice_engine::Program>("program.schema.json", |_| {})?,
+    ])
 }
 
 /// The shipped libraries' components (none if a shipped text does not parse, which a test
@@ -122,7 +127,11 @@ fn domain_schema(param: &crate::manifest::Param) -> serde_json::Value {
         schema["description"] = summary.clone().into();
     }
     if let Some(default) = &param.default {
-        schema["default"] = serde_json::to_value(default).unwrap_or_default();
+        schema["default"] = match default {
+            ParamValue::Bool(b) => (*b).into(),
+            ParamValue::Int(i) => (*i).into(),
+            ParamValue::Symbol(s) => s.clone().into(),
+        };
     }
     schema
 }

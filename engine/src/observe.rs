@@ -333,9 +333,10 @@ impl Trace {
         }
     }
 
-    /// The trace as JSON.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string(self).unwrap_or_default()
+    /// The trace as JSON (an error only if serde_json fails, which a trace's plain data
+    /// never makes it do; callers report it rather than print an empty trace).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string(self)
     }
 }
 

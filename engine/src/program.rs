@@ -803,9 +803,11 @@ impl Program {
         serde_json::from_str(text).map_err(|e| ProgramError::Malformed(e.to_string()))
     }
 
-    /// The program as pretty JSON.
-    pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(self).unwrap_or_default()
+    /// The program as pretty JSON. serde_json fails only on a map with keys that are not
+    /// strings or on a value that refuses to serialise, neither of which a program holds;
+    /// callers still report the error rather than write an empty artifact.
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(self)
     }
 
     /// The entry sub-program, if the program is valid.

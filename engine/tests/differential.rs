@@ -1367,7 +1367,7 @@ fn the_engine_agrees_with_the_reference_on_random_problems_and_assemblies() {
             (&engine, &engine_log),
             (&reference, &reference_log),
             "case {case} (seed {seed}): engine (left) and reference (right) differ\nprogram: {}\ncues: {cues:?}",
-            program.to_json()
+            program.to_json().unwrap()
         );
         accepted += u64::from(engine.accepted);
         seen_reasons.insert(

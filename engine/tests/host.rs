@@ -8,7 +8,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -276,7 +276,7 @@ fn the_machine_runs_correctly_after_a_host_component_panicked() {
 #[test]
 fn programs_with_host_components_round_trip_through_json() {
     let p = program(2);
-    let json = p.to_json();
+    let json = p.to_json().unwrap();
     let back = ValidProgram::from_json_with(&json, &registry(false, false, &NEVER)).unwrap();
     assert_eq!(*back.program(), p);
     assert!(ValidProgram::from_json(&json).is_err());

@@ -9,7 +9,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use common::{cue, names, ready};
 use satisfice_engine::components::{self, Scratch};

@@ -9,7 +9,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use common::{objects_program, ready, room_program};
 use satisfice_engine::{
@@ -187,7 +187,7 @@ fn same_seed_gives_the_same_trace() {
             &mut cues,
             &mut trace,
         );
-        trace.to_json()
+        trace.to_json().unwrap()
     };
     assert_eq!(run(11), run(11));
     let distinct: std::collections::HashSet<String> = (0..20).map(run).collect();
@@ -200,7 +200,7 @@ fn same_seed_gives_the_same_trace() {
 #[test]
 fn programs_survive_a_json_round_trip() {
     for program in [objects_program(), room_program()] {
-        let text = program.to_json();
+        let text = program.to_json().unwrap();
         let back = ValidProgram::from_json(&text).unwrap();
         assert_eq!(back.program(), &program);
     }

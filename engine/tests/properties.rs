@@ -354,7 +354,7 @@ proptest! {
             let mut cues: [&mut dyn Cue; 2] = [&mut table, &mut noise];
             let mut trace = Trace::new();
             let d = Machine::new().run_with(&program, &binding, Options::seed(seed), &mut cues, &mut trace).owned();
-            (d, trace.to_json())
+            (d, trace.to_json().unwrap())
         };
         let (a, b) = (run(), run());
         prop_assert_eq!(a, b);

@@ -7,7 +7,7 @@
     reason = "tests fail by panicking"
 )]
 
-mod common;
+use crate::common;
 
 use satisfice_engine::program::*;
 use satisfice_engine::{
@@ -217,7 +217,7 @@ fn malformed_programs_are_rejected() {
 
 #[test]
 fn program_files_that_are_not_programs_are_rejected() {
-    let good = program().to_json();
+    let good = program().to_json().unwrap();
     assert_eq!(
         ValidProgram::from_json(&good).unwrap().program(),
         &program()

@@ -263,15 +263,23 @@ impl Program {
     }
 
     /// The artifact as JSON text.
-    fn to_json(&self) -> String {
-        self.inner.program().to_json()
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        self.inner.program().to_json().map_err(|e| {
+            one(
+                py,
+                Diagnostic::error(
+                    Code::Internal,
+                    format!("the program could not be written as JSON: {e}"),
+                ),
+            )
+        })
     }
 
     /// Saves the artifact, through a temporary file and a rename.
     fn save(&self, py: Python<'_>, path: &str) -> PyResult<()> {
         satisfice_compiler::output::write_atomically(
             std::path::Path::new(path),
-            &(self.to_json() + "\n"),
+            &(self.to_json(py)? + "\n"),
         )
         .map_err(|e| {
             one(
@@ -592,7 +600,16 @@ impl Machine {
         let mut trace = Trace::bounded(1000);
         let decision = self.go(py, program, cues, seed, alternatives, Some(&mut trace))?;
         let json = py.import("json")?;
-        let dict = json.call_method1("loads", (trace.to_json(),))?;
+        let text = trace.to_json().map_err(|e| {
+            one(
+                py,
+                Diagnostic::error(
+                    Code::Internal,
+                    format!("the trace could not be written as JSON: {e}"),
+                ),
+            )
+        })?;
+        let dict = json.call_method1("loads", (text,))?;
         Ok((decision, dict))
     }
 }
@@ -630,9 +647,12 @@ fn tournament_csv(
     options: &Bound<'_, PyDict>,
 ) -> PyResult<String> {
     let mut sources = Sources::default();
-    let (file, text) =
-        satisfice_compiler::syntax::load::read_text(&mut sources, std::path::Path::new(path))
-            .map_err(|d| error(py, &[*d], &sources))?;
+    let (file, text) = satisfice_compiler::syntax::load::read_text(
+        &mut sources,
+        std::path::Path::new(path),
+        &satisfice_compiler::syntax::limits::Limits::DEFAULT,
+    )
+    .map_err(|d| error(py, &[*d], &sources))?;
     let name = std::path::Path::new(path).file_stem().map_or_else(
         || "environment".to_owned(),
         |s| s.to_string_lossy().into_owned(),
@@ -696,7 +716,15 @@ fn run_tournament(
         t.run(env, &o, &|_, _| {})
     });
     let outcome = outcome.map_err(|e| one(py, Diagnostic::error(Code::Internal, e.to_string())))?;
-    Ok(satisfice_tournament::report::to_json(&outcome.report))
+    satisfice_tournament::report::to_json(&outcome.report).map_err(|e| {
+        one(
+            py,
+            Diagnostic::error(
+                Code::Internal,
+                format!("the report could not be written as JSON: {e}"),
+            ),
+        )
+    })
 }
 
 /// The extension module.

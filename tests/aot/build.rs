@@ -26,6 +26,10 @@ use satisfice_engine::Rng;
 include!("src/random_gap.rs");
 include!("src/step_name.rs");
 
+/// Programs in a default build: enough for every lowered step and a random sample besides, in
+/// the time a newcomer's `cargo test` can spare; `.ci/run` builds 1000 (`SATISFICE_AOT_CASES`).
+const DEFAULT_CASES: usize = 100;
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     println!("cargo:rerun-if-changed=src/step_name.rs");
@@ -34,7 +38,7 @@ fn main() {
     let cases: usize = std::env::var("SATISFICE_AOT_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(1000);
+        .unwrap_or(DEFAULT_CASES);
     let out = PathBuf::from(std::env::var("OUT_DIR").unwrap());
     let catalog = Catalog::shipped().unwrap();
     let lib = catalog.library();
@@ -111,7 +115,7 @@ fn main() {
         )
         .unwrap();
         std::fs::write(out.join(format!("c{i}.rs")), module).unwrap();
-        std::fs::write(out.join(format!("c{i}.json")), program.to_json()).unwrap();
+        std::fs::write(out.join(format!("c{i}.json")), program.to_json().unwrap()).unwrap();
         chosen.push((index, g));
     }
     let mut text = String::new();

@@ -53,7 +53,8 @@ pub enum EnvError {
         /// The number of objects.
         objects: usize,
     },
-    /// More pair values (pairs of objects times cues) than the limit, [`max_pair_values`].
+    /// More pair values (pairs of objects times cues) than the limit, [`MAX_PAIR_VALUES`]
+    /// unless the caller gave another.
     TooLarge {
         /// The objects.
         objects: usize,
@@ -111,14 +112,9 @@ impl std::error::Error for EnvError {}
 
 /// The most pair values (pairs of objects times cues, about 16 bytes each in the tournament's
 /// pair table) an environment may have: 2^27 (2 GiB of pair table; 4096 objects with 16 cues
-/// is 2^27), unless `SATISFICE_MAX_PAIR_VALUES` gives another number.
+/// is 2^27). [`Environment::from_csv_limited`] takes another; the command line reads it from
+/// `SATISFICE_MAX_PAIR_VALUES`.
 pub const MAX_PAIR_VALUES: u64 = 1 << 27;
-
-/// The limit in force: `SATISFICE_MAX_PAIR_VALUES` when it is a number, else
-/// [`MAX_PAIR_VALUES`].
-pub fn max_pair_values() -> u64 {
-    satisfice_compiler::syntax::limits::env_limit("SATISFICE_MAX_PAIR_VALUES", MAX_PAIR_VALUES)
-}
 
 /// Pairs of `objects` objects times `cues` cues.
 fn pair_values(objects: usize, cues: usize) -> u64 {
@@ -188,7 +184,7 @@ impl Environment {
         if criterion.iter().all(|v| *v == criterion[0]) {
             return Err(EnvError::ConstantCriterion);
         }
-        let limit = max_pair_values();
+        let limit = MAX_PAIR_VALUES;
         if pair_values(n, cues.len()) > limit {
             return Err(EnvError::TooLarge {
                 objects: n,
@@ -291,7 +287,23 @@ impl Environment {
         file: FileId,
         columns: &CsvColumns,
     ) -> Result<(Environment, Vec<Diagnostic>), Vec<Diagnostic>> {
-        Reader { text, file }.read(name.into(), columns)
+        Environment::from_csv_limited(name, text, file, columns, MAX_PAIR_VALUES)
+    }
+
+    /// [`Environment::from_csv`] under another limit on pair values than [`MAX_PAIR_VALUES`].
+    pub fn from_csv_limited(
+        name: impl Into<String>,
+        text: &str,
+        file: FileId,
+        columns: &CsvColumns,
+        max_pair_values: u64,
+    ) -> Result<(Environment, Vec<Diagnostic>), Vec<Diagnostic>> {
+        Reader {
+            text,
+            file,
+            max_pair_values,
+        }
+        .read(name.into(), columns)
     }
 }
 
@@ -299,6 +311,8 @@ impl Environment {
 struct Reader<'t> {
     text: &'t str,
     file: FileId,
+    /// The most pair values the environment may have.
+    max_pair_values: u64,
 }
 
 /// One data row: its cells' text and byte spans, and its line number.
@@ -503,7 +517,7 @@ impl Reader<'_> {
             );
             return Err(errors);
         }
-        let limit = max_pair_values();
+        let limit = self.max_pair_values;
         if pair_values(n, cue_columns.len()) > limit {
             errors.push(
                 Diagnostic::error(

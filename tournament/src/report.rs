@@ -269,19 +269,12 @@ pub fn finish(
     report
 }
 
-/// The JSON Schema of [`Report`] (`schemas/tournament.schema.json`), pretty-printed with a
-/// final newline.
-pub fn schema() -> String {
-    let mut text = serde_json::to_string_pretty(&schemars::schema_for!(Report)).unwrap_or_default();
+/// The report as pretty-printed JSON with a final newline (`--format json`); an error only if
+/// serde_json fails, which the report's plain data never makes it do.
+pub fn to_json(r: &Report) -> Result<String, serde_json::Error> {
+    let mut text = serde_json::to_string_pretty(r)?;
     text.push('\n');
-    text
-}
-
-/// The report as pretty-printed JSON with a final newline (`--format json`).
-pub fn to_json(r: &Report) -> String {
-    let mut text = serde_json::to_string_pretty(r).unwrap_or_default();
-    text.push('\n');
-    text
+    Ok(text)
 }
 
 /// The report as text: the environment, the named heuristics, the leaderboard.

@@ -164,7 +164,7 @@ impl Tournament {
     pub fn paper() -> Result<Tournament, TournamentError> {
         let checked = check_texts_as(
             &shipped::LIBRARY[..1],
-            satisfice_compiler::syntax::limits::Limits::from_env(),
+            satisfice_compiler::syntax::limits::Limits::DEFAULT,
             Shipped::OnlyWhenNoneGiven,
         );
         let field = checked

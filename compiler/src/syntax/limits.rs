@@ -4,8 +4,9 @@
 //! They are checked on the parsed document, before the schema check, deserializing and
 //! resolving (the stages that take most of the memory), so an input past a limit is refused
 //! with a diagnostic at the array or table that is too long instead of taking the machine's
-//! memory. Each limit has an environment variable that sets another value; ERRORS.md lists
-//! them.
+//! memory. The library uses the built-in [`Limits::DEFAULT`] unless given others; the
+//! command line alone reads the environment variables ERRORS.md lists
+//! ([`Limits::from_env`]), and refuses a value that is not a number.
 
 use crate::diagnostic::{Code, Diagnostic};
 use crate::schema::ManifestKind;
@@ -26,46 +27,79 @@ pub struct Limits {
     /// that more were found. A file with a problem on each of a million lines would
     /// otherwise take hours to report and be unreadable.
     pub diagnostics: usize,
+    /// Bytes read from one file (`SATISFICE_MAX_FILE_BYTES`): a stray or hostile input is
+    /// refused before it takes the machine's memory (a manifest takes about 35 times its size
+    /// while it is checked).
+    pub file_bytes: u64,
 }
+
+/// An environment variable that should set a limit but does not hold a number.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LimitError {
+    /// The variable.
+    pub var: &'static str,
+    /// What it holds.
+    pub value: String,
+}
+
+impl std::fmt::Display for LimitError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "`{}` is `{}`, which is not a whole number of at least 0",
+            self.var, self.value
+        )
+    }
+}
+
+impl std::error::Error for LimitError {}
 
 impl Limits {
     /// The defaults: 2^20 alternatives, 4096 cues, 2^24 cue values (2^20 alternatives x 16
-    /// cues), 65536 decisions, 100 diagnostics per file.
+    /// cues), 65536 decisions, 100 diagnostics per file, 256 MiB per file.
     pub const DEFAULT: Limits = Limits {
         alternatives: 1 << 20,
         cues: 4096,
         cue_values: 1 << 24,
         decisions: 65536,
         diagnostics: 100,
+        file_bytes: 256 * 1024 * 1024,
     };
 
-    /// The defaults, each replaced by its environment variable when that holds a number.
-    pub fn from_env() -> Limits {
-        let var = env_limit::<usize>;
+    /// The defaults, each replaced by its environment variable when that is set; a variable
+    /// that is set but does not hold a number is an error (the command line reports it).
+    pub fn from_env() -> Result<Limits, LimitError> {
         let d = Limits::DEFAULT;
-        Limits {
-            alternatives: var("SATISFICE_MAX_ALTERNATIVES", d.alternatives),
-            cues: var("SATISFICE_MAX_CUES", d.cues),
-            cue_values: var("SATISFICE_MAX_CUE_VALUES", d.cue_values),
-            decisions: var("SATISFICE_MAX_DECISIONS", d.decisions),
-            diagnostics: var("SATISFICE_MAX_DIAGNOSTICS", d.diagnostics),
+        Ok(Limits {
+            alternatives: env_limit("SATISFICE_MAX_ALTERNATIVES", d.alternatives)?,
+            cues: env_limit("SATISFICE_MAX_CUES", d.cues)?,
+            cue_values: env_limit("SATISFICE_MAX_CUE_VALUES", d.cue_values)?,
+            decisions: env_limit("SATISFICE_MAX_DECISIONS", d.decisions)?,
+            diagnostics: env_limit("SATISFICE_MAX_DIAGNOSTICS", d.diagnostics)?,
+            file_bytes: env_limit("SATISFICE_MAX_FILE_BYTES", d.file_bytes)?,
+        })
+    }
+}
+
+/// The number in the environment variable `var`, or `default` when it is unset: how the
+/// command line sets every limit of satisfice. Set to anything but a number, it is an error.
+pub fn env_limit<T: std::str::FromStr>(var: &'static str, default: T) -> Result<T, LimitError> {
+    match std::env::var_os(var) {
+        None => Ok(default),
+        Some(value) => {
+            let text = value.to_string_lossy();
+            text.trim().parse().map_err(|_| LimitError {
+                var,
+                value: text.into_owned(),
+            })
         }
     }
 }
 
-/// The number in the environment variable `name`, or `default` when it is unset or not a
-/// number: how every limit of satisfice is set.
-pub fn env_limit<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.trim().parse().ok())
-        .unwrap_or(default)
-}
-
 impl Default for Limits {
-    /// [`Limits::from_env`].
+    /// [`Limits::DEFAULT`]: the library never reads the environment.
     fn default() -> Limits {
-        Limits::from_env()
+        Limits::DEFAULT
     }
 }
 

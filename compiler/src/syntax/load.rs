@@ -49,7 +49,7 @@ pub struct Loaded {
     pub diagnostics: Vec<Diagnostic>,
     /// Decisions, by id, whose files failed their schema: they exist, but have no types.
     pub unloaded_decisions: Vec<(FileId, String)>,
-    /// The count limits in force (by default the environment's, see [`Limits::from_env`]).
+    /// The limits in force ([`Limits::DEFAULT`] unless given others).
     pub limits: Limits,
     /// Problems found past the limit on diagnostics per file and only counted, by file (the
     /// schema check stops making diagnostics there; see [`limits::cap_per_file`]).
@@ -70,8 +70,8 @@ impl Loaded {
     /// Loads every `.toml` file at or below each path (folders are walked in name order).
     /// A file reached twice (named twice, or through overlapping folders, or by two spellings
     /// of its path) is loaded once, under the name it was first reached by.
-    pub fn from_paths(paths: &[PathBuf], validators: &Validators) -> Loaded {
-        let mut loaded = Loaded::default();
+    pub fn from_paths(paths: &[PathBuf], limits: Limits, validators: &Validators) -> Loaded {
+        let mut loaded = Loaded::with_limits(limits);
         let mut seen: std::collections::HashSet<PathBuf> = std::collections::HashSet::new();
         for path in paths {
             let mut files = Vec::new();
@@ -106,8 +106,10 @@ impl Loaded {
         validators: &Validators,
     ) {
         let name = path.display().to_string();
-        match read_bounded(path) {
-            Ok(Err(size)) => self.diagnostics.push(too_large(&name, size)),
+        match read_at_most(path, self.limits.file_bytes) {
+            Ok(Err(size)) => self
+                .diagnostics
+                .push(too_large(&name, size, self.limits.file_bytes)),
             Ok(Ok(bytes)) => {
                 let id = self.load_bytes(&name, bytes, validators);
                 if let Some(c) = canonical {
@@ -498,9 +500,10 @@ fn utf8(
 pub fn read_text(
     sources: &mut Sources,
     path: &FsPath,
+    limits: &Limits,
 ) -> Result<(FileId, String), Box<Diagnostic>> {
     let name = path.display().to_string();
-    let bytes = read_bounded(path)
+    let bytes = read_at_most(path, limits.file_bytes)
         .map_err(|e| {
             let code = if e.kind() == std::io::ErrorKind::NotFound {
                 Code::NotFound
@@ -512,30 +515,15 @@ pub fn read_text(
                     .help("check the path and the file's permissions"),
             )
         })?
-        .map_err(|size| Box::new(too_large(&name, size)))?;
+        .map_err(|size| Box::new(too_large(&name, size, limits.file_bytes)))?;
     let text = utf8(sources, &name, bytes).map_err(|(_, d)| d)?;
     let id = sources.add(SourceFile::new(name, text.as_str()));
     Ok((id, text))
 }
 
-/// The most bytes satisfice reads from one file (256 MiB), unless the environment variable
-/// `SATISFICE_MAX_FILE_BYTES` says otherwise: a limit that keeps a stray or hostile input
-/// from taking the machine's memory before anything is said about it (a manifest takes about
-/// 35 times its size in memory while it is checked).
-pub const MAX_FILE_BYTES: u64 = 256 * 1024 * 1024;
-
-/// The limit in force: `SATISFICE_MAX_FILE_BYTES` when it is a number, else [`MAX_FILE_BYTES`].
-pub fn max_file_bytes() -> u64 {
-    limits::env_limit("SATISFICE_MAX_FILE_BYTES", MAX_FILE_BYTES)
-}
-
 /// Reads a file, but never more than the limit: its bytes, or (`Err`) at least how large it
 /// is when it is over. Reading stops at the limit, so a file that grows, or a device that
 /// never ends, is refused too.
-fn read_bounded(path: &FsPath) -> std::io::Result<Result<Vec<u8>, u64>> {
-    read_at_most(path, max_file_bytes())
-}
-
 fn read_at_most(path: &FsPath, limit: u64) -> std::io::Result<Result<Vec<u8>, u64>> {
     use std::io::Read as _;
     let file = std::fs::File::open(path)?;
@@ -551,8 +539,7 @@ fn read_at_most(path: &FsPath, limit: u64) -> std::io::Result<Result<Vec<u8>, u6
     Ok(Ok(bytes))
 }
 
-fn too_large(name: &str, size: u64) -> Diagnostic {
-    let limit = max_file_bytes();
+fn too_large(name: &str, size: u64, limit: u64) -> Diagnostic {
     // Past the limit, reading stops at limit + 1 bytes: the size is known only from metadata.
     let size = if size > limit.saturating_add(1) {
         format!(" ({size} bytes)")

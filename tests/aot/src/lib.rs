@@ -3,7 +3,9 @@
 //! as a Rust module (`satisfice_compiler::aot`) together with its program artifact, so a
 //! test can run the module and the machine on the same problems.
 //!
-//! `SATISFICE_AOT_CASES=N` (read by the build script) changes the number of programs.
+//! A default build writes 100 programs (the steps not drawn among them are added);
+//! `SATISFICE_AOT_CASES=N` (read by the build script) changes the number, and `.ci/run` builds
+//! and runs 1000.
 
 /// One generated program.
 pub struct Case {

@@ -1,0 +1,49 @@
+//! The root package's integration tests, one binary: each module is one former test file.
+//! One binary links the compiler and the CLI once instead of once per file (ARCHITECTURE.md,
+//! "Tests"). The heavy checks that `.ci/run` runs in release mode are in `tests/heavy.rs`.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    reason = "tests fail by panicking"
+)]
+
+mod common;
+
+// The benches' inputs and their ahead-of-time modules, which some tests check.
+#[path = "../benches/common/mod.rs"]
+mod bench_common;
+#[path = "../benches/aot.rs"]
+mod bench_aot;
+
+mod architecture;
+mod baselines;
+mod binding;
+mod charging_station;
+mod check_compiles;
+mod ci_formats;
+mod cli;
+mod commands;
+mod compiler;
+mod data_path;
+mod data_reader;
+mod demo;
+mod determinism;
+mod engine_dependencies;
+mod environments;
+mod exports;
+mod fixtures;
+mod fuzz_corpus;
+mod generated;
+mod hygiene;
+mod limits;
+mod lint_fixes;
+mod measure;
+mod readme;
+mod schemas;
+mod selection;
+mod shipped;
+mod specialised;
+mod threads;
+mod tournament;
