@@ -2,7 +2,7 @@
 //! (the parsers' own bounds, reported as syntax errors with the place, never a stack
 //! overflow), and how many alternatives, cues, cue values and decisions one check reads. The
 //! file-size limit and the environment variables that set the count limits are tested on the
-//! binary (`cli/tests/binary.rs`).
+//! binary (`tests/binary.rs`).
 
 #![allow(
     clippy::unwrap_used,

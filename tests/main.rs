@@ -12,13 +12,14 @@
 mod common;
 
 // The benches' inputs and their ahead-of-time modules, which some tests check.
-#[path = "../benches/common/mod.rs"]
-mod bench_common;
 #[path = "../benches/aot.rs"]
 mod bench_aot;
+#[path = "../benches/common/mod.rs"]
+mod bench_common;
 
 mod architecture;
 mod baselines;
+mod binary;
 mod binding;
 mod charging_station;
 mod check_compiles;
@@ -35,6 +36,7 @@ mod environments;
 mod exports;
 mod fixtures;
 mod fuzz_corpus;
+mod fuzz_oracles;
 mod generated;
 mod hygiene;
 mod limits;

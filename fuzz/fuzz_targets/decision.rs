@@ -5,8 +5,14 @@
 //! rendered as TOML, then the decision's text takes a few byte edits. Most inputs are valid or
 //! nearly so, so the fuzzer spends its time in resolution, selection, lowering and the engine
 //! rather than in the TOML parser (the `manifest` target covers raw bytes). Nothing may
-//! panic; a decision that compiles must validate and, run on its data, choose inside its set.
+//! panic, and every promise of `oracles.rs` holds: a clean check compiles, on the data too;
+//! the outcome does not depend on layout or key order; a run on the data's own values (or on
+//! generated values without data) chooses inside its set and, when it accepts, meets the
+//! size and quality requirements.
 #![no_main]
+
+#[path = "../oracles.rs"]
+mod oracles;
 
 use std::fmt::Write as _;
 use std::sync::OnceLock;
@@ -336,54 +342,7 @@ fuzz_target!(|input: Input| {
     }
     let checked = satisfice_compiler::check::check_texts(&texts);
     let _ = satisfice_cli::render::render_human(&checked.diagnostics, &checked.sources, false);
-    let _ = satisfice_compiler::diagnostic::render_json(&checked.diagnostics, &checked.sources);
-    let catalog = satisfice_compiler::Catalog::new(&checked.workspace);
-    for d in &checked.workspace.decisions {
-        let Ok(compiled) = catalog.compile(&d.item.id) else {
-            continue;
-        };
-        assert!(compiled.program.validate().is_ok());
-        let program = compiled.program;
-        let Ok(binding) = program.bind(program.cue_names()) else {
-            continue;
-        };
-        let n = 1 + (input.seed % 5) as usize;
-        let mut tables: Vec<satisfice_engine::TableCue> = (0..binding.len())
-            .map(|j| {
-                satisfice_engine::TableCue::new(
-                    (0..n)
-                        .map(|i| ((input.seed >> ((i + j) % 60)) & 3) as f64 - 1.5)
-                        .collect(),
-                )
-            })
-            .collect();
-        let mut cues: Vec<&mut dyn satisfice_engine::Cue> = tables
-            .iter_mut()
-            .map(|t| t as &mut dyn satisfice_engine::Cue)
-            .collect();
-        let Some(entry) = program.entry() else {
-            continue;
-        };
-        let alternatives = match &entry.gap.alternatives {
-            satisfice_engine::program::AlternativesSpec::Named(names) => {
-                if names.len() != n {
-                    continue;
-                }
-                None
-            }
-            _ => Some(n),
-        };
-        let mut machine = satisfice_engine::Machine::new();
-        let outcome = machine.run_with(
-            &program,
-            &binding,
-            satisfice_engine::Options {
-                seed: input.seed,
-                alternatives,
-            },
-            &mut cues,
-            &mut satisfice_engine::NoObserver,
-        );
-        assert!(outcome.choice.iter().all(|&a| (a as usize) < n));
+    if let Err(broken) = oracles::all(&texts, &checked, &[input.seed]) {
+        panic!("{broken}");
     }
 });

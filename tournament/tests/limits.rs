@@ -1,5 +1,5 @@
 //! The limit on an environment's pair values (pairs of objects times cues) at its edge, for
-//! an environment given as data. (`cli/tests/binary.rs` tests the CSV path and the variable
+//! an environment given as data. (`tests/binary.rs` tests the CSV path and the variable
 //! that sets another limit; this test assumes `SATISFICE_MAX_PAIR_VALUES` is not set.)
 
 #![allow(

@@ -12,7 +12,7 @@ use std::process::Command;
 fn satisfice(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_satisfice"))
         .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("run satisfice")
 }
@@ -116,7 +116,7 @@ fn files_over_the_size_limit_are_refused() {
     let file = "heuristics/decisions/decide_on_objects.toml";
     let size = std::fs::metadata(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../heuristics/decisions/decide_on_objects.toml"
+        "/heuristics/decisions/decide_on_objects.toml"
     ))
     .unwrap()
     .len();
@@ -124,7 +124,7 @@ fn files_over_the_size_limit_are_refused() {
         Command::new(env!("CARGO_BIN_EXE_satisfice"))
             .args(["check", file])
             .env("SATISFICE_MAX_FILE_BYTES", limit.to_string())
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .expect("run satisfice")
     };
@@ -156,7 +156,7 @@ fn count_limits_are_set_by_their_environment_variables() {
             .arg("check")
             .args(files)
             .env(var, value.to_string())
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .expect("run satisfice")
     };
@@ -197,7 +197,7 @@ fn the_diagnostics_limit_is_set_by_its_environment_variable() {
         let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
             .args(["check", "tests/data/err/several_mistakes.toml"])
             .env("SATISFICE_MAX_DIAGNOSTICS", limit.to_string())
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .expect("run satisfice");
         assert_eq!(out.status.code(), Some(1));
@@ -233,7 +233,7 @@ fn the_pair_value_limit_is_set_by_its_environment_variable() {
                 "--named-only",
             ])
             .env("SATISFICE_MAX_PAIR_VALUES", limit.to_string())
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
             .output()
             .expect("run satisfice")
     };
@@ -269,7 +269,7 @@ fn a_malformed_limit_is_refused() {
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
             .args(["check", "heuristics/"])
-            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
             .env(var, "lots")
             .output()
             .unwrap();
@@ -288,7 +288,7 @@ fn a_malformed_limit_is_refused() {
     // Unset or a number: the check runs.
     let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
         .args(["check", "heuristics/"])
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .env("SATISFICE_MAX_CUES", " 8192 ")
         .output()
         .unwrap();
@@ -304,7 +304,7 @@ fn a_failed_write_is_an_error() {
     };
     let out = Command::new(env!("CARGO_BIN_EXE_satisfice"))
         .args(["demo", "--trials", "10"])
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
         .stdout(full)
         .output()
         .unwrap();
