@@ -99,7 +99,12 @@ fn a_span_outside_its_file_is_caught() {
     let checked = check_texts(&[("a.toml", "kind = \"decision\"\nid = 3\n")]);
     assert!(oracles::spans_inside(&checked.diagnostics, &checked.sources).is_ok());
     let file = FileId(0);
-    for span in [0..999, 5..2] {
+    #[allow(
+        clippy::reversed_empty_ranges,
+        reason = "a backwards span is what is tested"
+    )]
+    let spans = [0..999, 5..2];
+    for span in spans {
         let bad = Diagnostic::error(Code::Internal, "made up").at(file, span.clone(), "here");
         let e = oracles::spans_inside(&[bad], &checked.sources).unwrap_err();
         assert!(e.contains("is not inside `a.toml`"), "{span:?}: {e}");
