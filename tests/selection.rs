@@ -96,7 +96,53 @@ fn choose(decision: &str, data: &str, id: &str, seed: u64, names: &[String]) -> 
         .collect()
 }
 
-/// The progress level of the assembly the compiler picks for `id`.
+/// The choices `satisfice run` makes with each of `seeds`: the first through the command
+/// line, end to end; every one through the library as `run` does it (compiled on the data
+/// once, since selection with data does not depend on the seed, then run per seed), which
+/// must agree with the command line on the first.
+fn choices(decision: &str, data: &str, id: &str, seeds: u64, names: &[String]) -> Vec<Vec<usize>> {
+    let data_path = format!("{DIR}/{data}");
+    let checked = satisfice::compiler::check::check_paths(&[
+        format!("{DIR}/{decision}").into(),
+        data_path.clone().into(),
+    ]);
+    assert!(!checked.failed(false), "{:?}", checked.diagnostics);
+    let d = checked
+        .workspace
+        .decisions
+        .iter()
+        .find(|d| d.item.id == id)
+        .unwrap();
+    let x = &checked
+        .workspace
+        .data
+        .iter()
+        .find(|x| x.item.decision == id)
+        .unwrap()
+        .item;
+    let catalog = Catalog::new(&checked.workspace);
+    let (compiled, _) = catalog.compile_on(id, x).unwrap();
+    let mut cues = satisfice::compiler::data::DataCues::new(&d.item.gap, x);
+    let binding = cues.bind(&compiled.program).unwrap();
+    let mut machine = satisfice::engine::Machine::new();
+    let all: Vec<Vec<usize>> = (0..seeds)
+        .map(|seed| {
+            let mut dyn_cues = cues.as_dyn();
+            let decision = machine.run_with(
+                &compiled.program,
+                &binding,
+                satisfice::engine::Options::seed(seed),
+                &mut dyn_cues,
+                &mut satisfice::engine::NoObserver,
+            );
+            assert!(decision.accepted, "{id} was rejected with seed {seed}");
+            decision.choice.iter().map(|&a| a as usize).collect()
+        })
+        .collect();
+    assert_eq!(choose(decision, data, id, 0, names), all[0]);
+    all
+}
+
 fn progress_of(decision: &str, id: &str) -> Progress {
     let catalog = Catalog::from_paths(&[format!("{DIR}/{decision}")]).unwrap();
     let d = catalog.decision(id).unwrap().clone();
@@ -115,14 +161,14 @@ fn at_most_two_ambulances_sends_one_of_the_best() {
         progress_of("ambulance.toml", "dispatch"),
         Progress::DropsBest
     );
-    for seed in 0..5 {
-        let choice = choose(
-            "ambulance.toml",
-            "ambulance_data.toml",
-            "dispatch",
-            seed,
-            &names,
-        );
+    let all = choices(
+        "ambulance.toml",
+        "ambulance_data.toml",
+        "dispatch",
+        5,
+        &names,
+    );
+    for (seed, choice) in all.into_iter().enumerate() {
         assert!(!choice.is_empty() && choice.len() <= 2, "{choice:?}");
         let accuracy = relative_accuracy(&score, &choice);
         assert!(accuracy > 0.99, "seed {seed}: {choice:?} scores {accuracy}");
@@ -139,8 +185,8 @@ fn at_most_three_flaky_tests_narrows_to_the_flakiest() {
     assert_eq!(progress_of("flaky.toml", "quarantine"), Progress::Narrows);
     let mut total = 0.0;
     let seeds = 10;
-    for seed in 0..seeds {
-        let choice = choose("flaky.toml", "flaky_data.toml", "quarantine", seed, &names);
+    let all = choices("flaky.toml", "flaky_data.toml", "quarantine", seeds, &names);
+    for (seed, choice) in all.into_iter().enumerate() {
         assert!(!choice.is_empty() && choice.len() <= 3, "{choice:?}");
         let accuracy = relative_accuracy(&score, &choice);
         assert!(accuracy > 0.5, "seed {seed}: {choice:?} scores {accuracy}");
@@ -212,8 +258,8 @@ fn exactly_two_with_a_threshold_is_expressible_and_met() {
     }
     let (names, cues) = table("pair.toml", "pair_data.toml");
     let rate = &cues[1].1;
-    for seed in 0..3 {
-        let choice = choose("pair.toml", "pair_data.toml", "charge_two", seed, &names);
+    let all = choices("pair.toml", "pair_data.toml", "charge_two", 3, &names);
+    for (seed, choice) in all.into_iter().enumerate() {
         assert_eq!(choice.len(), 2, "{choice:?}");
         assert!(choice.iter().all(|&a| rate[a] >= 3.0), "{choice:?}");
         // The two best by WADD of those that meet the threshold: st_b and st_e.
