@@ -257,7 +257,8 @@ pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 /// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
 /// number of columns. `weights` holds one value per column of `M` (per cue of W): the cues'
 /// weights, except for Franklin's rule and log-odds, which weigh by validity and take the
-/// cues' validities here instead (NaN for a cue that declares none).
+/// cues' validities here instead (NaN for a cue that declares none). The machine passes
+/// exactly that; no weight is made up for a column that has none (debug builds assert it).
 pub fn aggregate(
     agg: Aggregate,
     m: &[f64],
@@ -317,15 +318,8 @@ pub fn aggregate(
             normalize,
         } => {
             out.resize(n, 0.0);
-            let weight = |j: usize| {
-                if weighted {
-                    weights.get(j).copied().unwrap_or(1.0)
-                } else {
-                    1.0
-                }
-            };
-            for (j, column) in m.chunks_exact(n).enumerate() {
-                let w = weight(j);
+            for (column, weight) in weighted_columns(m, n, weights) {
+                let w = if weighted { weight } else { 1.0 };
                 if normalize {
                     // A constant column maps to 0, not NaN.
                     if let Some(unit) = UnitInterval::of(column) {
@@ -349,8 +343,8 @@ pub fn aggregate(
                 );
                 s.wide.clear();
                 s.wide.resize(s.rows.len(), Wide::ZERO);
-                for (j, column) in m.chunks_exact(n).enumerate() {
-                    let w = Wide::of(weight(j));
+                for (column, weight) in weighted_columns(m, n, weights) {
+                    let w = Wide::of(if weighted { weight } else { 1.0 });
                     let unit = if normalize {
                         match UnitInterval::of(column) {
                             Some(unit) => Some(unit),
@@ -431,6 +425,18 @@ pub fn log_odds(v: f64) -> f64 {
     (v / (1.0 - v)).ln()
 }
 
+/// The assessed matrix's columns (`n` values each, cue by cue) with their cues' weights. The
+/// machine's ASSESS pushes one weight for every column it assesses, so each column has its
+/// own weight by construction and none is made up.
+fn weighted_columns<'a>(
+    m: &'a [f64],
+    n: usize,
+    weights: &'a [f64],
+) -> impl Iterator<Item = (&'a [f64], f64)> + Clone + 'a {
+    debug_assert_eq!(m.len(), n * weights.len(), "one weight per assessed column");
+    m.chunks_exact(n).zip(weights.iter().copied())
+}
+
 /// TOPSIS closeness (Hwang and Yoon 1981), every cue a benefit criterion: each column divided
 /// by its Euclidean norm, times the cue's weight; the ideal is each column's best, the
 /// anti-ideal its worst; an alternative's closeness is `d- / (d+ + d-)` with `d+`, `d-` its
@@ -445,12 +451,8 @@ fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>) {
     // accumulated column by column; the closeness then overwrites the front of `out` (row
     // `i` is written after rows `2i` and `2i + 1` are read).
     out.resize(2 * n, 0.0);
-    for (j, column) in m.chunks_exact(n).enumerate() {
-        let w = if w_max > 0.0 {
-            weights.get(j).copied().unwrap_or(0.0) / w_max
-        } else {
-            0.0
-        };
+    for (column, weight) in weighted_columns(m, n, weights) {
+        let w = if w_max > 0.0 { weight / w_max } else { 0.0 };
         let x_max = column.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         if x_max == 0.0 || w == 0.0 {
             continue;
@@ -1160,13 +1162,13 @@ pub fn eliminate_by_aspects(
         let having = column.iter().filter(|v| **v > 0.0).count();
         having > 0 && having < n
     };
+    // Negative weights count as none.
     let columns = || {
-        m.chunks_exact(n)
-            .enumerate()
-            .filter(|(_, c)| discriminates(c))
+        weighted_columns(m, n, weights)
+            .filter(|(c, _)| discriminates(c))
+            .map(|(c, w)| (w.max(0.0), c))
     };
-    let weight = |j: usize| weights.get(j).copied().unwrap_or(0.0).max(0.0);
-    let total: f64 = columns().map(|(j, _)| weight(j)).sum();
+    let total: f64 = columns().map(|(w, _)| w).sum();
     let count = columns().count();
     let chosen = if count == 0 {
         None
@@ -1174,16 +1176,16 @@ pub fn eliminate_by_aspects(
         let mut target = rng.next_f64() * total;
         let mut last = None;
         let mut pick = None;
-        for (j, c) in columns() {
-            if weight(j) <= 0.0 {
+        for (w, c) in columns() {
+            if w <= 0.0 {
                 continue;
             }
             last = Some(c);
-            if target < weight(j) {
+            if target < w {
                 pick = Some(c);
                 break;
             }
-            target -= weight(j);
+            target -= w;
         }
         // Rounding can leave the target just past the last weight.
         pick.or(last)

@@ -164,7 +164,9 @@ proptest! {
     ) {
         for agg in all_aggregates() {
             let mut e = Vec::new();
-            let cols = components::aggregate(agg, &m, n, if matches!(agg, Aggregate::Franklin | Aggregate::LogOdds) { &validities } else { &weights }, &mut e, &mut Scratch::default());
+            // One weight (or validity) per column, as the machine passes them.
+            let per_column = if matches!(agg, Aggregate::Franklin | Aggregate::LogOdds) { &validities[..k] } else { &weights[..k] };
+            let cols = components::aggregate(agg, &m, n, per_column, &mut e, &mut Scratch::default());
             prop_assert_eq!(e.len(), n * cols, "{:?}", agg);
             prop_assert!(e.iter().all(|v| v.is_finite()), "{:?}: {:?} from {:?}", agg, e, m);
             if let Aggregate::Sum { weighted: false, normalize: true } = agg {
@@ -436,7 +438,8 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let mut out = Vec::new();
-        components::eliminate_by_aspects(&m, n, &weights, &mut Rng::new(seed), &mut out);
+        // One weight per column, as the machine passes them.
+        components::eliminate_by_aspects(&m, n, &weights[..k], &mut Rng::new(seed), &mut out);
         prop_assert!(!out.is_empty());
         prop_assert!(out.windows(2).all(|w| w[0] < w[1]));
         let has = |j: usize, i: usize| at(&m, n, i, j) > 0.0;
