@@ -249,7 +249,7 @@ fn specialised_programs_decide_and_trace_as_the_general_ones() {
                 b,
                 "case {case}: assembly {index} ({}) differs specialised (left) and general (right) \
                  on seed {seed}\ngap: {gap:?}\ntables: {tables:?}",
-                field.describe(index)
+                field.describe(index).unwrap()
             );
         }
         ran += 1;

@@ -230,12 +230,16 @@ impl Tournament {
         self.assemblies.get(index)
     }
 
-    /// Assembly `index` in the paper's names.
-    pub fn describe(&self, index: usize) -> String {
-        self.assemblies
-            .get(index)
-            .map(|a| describe(&self.field, a))
-            .unwrap_or_default()
+    /// Assembly `index` in the paper's names (`None` past the field's end).
+    pub fn describe(&self, index: usize) -> Option<String> {
+        self.assemblies.get(index).map(|a| describe(&self.field, a))
+    }
+
+    /// [`Tournament::describe`] for a report or an error: an index past the field's end (which
+    /// the callers' indices, taken from the field, never are) is named as such, never as `""`.
+    fn name_of(&self, index: usize) -> String {
+        self.describe(index)
+            .unwrap_or_else(|| format!("#{index} (past the field's end)"))
     }
 
     /// Runs the tournament on `env`. `progress` is called with (done, total) as assemblies
@@ -360,7 +364,7 @@ impl Tournament {
                 FieldResult {
                     rank: 0,
                     index: i as u64,
-                    assembly: self.describe(i),
+                    assembly: self.name_of(i),
                     accuracy,
                     accuracy_sd: sd,
                     frugality,
@@ -373,7 +377,7 @@ impl Tournament {
             let (name, assembly, stochastic) = match self.definitions.get(k) {
                 Some(d) => (
                     d.name.clone(),
-                    self.named_assembly(d, &gap_of(&full_fit)),
+                    self.named_assembly(d, &gap_of(&full_fit))?,
                     d.stochastic,
                 ),
                 None => (
@@ -458,7 +462,7 @@ impl Tournament {
     ) -> Result<Score, TournamentError> {
         let program = self.program(i, gap, bound)?;
         let binding = bind(&program, names).map_err(|e| TournamentError::Assemble {
-            assembly: self.describe(i),
+            assembly: self.name_of(i),
             error: Box::new(AssembleError::UnknownDecision(e)),
         })?;
         Ok(scorer.score(&program, &binding, table, seed, repeat))
@@ -484,17 +488,21 @@ impl Tournament {
         self.field
             .assemble_selection("field", gap, selection, Some(bound))
             .map_err(|error| TournamentError::Assemble {
-                assembly: self.describe(i),
+                assembly: self.name_of(i),
                 error: Box::new(error),
             })
     }
 
-    /// A named heuristic's assembly in the paper's names.
-    fn named_assembly(&self, d: &Named, gap: &Gap) -> String {
+    /// A named heuristic's assembly in the paper's names; an error (not an empty name) when
+    /// its selection fails, which the heuristics it was scored with rule out.
+    fn named_assembly(&self, d: &Named, gap: &Gap) -> Result<String, TournamentError> {
         self.named
             .select(gap, &d.heuristic)
             .map(|s| describe(&self.named, &s.slots))
-            .unwrap_or_default()
+            .map_err(|e| TournamentError::Named {
+                name: d.name.clone(),
+                error: e.to_string(),
+            })
     }
 }
 
