@@ -251,7 +251,7 @@ fn enumerate_computes_the_papers_figures_and_brute_force_agrees() {
         }
     }
 
-    // The paper's figures (section 4.4) and components.md's admissible counts, for the paper
+    // The paper's figures (section 4.4) and the admissible counts of `docs/semantics.md` §6, for the paper
     // library alone: the second library leaves them as they were.
     let paper = &r.libraries[0];
     assert_eq!(

@@ -93,9 +93,8 @@ fn ordered(a: &Args<'_>, order: CueOrder) -> Option<Step> {
     }))
 }
 
-/// Every built-in component: the paper library of `components.md` section 3 in slot order,
-/// then the literature library (`heuristics/library/literature.toml`, documented in README.md)
-/// in slot order.
+/// Every built-in component: the paper library (`docs/semantics.md` §3) in slot order,
+/// then the literature library (§4) in slot order.
 pub const BUILTINS: &[Builtin] = &[
     Builtin {
         id: "keep",

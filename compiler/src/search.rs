@@ -4,7 +4,7 @@
 //! value for each of its parameters, so parameters are active only when their component is
 //! chosen). The constraints are the components' declared incompatibilities. [`search`] walks
 //! the space depth-first in slot order and calls back for every solution; the admissibility
-//! test of `components.md` section 4 ([`Requirement::admits`]) is a filter over solutions, and
+//! test of `docs/semantics.md` §6 ([`Requirement::admits`]) is a filter over solutions, and
 //! [`first`] finds the first solution that passes one, pruning branches whose sizes are
 //! already empty.
 

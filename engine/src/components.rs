@@ -4,7 +4,7 @@
 //! scratch, so the [`crate::Machine`] that calls them allocates nothing once its buffers have
 //! grown. Matrices are column-major: column `j` of an `n`-row matrix is `m[j * n..(j + 1) * n]`.
 //! Alternatives are `u32` indices into the gap's alternatives; positions are `u32` indices
-//! into the choice set `C`. Semantics follow `components.md` section 3. Reals compare with
+//! into the choice set `C`. Semantics follow `docs/semantics.md` §2–§4. Reals compare with
 //! [`cmp_real`] (`-0.0` equals `0.0`), and every aggregate of a finite matrix is finite: sums
 //! beyond the finite range saturate at ±`f64::MAX`.
 //!

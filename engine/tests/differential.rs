@@ -1,13 +1,17 @@
 //! Differential test: the engine against a straightforward reference implementation of
-//! `components.md` (Algorithm 1 and section 3), written here from the contract and the
-//! engine's documented decisions (ARCHITECTURE.md), without calling any engine code.
+//! `docs/semantics.md` (the loop of §2 and the components of §3 and §4), written here from
+//! that text, without calling any engine code.
 //!
 //! Each case is a seeded random problem (alternatives, table cues with signed zeros, huge and
 //! tiny finite values and ties, a cue that depends on the whole choice set, sometimes a cue that
 //! fails, validities, weights, quality thresholds) and a random assembly drawn from every
-//! parameter value of every component, sometimes with a random take-the-best meta-decision.
-//! Both implementations run it with the same seed; every iteration of the entry decision (C,
-//! W, E, ranks, A', the verdict) and the outcome must agree.
+//! parameter value of every component of both shipped libraries, sometimes with a random
+//! take-the-best meta-decision, and sometimes with host components in any slot but ASSESS
+//! (each a function defined once below, which sometimes fails or breaks its slot's contract
+//! or its declared guarantees; the reference checks what semantics §5 says the machine
+//! checks). Both implementations run it twice with two seeds, on one machine, so that
+//! Take-The-Last's second run starts from what the first remembered; every iteration of the
+//! entry decision (C, W, E, ranks, A', the verdict) and the outcome must agree.
 //!
 //! `SATISFICE_DIFFERENTIAL_CASES=N` runs more cases than CI's default.
 
@@ -18,6 +22,7 @@
     reason = "tests fail by panicking"
 )]
 
+use satisfice_engine::host;
 use satisfice_engine::program::*;
 use satisfice_engine::{
     CueError, Event, Machine, Observer, Options, PROGRAM_FORMAT_VERSION, Program, RejectReason,
@@ -51,6 +56,11 @@ impl Gen {
             }
         }
         (m >> 64) as u64
+    }
+
+    /// Uniform in `[0, 1)`: the top 53 bits of a draw.
+    fn next_f64(&mut self) -> f64 {
+        (self.next() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     fn shuffle(&mut self, items: &mut [usize]) {
@@ -120,6 +130,8 @@ enum Reject {
     Repeats,
     CueFailed(String),
     NestingTooDeep,
+    ComponentFailed(String),
+    GuaranteeBroken(String),
 }
 
 impl Reject {
@@ -131,6 +143,8 @@ impl Reject {
             Reject::Repeats => "repeats".into(),
             Reject::CueFailed(c) => format!("cue_failed {c}"),
             Reject::NestingTooDeep => "nesting_too_deep".into(),
+            Reject::ComponentFailed(c) => format!("component_failed {c}"),
+            Reject::GuaranteeBroken(c) => format!("guarantee_broken {c}"),
         }
     }
 }
@@ -141,6 +155,8 @@ struct Reference<'p> {
     rng: Gen,
     nested_runs: u32,
     log: Vec<Iteration>,
+    /// Take-The-Last's remembered cue order per decision, kept between runs.
+    memory: &'p mut std::collections::HashMap<usize, Vec<usize>>,
 }
 
 /// The alternatives of one decision being run: for a meta-decision, its alternatives are the
@@ -421,6 +437,24 @@ impl Reference<'_> {
         let mut w: Vec<usize> = Vec::new();
         let mut used = vec![false; gap.cues.len()];
         let mut iterations = 0u32;
+        // Where the working set's fresh cues start (for Take-The-Last's memory), and whether
+        // this decision remembers which cues decided.
+        let mut fresh;
+        let mut remembers = false;
+        // The engine watches for a repeating state only when it can see all of it: no host
+        // step, no remembered order (semantics §2.3).
+        let watches = !self.program.subprograms.iter().any(|sub| {
+            sub.states.iter().any(|st| {
+                matches!(
+                    st.step,
+                    Step::Host(_)
+                        | Step::UpdateCues(UpdateCues::FetchOrdered {
+                            order: CueOrder::Last,
+                            ..
+                        })
+                )
+            })
+        });
         loop {
             if iterations >= sub.max_iterations {
                 return (Err(Reject::IterationLimit), taken, iterations);
@@ -438,28 +472,56 @@ impl Reference<'_> {
                 self.nested_runs,
             );
             let mut record = Iteration::default();
-            // UPDATE_ALTERNATIVES: keep.
-            let Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) = steps[0]
-            else {
-                panic!("not keep")
-            };
-            let cap = match capacity {
+            macro_rules! fail {
+                ($reason:expr) => {{
+                    self.keep_log(depth, record);
+                    return ($reason, Vec::new(), iterations);
+                }};
+            }
+            // UPDATE_ALTERNATIVES: keep, keep_untaken or a host component.
+            let capacity_of = |capacity: Limit| match capacity {
                 Limit::Unlimited => usize::MAX,
                 Limit::AtMost(k) => k as usize,
             };
-            let kept: Vec<usize> = match policy {
-                KeepPolicy::All => c.clone(),
-                KeepPolicy::Taken => taken.clone(),
-                KeepPolicy::None => Vec::new(),
-            };
-            c = kept.into_iter().take(cap).collect();
-            for (a, f) in fetched.iter_mut().enumerate() {
-                if c.len() >= cap {
-                    break;
+            let (kept, cap): (Vec<usize>, usize) = match steps[0] {
+                Step::UpdateAlternatives(UpdateAlternatives::Keep { policy, capacity }) => (
+                    match policy {
+                        KeepPolicy::All => c.clone(),
+                        KeepPolicy::Taken => taken.clone(),
+                        KeepPolicy::None => Vec::new(),
+                    },
+                    capacity_of(capacity),
+                ),
+                Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { capacity }) => (
+                    c.iter().copied().filter(|a| !taken.contains(a)).collect(),
+                    capacity_of(capacity),
+                ),
+                Step::Host(h) => {
+                    let id = self.host_id(h);
+                    match host_alternatives(frame.alternatives, &taken, self.fault(h)) {
+                        Err(()) => fail!(Err(Reject::ComponentFailed(id))),
+                        Ok(out) => {
+                            if !distinct_below(&out, frame.alternatives) {
+                                fail!(Err(Reject::GuaranteeBroken(id)));
+                            }
+                            (out, 0)
+                        }
+                    }
                 }
-                if !*f {
-                    *f = true;
-                    c.push(a);
+                other => panic!("not an update_alternatives step: {other:?}"),
+            };
+            if matches!(steps[0], Step::Host(_)) {
+                c = kept;
+            } else {
+                c = kept.into_iter().take(cap).collect();
+                for (a, f) in fetched.iter_mut().enumerate() {
+                    if c.len() >= cap {
+                        break;
+                    }
+                    if !*f {
+                        *f = true;
+                        c.push(a);
+                    }
                 }
             }
             record.c = c.iter().map(|&a| a as u32).collect();
@@ -477,6 +539,7 @@ impl Reference<'_> {
                     if !reuse {
                         w.clear();
                     }
+                    fresh = w.len();
                     let mut added = 0;
                     for (j, u) in used.iter_mut().enumerate() {
                         if added >= add {
@@ -489,8 +552,72 @@ impl Reference<'_> {
                         }
                     }
                 }
+                Step::UpdateCues(UpdateCues::FetchOrdered {
+                    order,
+                    reuse,
+                    iter_add,
+                }) => {
+                    let add = match iter_add {
+                        Limit::Unlimited => usize::MAX,
+                        Limit::AtMost(k) => k as usize,
+                    };
+                    let mut unused: Vec<usize> =
+                        (0..gap.cues.len()).filter(|&j| !used[j]).collect();
+                    match order {
+                        // Most valid first, cues without a validity last, ties in gap order.
+                        CueOrder::Validity => unused.sort_by(|&a, &b| {
+                            let key = |j: usize| gap.cues[j].validity.unwrap_or(f64::NEG_INFINITY);
+                            cmp(key(b), key(a))
+                        }),
+                        // The remembered order, then the cues it does not hold in gap order.
+                        CueOrder::Last => {
+                            remembers = true;
+                            let memory = self.memory.get(&id).cloned().unwrap_or_default();
+                            let mut ordered: Vec<usize> = memory
+                                .iter()
+                                .copied()
+                                .filter(|j| unused.contains(j))
+                                .collect();
+                            ordered.extend(unused.iter().copied().filter(|j| !memory.contains(j)));
+                            unused = ordered;
+                        }
+                        // A partial Fisher-Yates shuffle from the front: one draw per cue added.
+                        CueOrder::Random => {
+                            for k in 0..add.min(unused.len()) {
+                                let pick = k + self.rng.below((unused.len() - k) as u64) as usize;
+                                unused.swap(k, pick);
+                            }
+                        }
+                        other => panic!("the reference does not know {other:?}"),
+                    }
+                    if !reuse {
+                        w.clear();
+                    }
+                    fresh = w.len();
+                    for j in unused.into_iter().take(add) {
+                        used[j] = true;
+                        w.push(j);
+                    }
+                }
+                Step::Host(h) => {
+                    let hid = self.host_id(h);
+                    match host_cues(gap.cues.len(), &w, &used, self.fault(h)) {
+                        Err(()) => fail!(Err(Reject::ComponentFailed(hid))),
+                        Ok(out) => {
+                            if !distinct_below(&out, gap.cues.len()) {
+                                fail!(Err(Reject::GuaranteeBroken(hid)));
+                            }
+                            fresh = out.iter().take_while(|j| w.contains(j)).count();
+                            for &j in &out {
+                                used[j] = true;
+                            }
+                            w = out;
+                        }
+                    }
+                }
                 Step::UpdateCues(UpdateCues::TakeTheBest { decision }) => {
                     w.clear();
+                    fresh = 0;
                     if depth >= self.program.max_depth {
                         self.keep_log(depth, record);
                         return (Err(Reject::NestingTooDeep), Vec::new(), iterations);
@@ -559,26 +686,73 @@ impl Reference<'_> {
                 m.push(column);
             }
             let weights: Vec<f64> = w.iter().map(|&j| gap.cues[j].weight).collect();
+            let validities: Vec<Option<f64>> = w.iter().map(|&j| gap.cues[j].validity).collect();
             // AGGREGATE.
-            let Step::Aggregate(agg) = steps[3] else {
-                panic!()
+            let e: Vec<Vec<f64>> = match steps[3] {
+                Step::Aggregate(agg) => aggregate(agg, &m, n, &weights, &validities),
+                Step::Host(h) => {
+                    let hid = self.host_id(h);
+                    match host_aggregate(&m, n, self.fault(h)) {
+                        Err(()) => fail!(Err(Reject::ComponentFailed(hid))),
+                        Ok(column) => {
+                            if column.len() != n || column.iter().any(|v| !v.is_finite()) {
+                                fail!(Err(Reject::GuaranteeBroken(hid)));
+                            }
+                            vec![column]
+                        }
+                    }
+                }
+                other => panic!("not an aggregate step: {other:?}"),
             };
-            let e: Vec<Vec<f64>> = aggregate(agg, &m, n, &weights);
             record.e = e.iter().flatten().copied().collect();
             // ORDER.
-            let Step::Order(order) = steps[4] else {
-                panic!()
+            let ranks = match steps[4] {
+                Step::Order(order) => order_ranks(order, &e, n),
+                Step::Host(h) => {
+                    let hid = self.host_id(h);
+                    match host_order(&e[0], self.fault(h)) {
+                        Err(()) => fail!(Err(Reject::ComponentFailed(hid))),
+                        Ok(ranks) => {
+                            if ranks.len() != n || ranks.iter().any(|&r| r as usize >= n) {
+                                fail!(Err(Reject::GuaranteeBroken(hid)));
+                            }
+                            ranks
+                        }
+                    }
+                }
+                other => panic!("not an order step: {other:?}"),
             };
-            let ranks = order_ranks(order, &e, n);
             record.ranks = ranks.clone();
             // TAKE.
-            let Step::Take(take) = steps[5] else { panic!() };
+            let take = match steps[5] {
+                Step::Take(take) => Taking::Builtin(take),
+                Step::Host(h) => {
+                    let hid = self.host_id(h);
+                    let positions = match host_take(&ranks, self.fault(h)) {
+                        Err(()) => fail!(Err(Reject::ComponentFailed(hid))),
+                        Ok(p) => p,
+                    };
+                    let ordered = positions.windows(2).all(|x| x[0] < x[1]);
+                    if !ordered
+                        || positions.iter().any(|&p| p >= n)
+                        || !self.size_allowed(h, positions.len())
+                    {
+                        fail!(Err(Reject::GuaranteeBroken(hid)));
+                    }
+                    Taking::Host(positions)
+                }
+                other => panic!("not a take step: {other:?}"),
+            };
             let positions = match take {
-                Take::KBest {
+                Taking::Host(positions) => positions,
+                Taking::Builtin(Take::EliminateByAspects) => {
+                    self.eliminate_by_aspects(&m, n, &weights)
+                }
+                Taking::Builtin(Take::KBest {
                     k,
                     screen,
                     random_ties,
-                } => self.k_best(
+                }) => self.k_best(
                     k as usize,
                     screen,
                     random_ties,
@@ -587,66 +761,72 @@ impl Reference<'_> {
                     &w,
                     &gap.quality,
                 ),
-                Take::Screen(screen) => (0..n)
+                Taking::Builtin(Take::Screen(screen)) => (0..n)
                     .filter(|&p| passes(screen, p, &m, &w, &gap.quality))
                     .collect(),
-                other => self.take(other, &ranks),
+                Taking::Builtin(other) => self.take(other, &ranks),
             };
             taken = positions.iter().map(|&p| c[p]).collect();
             record.taken = taken.iter().map(|&a| a as u32).collect();
             // ACCEPT.
-            let Step::Accept(accept) = steps[6] else {
-                panic!()
+            let satisficing = !positions.is_empty()
+                && positions
+                    .iter()
+                    .all(|&p| passes(Screen::Conjunctive, p, &m, &w, &gap.quality));
+            let holds = |rel: SizeRel, size: usize, bound: usize| match rel {
+                SizeRel::Eq => size == bound,
+                SizeRel::Neq => size != bound,
+                SizeRel::Lt => size < bound,
+                SizeRel::Leq => size <= bound,
+                SizeRel::Gt => size > bound,
+                SizeRel::Geq => size >= bound,
             };
-            let accepted = match accept {
-                Accept::Always => true,
-                Accept::Size { rel, n: bound } => {
-                    let (s, b) = (taken.len(), bound as usize);
-                    match rel {
-                        SizeRel::Eq => s == b,
-                        SizeRel::Neq => s != b,
-                        SizeRel::Lt => s < b,
-                        SizeRel::Leq => s <= b,
-                        SizeRel::Gt => s > b,
-                        SizeRel::Geq => s >= b,
-                    }
+            let accepted = match steps[6] {
+                Step::Accept(Accept::Always) => true,
+                Step::Accept(Accept::Size { rel, n: bound }) => {
+                    holds(rel, taken.len(), bound as usize)
                 }
-                Accept::Satisficing => {
-                    !positions.is_empty()
-                        && gap.quality.iter().all(|q| {
-                            let Some(col) = w.iter().position(|&j| j == q.cue as usize) else {
-                                return false;
-                            };
-                            positions.iter().all(|&p| {
-                                let v = m[col][p];
-                                match q.rel {
-                                    QualityRel::Above => v > q.value,
-                                    QualityRel::AtLeast => v >= q.value,
-                                    QualityRel::Below => v < q.value,
-                                    QualityRel::AtMost => v <= q.value,
-                                }
-                            })
-                        })
+                // A threshold on a cue outside W cannot be confirmed, so it is not met.
+                Step::Accept(Accept::Satisficing) => satisficing,
+                Step::Accept(Accept::Thresholds { rel, n: bound }) => {
+                    holds(rel, taken.len(), bound as usize)
+                        && positions
+                            .iter()
+                            .all(|&p| passes(Screen::Conjunctive, p, &m, &w, &gap.quality))
                 }
-                Accept::Thresholds { rel, n: bound } => {
-                    let (s, b) = (taken.len(), bound as usize);
-                    let size = match rel {
-                        SizeRel::Eq => s == b,
-                        SizeRel::Neq => s != b,
-                        SizeRel::Lt => s < b,
-                        SizeRel::Leq => s <= b,
-                        SizeRel::Gt => s > b,
-                        SizeRel::Geq => s >= b,
+                Step::Host(h) => {
+                    let hid = self.host_id(h);
+                    let Ok(accepted) = host_accept(positions.len(), iterations, self.fault(h))
+                    else {
+                        fail!(Err(Reject::ComponentFailed(hid)));
                     };
-                    size && positions
-                        .iter()
-                        .all(|&p| passes(Screen::Conjunctive, p, &m, &w, &gap.quality))
+                    let spec = &self.program.components[h.index as usize];
+                    if accepted
+                        && (!self.size_allowed(h, positions.len())
+                            || (spec.enforces_quality && !satisficing))
+                    {
+                        fail!(Err(Reject::GuaranteeBroken(hid)));
+                    }
+                    accepted
                 }
-                other => panic!("the reference does not know {other:?}"),
+                other => panic!("not an accept step: {other:?}"),
             };
             record.accepted = Some(accepted);
             self.keep_log(depth, record);
             if accepted {
+                // Take-The-Last: the cues the accepted iteration added move to the front of
+                // the remembered order (which starts as gap order).
+                if remembers {
+                    let deciding = &w[fresh..];
+                    let order = self
+                        .memory
+                        .entry(id)
+                        .or_insert_with(|| (0..gap.cues.len()).collect());
+                    order.retain(|j| !deciding.contains(j));
+                    for (k, &j) in deciding.iter().enumerate() {
+                        order.insert(k, j);
+                    }
+                }
                 return (Ok(()), taken, iterations);
             }
             // A rejected iteration (not the first) that came back to where it started would
@@ -660,10 +840,62 @@ impl Reference<'_> {
                 self.rng.0,
                 self.nested_runs,
             );
-            if iterations >= 2 && now == start {
+            if watches && iterations >= 2 && now == start {
                 return (Err(Reject::Repeats), taken, iterations);
             }
         }
+    }
+
+    fn host_id(&self, h: HostStep) -> String {
+        self.program.components[h.index as usize].id.clone()
+    }
+
+    fn fault(&self, h: HostStep) -> Fault {
+        fault_of(&self.program.components[h.index as usize].params)
+    }
+
+    /// Whether a host TAKE or ACCEPT declares that a choice of `size` can come out of it.
+    fn size_allowed(&self, h: HostStep, size: usize) -> bool {
+        self.program.components[h.index as usize]
+            .sizes
+            .is_none_or(|sizes| sizes.contains(size))
+    }
+
+    /// `eliminate_by_aspects`: of the cues some but not all of C score above 0 on, one drawn
+    /// with probability proportional to its weight (a negative weight counts as 0; uniformly
+    /// when no weight is positive or the total is not finite); A' = those above 0 on it, or
+    /// all of C when no cue discriminates.
+    fn eliminate_by_aspects(&mut self, m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<usize> {
+        let aspects: Vec<(f64, &Vec<f64>)> = m
+            .iter()
+            .zip(weights)
+            .filter(|(col, _)| {
+                let having = col.iter().filter(|v| **v > 0.0).count();
+                having > 0 && having < n
+            })
+            .map(|(col, w)| (w.max(0.0), col))
+            .collect();
+        if aspects.is_empty() {
+            return (0..n).collect();
+        }
+        let total: f64 = aspects.iter().map(|(w, _)| w).sum();
+        let chosen = if total > 0.0 && total.is_finite() {
+            let mut target = self.rng.next_f64() * total;
+            let positive: Vec<&(f64, &Vec<f64>)> =
+                aspects.iter().filter(|(w, _)| *w > 0.0).collect();
+            let mut pick = positive.last().map(|(_, c)| *c);
+            for (w, c) in &positive {
+                if target < *w {
+                    pick = Some(*c);
+                    break;
+                }
+                target -= w;
+            }
+            pick.expect("a positive weight")
+        } else {
+            aspects[self.rng.below(aspects.len() as u64) as usize].1
+        };
+        (0..n).filter(|&p| chosen[p] > 0.0).collect()
     }
 
     fn keep_log(&mut self, depth: u32, record: Iteration) {
@@ -786,7 +1018,19 @@ impl Reference<'_> {
     }
 }
 
-fn aggregate(agg: Aggregate, m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<Vec<f64>> {
+/// What TAKE produced: a host component's positions, or a built-in step to run.
+enum Taking {
+    Host(Vec<usize>),
+    Builtin(Take),
+}
+
+fn aggregate(
+    agg: Aggregate,
+    m: &[Vec<f64>],
+    n: usize,
+    weights: &[f64],
+    validities: &[Option<f64>],
+) -> Vec<Vec<f64>> {
     let row = |i: usize| -> Vec<f64> { m.iter().map(|col| col[i]).collect() };
     let one = |f: &dyn Fn(&[f64]) -> f64| vec![(0..n).map(|i| f(&row(i))).collect::<Vec<f64>>()];
     match agg {
@@ -859,7 +1103,185 @@ fn aggregate(agg: Aggregate, m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<V
                 .collect();
             vec![sums]
         }
+        // Franklin's rule and log-odds: `sum` weighted by the validities (0.5 without one), or
+        // by their log-odds, clamped to [1e-6, 1 - 1e-6].
+        Aggregate::Franklin | Aggregate::LogOdds => {
+            let derived: Vec<f64> = validities
+                .iter()
+                .map(|v| {
+                    let v = v.unwrap_or(0.5);
+                    if agg == Aggregate::LogOdds {
+                        let v = v.clamp(1e-6, 1.0 - 1e-6);
+                        (v / (1.0 - v)).ln()
+                    } else {
+                        v
+                    }
+                })
+                .collect();
+            let sum = Aggregate::Sum {
+                weighted: true,
+                normalize: false,
+            };
+            aggregate(sum, m, n, &derived, validities)
+        }
+        Aggregate::Topsis => vec![topsis(m, n, weights)],
         other => panic!("the reference does not know {other:?}"),
+    }
+}
+
+/// TOPSIS closeness as semantics §4 computes it: weights scaled by the largest magnitude,
+/// each column by its largest magnitude before its norm is taken.
+fn topsis(m: &[Vec<f64>], n: usize, weights: &[f64]) -> Vec<f64> {
+    let w_max = weights.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+    let mut plus = vec![0.0f64; n];
+    let mut minus = vec![0.0f64; n];
+    for (col, &weight) in m.iter().zip(weights) {
+        let w = if w_max > 0.0 { weight / w_max } else { 0.0 };
+        let x_max = col.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        if x_max == 0.0 || w == 0.0 {
+            continue;
+        }
+        let norm = col.iter().map(|x| (x / x_max).powi(2)).sum::<f64>().sqrt();
+        let v: Vec<f64> = col.iter().map(|x| w * (x / x_max) / norm).collect();
+        let best = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let worst = v.iter().copied().fold(f64::INFINITY, f64::min);
+        for i in 0..n {
+            plus[i] += (v[i] - best).powi(2);
+            minus[i] += (v[i] - worst).powi(2);
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let (p, q) = (plus[i].sqrt(), minus[i].sqrt());
+            if p + q > 0.0 { q / (p + q) } else { 0.0 }
+        })
+        .collect()
+}
+
+// ---- host components, for both sides ---------------------------------------------------------
+
+/// How a test host component misbehaves: not at all, by returning an error, or by writing
+/// something its slot or its declared guarantees forbid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Fault {
+    None,
+    Error,
+    Bad,
+}
+
+fn fault_of(params: &[(String, Value)]) -> Fault {
+    match params.iter().find(|(n, _)| n == "fault").map(|(_, v)| v) {
+        Some(Value::Symbol(s)) if s == "error" => Fault::Error,
+        Some(Value::Symbol(s)) if s == "bad" => Fault::Bad,
+        _ => Fault::None,
+    }
+}
+
+/// Whether every index is below `bound` and none repeats.
+fn distinct_below(values: &[usize], bound: usize) -> bool {
+    let mut seen = vec![false; bound];
+    values
+        .iter()
+        .all(|&v| v < bound && !std::mem::replace(&mut seen[v], true))
+}
+
+/// UPDATE_ALTERNATIVES: every alternative the previous choice did not hold, in gap order
+/// (bad: one past the last alternative as well).
+fn host_alternatives(
+    alternatives: usize,
+    previous: &[usize],
+    fault: Fault,
+) -> Result<Vec<usize>, ()> {
+    if fault == Fault::Error {
+        return Err(());
+    }
+    let mut out: Vec<usize> = (0..alternatives)
+        .filter(|a| !previous.contains(a))
+        .collect();
+    if fault == Fault::Bad {
+        out.push(alternatives);
+    }
+    Ok(out)
+}
+
+/// UPDATE_CUES: the previous working set plus the unused cue of the highest index (bad: the
+/// first cue of the new set twice).
+fn host_cues(
+    cues: usize,
+    previous: &[usize],
+    used: &[bool],
+    fault: Fault,
+) -> Result<Vec<usize>, ()> {
+    if fault == Fault::Error {
+        return Err(());
+    }
+    let mut out = previous.to_vec();
+    out.extend((0..cues).rev().find(|&j| !used[j]));
+    if fault == Fault::Bad && !out.is_empty() {
+        out.push(out[0]);
+    }
+    Ok(out)
+}
+
+/// AGGREGATE: one measure, each row's largest assessment (bad: NaN for the first row).
+fn host_aggregate(m: &[Vec<f64>], n: usize, fault: Fault) -> Result<Vec<f64>, ()> {
+    if fault == Fault::Error {
+        return Err(());
+    }
+    let mut out: Vec<f64> = (0..n)
+        .map(|i| m.iter().map(|col| col[i]).fold(f64::NEG_INFINITY, f64::max))
+        .collect();
+    if fault == Fault::Bad {
+        out[0] = f64::NAN;
+    }
+    Ok(out)
+}
+
+/// ORDER: dense ranks by the first measure, the lowest best (bad: the first rank out of
+/// range).
+fn host_order(e0: &[f64], fault: Fault) -> Result<Vec<u32>, ()> {
+    if fault == Fault::Error {
+        return Err(());
+    }
+    let mut out: Vec<u32> = e0
+        .iter()
+        .map(|&x| {
+            let mut lower: Vec<f64> = e0.iter().copied().filter(|&y| y < x).collect();
+            lower.sort_by(f64::total_cmp);
+            lower.dedup_by(|a, b| a == b);
+            lower.len() as u32
+        })
+        .collect();
+    if fault == Fault::Bad {
+        out[0] = e0.len() as u32;
+    }
+    Ok(out)
+}
+
+/// TAKE: the positions of rank 0 or 1 (bad: in reverse order, or one past the end when
+/// there is only one).
+fn host_take(ranks: &[u32], fault: Fault) -> Result<Vec<usize>, ()> {
+    if fault == Fault::Error {
+        return Err(());
+    }
+    let mut out: Vec<usize> = (0..ranks.len()).filter(|&p| ranks[p] <= 1).collect();
+    if fault == Fault::Bad {
+        if out.len() >= 2 {
+            out.reverse();
+        } else {
+            out.push(ranks.len());
+        }
+    }
+    Ok(out)
+}
+
+/// ACCEPT: a choice of odd size, or any choice from the third iteration on (bad: every
+/// choice).
+fn host_accept(size: usize, iteration: u32, fault: Fault) -> Result<bool, ()> {
+    match fault {
+        Fault::Error => Err(()),
+        Fault::Bad => Ok(true),
+        Fault::None => Ok(size % 2 == 1 || iteration >= 3),
     }
 }
 
@@ -1003,11 +1425,31 @@ fn limit(g: &mut Gen, max: u32) -> Limit {
     }
 }
 
-/// A random assembly; `meta` for a meta-decision (which uses `fetch`).
-fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
-    let policy = g.pick(&[KeepPolicy::All, KeepPolicy::Taken, KeepPolicy::None]);
+/// A random assembly from both libraries; `take_the_best` names the meta-decision its
+/// UPDATE_CUES runs, if any. With `hosts`, each slot but ASSESS is sometimes a host
+/// component, whose spec is pushed onto `hosts`.
+fn steps(
+    g: &mut Gen,
+    take_the_best: Option<SubProgramId>,
+    mut hosts: Option<&mut Vec<HostSpec>>,
+) -> [Step; 7] {
+    let update_alternatives = if g.chance(20) {
+        UpdateAlternatives::KeepUntaken {
+            capacity: limit(g, 4),
+        }
+    } else {
+        UpdateAlternatives::Keep {
+            policy: g.pick(&[KeepPolicy::All, KeepPolicy::Taken, KeepPolicy::None]),
+            capacity: limit(g, 4),
+        }
+    };
     let update_cues = match take_the_best {
         Some(decision) => UpdateCues::TakeTheBest { decision },
+        None if g.chance(50) => UpdateCues::FetchOrdered {
+            order: g.pick(&[CueOrder::Validity, CueOrder::Random, CueOrder::Last]),
+            reuse: g.chance(50),
+            iter_add: limit(g, 3),
+        },
         None => UpdateCues::Fetch {
             reuse: g.chance(50),
             iter_add: limit(g, 3),
@@ -1019,6 +1461,9 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
         Aggregate::Boolean(BoolOp::Or),
         Aggregate::Signed(SignedPolicy::Tallying),
         Aggregate::Signed(SignedPolicy::Dawes),
+        Aggregate::Franklin,
+        Aggregate::LogOdds,
+        Aggregate::Topsis,
     ];
     for weighted in [false, true] {
         for normalize in [false, true] {
@@ -1051,6 +1496,8 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
         }
     } else if g.chance(8) {
         Take::Screen(g.pick(&screens[1..]))
+    } else if g.chance(10) {
+        Take::EliminateByAspects
     } else if g.chance(40) {
         Take::TakeBest {
             n: g.pick(&[TakeCount::One, TakeCount::AllTied]),
@@ -1086,18 +1533,57 @@ fn steps(g: &mut Gen, take_the_best: Option<SubProgramId>) -> [Step; 7] {
             n: g.below(5) as u32,
         },
     };
-    [
-        Step::UpdateAlternatives(UpdateAlternatives::Keep {
-            policy,
-            capacity: limit(g, 4),
-        }),
+    let mut steps = [
+        Step::UpdateAlternatives(update_alternatives),
         Step::UpdateCues(update_cues),
         Step::Assess(Assess::AllCues),
         Step::Aggregate(g.pick(&aggregates)),
         Step::Order(g.pick(&orders)),
         Step::Take(take),
         Step::Accept(accept),
-    ]
+    ];
+    if let Some(hosts) = hosts.as_mut() {
+        let slots = [
+            (0, HostSlot::UpdateAlternatives, "h_alternatives"),
+            (1, HostSlot::UpdateCues, "h_cues"),
+            (3, HostSlot::Aggregate, "h_aggregate"),
+            (4, HostSlot::Order, "h_order"),
+            (5, HostSlot::Take, "h_take"),
+            (6, HostSlot::Accept, "h_accept"),
+        ];
+        for (k, slot, id) in slots {
+            if (k == 1 && take_the_best.is_some()) || !g.chance(6) {
+                continue;
+            }
+            let fault = g.pick(&["none", "none", "none", "none", "error", "bad"]);
+            let chooses = matches!(slot, HostSlot::Take | HostSlot::Accept);
+            // Sizes {1}, >= 1, <= 2, or no size guarantee.
+            let sizes = match g.below(4) {
+                0 if chooses => Some(Sizes { low: 0b10, high: 0 }),
+                1 if chooses => Some(Sizes {
+                    low: !1,
+                    high: u64::MAX,
+                }),
+                2 if chooses => Some(Sizes {
+                    low: 0b111,
+                    high: 0,
+                }),
+                _ => None,
+            };
+            steps[k] = Step::Host(HostStep {
+                slot,
+                index: hosts.len() as u32,
+            });
+            hosts.push(HostSpec {
+                id: id.into(),
+                slot,
+                params: vec![("fault".into(), Value::Symbol(fault.into()))],
+                sizes,
+                enforces_quality: slot == HostSlot::Accept && g.chance(50),
+            });
+        }
+    }
+    steps
 }
 
 /// Whether position `p` passes a screen: the thresholds on the assessed values, a threshold on
@@ -1173,6 +1659,7 @@ fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
         });
     }
     let nested = g.chance(30);
+    let mut hosts = Vec::new();
     let entry = SubProgram {
         name: "entry".into(),
         gap: GapSpec {
@@ -1182,7 +1669,11 @@ fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
             quality: quality(g, cue_count),
             cues: specs,
         },
-        states: SubProgram::loop_of(steps(g, nested.then_some(SubProgramId(1)))),
+        states: SubProgram::loop_of(steps(
+            g,
+            nested.then_some(SubProgramId(1)),
+            Some(&mut hosts),
+        )),
         start: StateId(0),
         max_iterations: 1 + g.below(8) as u32,
     };
@@ -1200,7 +1691,7 @@ fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
                 }],
                 quality: quality(g, 1),
             },
-            states: SubProgram::loop_of(steps(g, None)),
+            states: SubProgram::loop_of(steps(g, None, None)),
             start: StateId(0),
             max_iterations: 1 + g.below(4) as u32,
         });
@@ -1210,7 +1701,7 @@ fn problem(g: &mut Gen) -> (Program, Vec<RefCue>) {
         format_version: PROGRAM_FORMAT_VERSION,
         entry: SubProgramId(0),
         max_depth: if g.chance(10) { 0 } else { needed },
-        components: vec![],
+        components: hosts,
         subprograms,
     };
     program.validate().unwrap();
@@ -1266,6 +1757,8 @@ fn engine_reason(r: &RejectReason) -> String {
         RejectReason::CueFailed { cue, .. } => format!("cue_failed {cue}"),
         RejectReason::NestingTooDeep => "nesting_too_deep".into(),
         RejectReason::Malformed { message } => format!("malformed {message}"),
+        RejectReason::ComponentFailed { component, .. } => format!("component_failed {component}"),
+        RejectReason::GuaranteeBroken { component, .. } => format!("guarantee_broken {component}"),
         other => panic!("the reference does not know {other:?}"),
     }
 }
@@ -1291,62 +1784,251 @@ impl satisfice_engine::Cue for Host {
     }
 }
 
-fn run_engine(program: &Program, cues: &[RefCue], seed: u64) -> (Outcome, Vec<Iteration>) {
+/// The test's host components as the engine runs them: each calls the shared function of its
+/// slot on what the machine passes in.
+struct TestHost;
+
+fn as_usize(v: &[u32]) -> Vec<usize> {
+    v.iter().map(|&x| x as usize).collect()
+}
+
+fn columns(flat: &[f64], n: usize) -> Vec<Vec<f64>> {
+    if n == 0 {
+        return Vec::new();
+    }
+    flat.chunks(n).map(<[f64]>::to_vec).collect()
+}
+
+fn host_error(_: ()) -> host::ComponentError {
+    host::ComponentError::new("asked to fail")
+}
+
+impl host::UpdateAlternatives for TestHost {
+    fn update_alternatives(
+        &self,
+        inputs: &host::Inputs<'_>,
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<u32>,
+    ) -> Result<(), host::ComponentError> {
+        let alternatives = host_alternatives(
+            inputs.alternatives,
+            &as_usize(inputs.choice),
+            fault_of_inputs(inputs),
+        )
+        .map_err(host_error)?;
+        out.extend(alternatives.iter().map(|&a| a as u32));
+        Ok(())
+    }
+}
+
+impl host::UpdateCues for TestHost {
+    fn update_cues(
+        &self,
+        inputs: &host::Inputs<'_>,
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<u32>,
+    ) -> Result<(), host::ComponentError> {
+        let cues = host_cues(
+            inputs.gap.cues.len(),
+            &as_usize(inputs.working_set),
+            inputs.used,
+            fault_of_inputs(inputs),
+        )
+        .map_err(host_error)?;
+        out.extend(cues.iter().map(|&j| j as u32));
+        Ok(())
+    }
+}
+
+impl host::Aggregate for TestHost {
+    fn aggregate(
+        &self,
+        inputs: &host::Inputs<'_>,
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<usize, host::ComponentError> {
+        let n = inputs.choice_set.len();
+        let column = host_aggregate(&columns(inputs.matrix, n), n, fault_of_inputs(inputs))
+            .map_err(host_error)?;
+        out.extend(column);
+        Ok(1)
+    }
+}
+
+impl host::Order for TestHost {
+    fn order(
+        &self,
+        inputs: &host::Inputs<'_>,
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<u32>,
+    ) -> Result<(), host::ComponentError> {
+        let n = inputs.choice_set.len();
+        let e0 = inputs.evaluation.get(..n).unwrap_or(&[]);
+        out.extend(host_order(e0, fault_of_inputs(inputs)).map_err(host_error)?);
+        Ok(())
+    }
+}
+
+impl host::Take for TestHost {
+    fn take(
+        &self,
+        inputs: &host::Inputs<'_>,
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<u32>,
+    ) -> Result<(), host::ComponentError> {
+        let positions = host_take(inputs.ranks, fault_of_inputs(inputs)).map_err(host_error)?;
+        out.extend(positions.iter().map(|&p| p as u32));
+        Ok(())
+    }
+}
+
+impl host::Accept for TestHost {
+    fn accept(&self, inputs: &host::Inputs<'_>) -> Result<bool, host::ComponentError> {
+        host_accept(
+            inputs.choice.len(),
+            inputs.iteration,
+            fault_of_inputs(inputs),
+        )
+        .map_err(host_error)
+    }
+}
+
+fn fault_of_inputs(inputs: &host::Inputs<'_>) -> Fault {
+    match inputs.params.symbol("fault") {
+        Some("error") => Fault::Error,
+        Some("bad") => Fault::Bad,
+        _ => Fault::None,
+    }
+}
+
+fn test_components() -> host::Components {
+    let mut c = host::Components::new();
+    c.register(
+        "h_alternatives",
+        host::Component::update_alternatives(TestHost),
+    )
+    .register("h_cues", host::Component::update_cues(TestHost))
+    .register("h_aggregate", host::Component::aggregate(TestHost))
+    .register("h_order", host::Component::order(TestHost))
+    .register("h_take", host::Component::take(TestHost))
+    .register("h_accept", host::Component::accept(TestHost));
+    c
+}
+
+/// Runs the program once per seed on one machine (so Take-The-Last remembers between runs).
+fn run_engine(
+    program: &Program,
+    cues: &[RefCue],
+    seeds: &[u64],
+    components: &host::Components,
+) -> Vec<(Outcome, Vec<Iteration>)> {
     let mut hosts: Vec<Host> = cues.iter().cloned().map(Host).collect();
     let mut dyn_cues: Vec<&mut dyn satisfice_engine::Cue> = hosts
         .iter_mut()
         .map(|h| h as &mut dyn satisfice_engine::Cue)
         .collect();
-    let mut recorder = Recorder::default();
     let mut machine = Machine::new();
-    let program = satisfice_engine::ValidProgram::new(program.clone()).unwrap();
+    let program =
+        satisfice_engine::ValidProgram::with_components(program.clone(), components).unwrap();
     let binding = program.bind(program.cue_names()).unwrap();
-    let d = machine.run_with(
-        &program,
-        &binding,
-        Options::seed(seed),
-        &mut dyn_cues,
-        &mut recorder,
-    );
-    (
-        Outcome {
-            choice: d.choice.to_vec(),
-            accepted: d.accepted,
-            reason: d.reason.map(engine_reason),
-            iterations: d.iterations,
-            nested_runs: d.nested_runs,
-        },
-        recorder.log,
-    )
+    seeds
+        .iter()
+        .map(|&seed| {
+            let mut recorder = Recorder::default();
+            let d = machine.run_with(
+                &program,
+                &binding,
+                Options::seed(seed),
+                &mut dyn_cues,
+                &mut recorder,
+            );
+            (
+                Outcome {
+                    choice: d.choice.to_vec(),
+                    accepted: d.accepted,
+                    reason: d.reason.map(engine_reason),
+                    iterations: d.iterations,
+                    nested_runs: d.nested_runs,
+                },
+                recorder.log,
+            )
+        })
+        .collect()
 }
 
-fn run_reference(program: &Program, cues: &[RefCue], seed: u64) -> (Outcome, Vec<Iteration>) {
+fn run_reference(
+    program: &Program,
+    cues: &[RefCue],
+    seeds: &[u64],
+) -> Vec<(Outcome, Vec<Iteration>)> {
     let alternatives = match &program.subprograms[0].gap.alternatives {
         AlternativesSpec::Named(names) => names.len(),
         _ => panic!("entry decisions name their alternatives here"),
     };
-    let mut r = Reference {
-        program,
-        cues,
-        rng: Gen(seed),
-        nested_runs: 0,
-        log: Vec::new(),
-    };
-    let frame = Frame {
-        alternatives,
-        validity: Vec::new(),
-    };
-    let (result, choice, iterations) = r.decide(0, 0, &frame);
-    (
-        Outcome {
-            choice: choice.iter().map(|&a| a as u32).collect(),
-            accepted: result.is_ok(),
-            reason: result.err().map(|e| e.describe()),
-            iterations,
-            nested_runs: r.nested_runs,
-        },
-        r.log,
-    )
+    let mut memory = std::collections::HashMap::new();
+    seeds
+        .iter()
+        .map(|&seed| {
+            let mut r = Reference {
+                program,
+                cues,
+                rng: Gen(seed),
+                nested_runs: 0,
+                log: Vec::new(),
+                memory: &mut memory,
+            };
+            let frame = Frame {
+                alternatives,
+                validity: Vec::new(),
+            };
+            let (result, choice, iterations) = r.decide(0, 0, &frame);
+            let nested_runs = r.nested_runs;
+            let log = std::mem::take(&mut r.log);
+            (
+                Outcome {
+                    choice: choice.iter().map(|&a| a as u32).collect(),
+                    accepted: result.is_ok(),
+                    reason: result.err().map(|e| e.describe()),
+                    iterations,
+                    nested_runs,
+                },
+                log,
+            )
+        })
+        .collect()
+}
+
+/// The component a step runs, for the coverage check.
+fn label(step: &Step) -> String {
+    match step {
+        Step::UpdateAlternatives(UpdateAlternatives::Keep { .. }) => "keep".into(),
+        Step::UpdateAlternatives(UpdateAlternatives::KeepUntaken { .. }) => "keep_untaken".into(),
+        Step::UpdateCues(UpdateCues::Fetch { .. }) => "fetch".into(),
+        Step::UpdateCues(UpdateCues::TakeTheBest { .. }) => "take_the_best".into(),
+        Step::UpdateCues(UpdateCues::FetchOrdered { order, .. }) => format!("fetch {order:?}"),
+        Step::Aggregate(a) => format!("{a:?}")
+            .split([' ', '(', '{'])
+            .next()
+            .unwrap_or("")
+            .to_owned(),
+        Step::Order(o) => format!("{o:?}")
+            .split([' ', '(', '{'])
+            .next()
+            .unwrap_or("")
+            .to_owned(),
+        Step::Take(t) => format!("{t:?}")
+            .split([' ', '(', '{'])
+            .next()
+            .unwrap_or("")
+            .to_owned(),
+        Step::Accept(a) => format!("{a:?}")
+            .split([' ', '(', '{'])
+            .next()
+            .unwrap_or("")
+            .to_owned(),
+        Step::Host(h) => format!("host {:?}", h.slot),
+        other => format!("{other:?}"),
+    }
 }
 
 #[test]
@@ -1357,26 +2039,83 @@ fn the_engine_agrees_with_the_reference_on_random_problems_and_assemblies() {
         .unwrap_or(20_000);
     let mut g = Gen(0x5A71_5F1C_E000_0010);
     let mut seen_reasons = std::collections::BTreeSet::new();
+    let mut seen_steps = std::collections::BTreeMap::<String, u64>::new();
     let mut accepted = 0u64;
+    let components = test_components();
     for case in 0..cases {
         let (program, cues) = problem(&mut g);
-        let seed = g.next();
-        let (engine, engine_log) = run_engine(&program, &cues, seed);
-        let (reference, reference_log) = run_reference(&program, &cues, seed);
+        // Two runs on one machine: Take-The-Last's second run starts from what the first
+        // remembered.
+        let seeds = [g.next(), g.next()];
+        let engine = run_engine(&program, &cues, &seeds, &components);
+        let reference = run_reference(&program, &cues, &seeds);
         assert_eq!(
-            (&engine, &engine_log),
-            (&reference, &reference_log),
-            "case {case} (seed {seed}): engine (left) and reference (right) differ\nprogram: {}\ncues: {cues:?}",
+            engine,
+            reference,
+            "case {case} (seeds {seeds:?}): engine (left) and reference (right) differ\nprogram: {}\ncues: {cues:?}",
             program.to_json().unwrap()
         );
-        accepted += u64::from(engine.accepted);
-        seen_reasons.insert(
-            engine
-                .reason
-                .clone()
-                .map(|r| r.split(' ').next().unwrap_or("").to_owned()),
-        );
+        for sub in &program.subprograms {
+            for state in &sub.states {
+                *seen_steps.entry(label(&state.step)).or_default() += 1;
+            }
+        }
+        for (outcome, _) in &engine {
+            accepted += u64::from(outcome.accepted);
+            seen_reasons.insert(
+                outcome
+                    .reason
+                    .clone()
+                    .map(|r| r.split(' ').next().unwrap_or("").to_owned()),
+            );
+        }
     }
+    // Every component of both libraries and a host component in every slot but ASSESS ran
+    // in a good number of cases.
+    let rare: Vec<_> = seen_steps
+        .iter()
+        .filter(|(_, n)| **n < cases / 200)
+        .collect();
+    assert!(rare.is_empty(), "components seldom drawn: {rare:?}");
+    let expected_steps = [
+        "keep",
+        "keep_untaken",
+        "fetch",
+        "take_the_best",
+        "fetch Validity",
+        "fetch Random",
+        "fetch Last",
+        "Assess(AllCues)",
+        "Identity",
+        "Boolean",
+        "Signed",
+        "Sum",
+        "Franklin",
+        "LogOdds",
+        "Topsis",
+        "Condorcet",
+        "Lexicographic",
+        "Dominating",
+        "TakeBest",
+        "EliminateWorst",
+        "EliminateByAspects",
+        "KBest",
+        "Screen",
+        "Always",
+        "Satisficing",
+        "Size",
+        "Thresholds",
+        "host UpdateAlternatives",
+        "host UpdateCues",
+        "host Aggregate",
+        "host Order",
+        "host Take",
+        "host Accept",
+    ];
+    let drawn: Vec<&str> = seen_steps.keys().map(String::as_str).collect();
+    let mut expected_steps = expected_steps.to_vec();
+    expected_steps.sort_unstable();
+    assert_eq!(drawn, expected_steps);
     // The cases reach every outcome: accepted, and each rejection the problems can cause.
     let expected: std::collections::BTreeSet<Option<String>> = [
         None,
@@ -1386,10 +2125,16 @@ fn the_engine_agrees_with_the_reference_on_random_problems_and_assemblies() {
         Some("repeats"),
         Some("cue_failed"),
         Some("nesting_too_deep"),
+        Some("component_failed"),
+        Some("guarantee_broken"),
     ]
     .into_iter()
     .map(|r| r.map(str::to_owned))
     .collect();
     assert_eq!(seen_reasons, expected);
-    assert!(accepted > cases / 10, "only {accepted} of {cases} accepted");
+    assert!(
+        accepted > cases / 5,
+        "only {accepted} of {} runs accepted",
+        2 * cases
+    );
 }

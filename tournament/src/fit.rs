@@ -1,6 +1,6 @@
 //! Fitting cues on training objects, and the pairs a heuristic is scored on.
 //!
-//! The semantics are `tournament.md`'s: cues are coded (as given, or 1 above the cue's
+//! The semantics are `docs/semantics.md` §7.3's: cues are coded (as given, or 1 above the cue's
 //! training median and 0 otherwise), a cue's validity is R / (R + W) over the training pairs
 //! it discriminates (0.5 when it discriminates none), a cue with validity below 0.5 is
 //! reversed (its values negated, its validity 1 - v), and its weight is its validity. The

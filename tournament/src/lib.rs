@@ -6,8 +6,7 @@
 //! objects has the larger criterion value?), but runs *every* assembly of satisfice's
 //! libraries, through the same engine that runs them on a robot, beside the study's named
 //! heuristics (take-the-best, Minimalist, Dawes' rule, Franklin's rule) and multiple
-//! regression. The semantics are `../shared/design/tournament.md`'s, restated in the module
-//! docs:
+//! regression. The semantics are `docs/semantics.md` §7, restated in the module docs:
 //!
 //! - [`env`](mod@env): an [`Environment`] (objects, criterion, cues with missing values), from CSV
 //!   with diagnostics pointing at the cell, or from data; [`synth`] makes seeded synthetic

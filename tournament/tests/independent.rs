@@ -1,7 +1,7 @@
 //! The engine's scores against an independent, straightforward implementation of paired
-//! comparison and the named heuristics (tournament.md, written again from the text with
+//! comparison and the named heuristics (`docs/semantics.md` §7, written again from the text with
 //! nothing shared but the environment), on synthetic and hand-written environments; and the
-//! two structural facts tournament.md states: in a non-compensatory environment take-the-best
+//! two structural facts §7.1 builds the synthetic environments for: in a non-compensatory environment take-the-best
 //! and the linear rule with non-compensatory weights choose alike on every pair, and in a
 //! compensatory one Dawes' rule is at least as accurate as take-the-best.
 
