@@ -260,7 +260,8 @@ where
     let result = body(x, f, deeper);
     match &result {
         Ok(()) if f.remembers => {
-            let deciding = f.w.get(f.w_fresh..).unwrap_or(&[]);
+            // `w_fresh` counts the kept part of W, which W starts with.
+            let deciding = &f.w[f.w_fresh..];
             x.memory
                 .decided(x.program, SubProgramId(id), cues, deciding);
         }
@@ -607,7 +608,7 @@ impl Frame {
         };
         unused_cues(
             &self.used,
-            |j| validities.get(j).copied().unwrap_or(f64::NAN),
+            |j| validities[j],
             &mut child.alt_map,
             &mut child.meta_validity,
         );
@@ -677,11 +678,8 @@ impl Frame {
     pub fn aggregate(&mut self, agg: Aggregate, validities: &[f64]) {
         let weights = if matches!(agg, Aggregate::Franklin | Aggregate::LogOdds) {
             self.validities.clear();
-            self.validities.extend(
-                self.w
-                    .iter()
-                    .map(|&j| validities.get(j as usize).copied().unwrap_or(f64::NAN)),
-            );
+            self.validities
+                .extend(self.w.iter().map(|&j| validities[j as usize]));
             &self.validities
         } else {
             &self.weights
@@ -725,13 +723,7 @@ impl Frame {
         if let Some(take) = fused
             && self.e_cols == 1
         {
-            special::take_by_value(
-                order,
-                take,
-                e.get(..n).unwrap_or(e),
-                &mut x.rng,
-                &mut self.taken_pos,
-            );
+            special::take_by_value(order, take, &e[..n], &mut x.rng, &mut self.taken_pos);
             self.taken_early = true;
             return;
         }

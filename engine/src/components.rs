@@ -4,7 +4,10 @@
 //! scratch, so the [`crate::Machine`] that calls them allocates nothing once its buffers have
 //! grown. Matrices are column-major: column `j` of an `n`-row matrix is `m[j * n..(j + 1) * n]`.
 //! Alternatives are `u32` indices into the gap's alternatives; positions are `u32` indices
-//! into the choice set `C`. Semantics follow `docs/semantics.md` §2–§4. Reals compare with
+//! into the choice set `C`. Semantics follow `docs/semantics.md` §2–§4. The machine hands
+//! every function buffers of the lengths validation and its own checks establish (`n` values
+//! per column, one rank per position, positions below `n`), and the functions index them
+//! directly: a broken invariant is a loud bug, never a made-up default. Reals compare with
 //! [`cmp_real`] (`-0.0` equals `0.0`), and every aggregate of a finite matrix is finite: sums
 //! beyond the finite range saturate at ±`f64::MAX`.
 //!
@@ -118,7 +121,7 @@ pub fn fetch_ordered(
             s.idx
                 .extend((0..used.len() as u32).filter(|&j| used.get(j as usize) == Some(&false)));
             let key = |j: &u32| {
-                let v = validities.get(*j as usize).copied().unwrap_or(f64::NAN);
+                let v = validities[*j as usize];
                 // Cues without a validity come last.
                 if v.is_nan() { f64::NEG_INFINITY } else { v }
             };
@@ -236,22 +239,15 @@ pub fn check_length(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueEr
 /// Checks the column a cue appended to `m` from `start`: one finite value per member of
 /// `choice`.
 pub fn check_column(m: &[f64], start: usize, choice: &[u32]) -> Result<(), CueError> {
-    let column = m.get(start..).unwrap_or(&[]);
-    if m.len() < start || column.len() != choice.len() {
-        return Err(CueError::new(format!(
-            "returned {} values for {} alternatives",
-            m.len().saturating_sub(start),
-            choice.len()
-        )));
-    }
-    if let Some(pos) = column.iter().position(|v| !v.is_finite()) {
-        let value = column.get(pos).copied().unwrap_or(f64::NAN);
-        let alternative = choice.get(pos).copied().unwrap_or(0);
-        return Err(CueError::new(format!(
+    check_length(m, start, choice)?;
+    // `check_length` established that `m` holds `start` values and then the column.
+    let column = &m[start..];
+    match column.iter().zip(choice).find(|(v, _)| !v.is_finite()) {
+        Some((value, alternative)) => Err(CueError::new(format!(
             "returned {value} for alternative {alternative}"
-        )));
+        ))),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 /// AGGREGATE: turns the `n x m_cols` assessment matrix into the evaluation `E`, returning its
@@ -353,16 +349,15 @@ pub fn aggregate(
                     } else {
                         None
                     };
+                    // The rows are positions in `out`, which has `n` values, as each column.
                     for (&i, acc) in s.rows.iter().zip(s.wide.iter_mut()) {
-                        let v = column.get(i as usize).copied().unwrap_or(0.0);
+                        let v = column[i as usize];
                         let v = unit.map_or(v, |u| u.map(v));
                         *acc = acc.plus(w.times(Wide::of(v)));
                     }
                 }
                 for (&i, acc) in s.rows.iter().zip(&s.wide) {
-                    if let Some(slot) = out.get_mut(i as usize) {
-                        *slot = acc.to_f64_saturating();
-                    }
+                    out[i as usize] = acc.to_f64_saturating();
                 }
             }
             1
@@ -370,7 +365,7 @@ pub fn aggregate(
         Aggregate::Franklin => by_validity(false, m, n, weights, out, s),
         Aggregate::LogOdds => by_validity(true, m, n, weights, out, s),
         Aggregate::Topsis => {
-            topsis(m, n, weights, out);
+            topsis(m, n, weights, out, &mut s.derived);
             1
         }
     }
@@ -445,12 +440,12 @@ fn weighted_columns<'a>(
 /// magnitude among them first and the norms computed on values scaled by their largest
 /// magnitude: nothing overflows, and the result lies in `[0, 1]`.
 #[inline(never)]
-fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>) {
+fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>, distances: &mut Vec<f64>) {
     let w_max = weights.iter().fold(0.0f64, |a, w| a.max(w.abs()));
-    // The squared distances to the ideal and the anti-ideal, interleaved in `out`, are
-    // accumulated column by column; the closeness then overwrites the front of `out` (row
-    // `i` is written after rows `2i` and `2i + 1` are read).
-    out.resize(2 * n, 0.0);
+    // The squared distances to the ideal and the anti-ideal, a pair per row, are accumulated
+    // column by column.
+    distances.clear();
+    distances.resize(2 * n, 0.0);
     for (column, weight) in weighted_columns(m, n, weights) {
         let w = if w_max > 0.0 { weight / w_max } else { 0.0 };
         let x_max = column.iter().fold(0.0f64, |a, x| a.max(x.abs()));
@@ -469,29 +464,20 @@ fn topsis(m: &[f64], n: usize, weights: &[f64], out: &mut Vec<f64>) {
                 let v = value(*x);
                 (b.max(v), o.min(v))
             });
-        for (i, x) in column.iter().enumerate() {
+        for (x, pair) in column.iter().zip(distances.chunks_exact_mut(2)) {
             let v = value(*x);
-            if let Some(plus) = out.get_mut(2 * i) {
-                *plus += (v - best).powi(2);
-            }
-            if let Some(minus) = out.get_mut(2 * i + 1) {
-                *minus += (v - worst).powi(2);
-            }
+            pair[0] += (v - best).powi(2);
+            pair[1] += (v - worst).powi(2);
         }
     }
-    for i in 0..n {
-        let plus = out.get(2 * i).copied().unwrap_or(0.0).sqrt();
-        let minus = out.get(2 * i + 1).copied().unwrap_or(0.0).sqrt();
-        let closeness = if plus + minus > 0.0 {
+    out.extend(distances.chunks_exact(2).map(|pair| {
+        let (plus, minus) = (pair[0].sqrt(), pair[1].sqrt());
+        if plus + minus > 0.0 {
             minus / (plus + minus)
         } else {
             0.0
-        };
-        if let Some(slot) = out.get_mut(i) {
-            *slot = closeness;
         }
-    }
-    out.truncate(n);
+    }));
 }
 
 /// `2^e` for `e` in `[-1022, 1023]`.
@@ -688,7 +674,7 @@ pub fn dense_ranks(scores: &[f64], sorted: &mut Vec<f64>, out: &mut Vec<u32>) {
 
 /// The value of row `i`, column `a` of a column-major matrix with `n` rows.
 fn at(e: &[f64], n: usize, i: usize, a: usize) -> f64 {
-    e.get(a * n + i).copied().unwrap_or(0.0)
+    e[a * n + i]
 }
 
 /// `net(i, j) = Σ_a sign(E[i][a] − E[j][a])`.
@@ -752,7 +738,7 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
         return;
     }
     if k == 1 && ranks_by_value(order) {
-        dense_ranks(e.get(..n).unwrap_or(e), &mut s.sorted, out);
+        dense_ranks(&e[..n], &mut s.sorted, out);
         return;
     }
     // With one measure, majority rule ranks the maximum 0 and the rest 1 (all 0 when strict
@@ -765,7 +751,7 @@ pub fn order(order: Order, e: &[f64], n: usize, k: usize, out: &mut Vec<u32>, s:
         },
     ) = (k, order)
     {
-        let column = e.get(..n).unwrap_or(e);
+        let column = &e[..n];
         let max = column.iter().fold(f64::NEG_INFINITY, |a, b| a.max(*b));
         let shared = column.iter().filter(|v| **v == max).count() > 1;
         out.extend(
@@ -994,10 +980,7 @@ pub fn take(take: Take, ranks: &[u32], rng: &mut Rng, out: &mut Vec<u32>, s: &mu
                 }
                 let keys = &s.counts;
                 s.idx.sort_unstable_by_key(|p| {
-                    (
-                        std::cmp::Reverse(rank_of(ranks, *p)),
-                        keys.get(*p as usize).copied().unwrap_or(0),
-                    )
+                    (std::cmp::Reverse(rank_of(ranks, *p)), keys[*p as usize])
                 });
             } else {
                 s.idx.sort_unstable_by(|a, b| {
@@ -1107,10 +1090,8 @@ pub fn k_best(
         }
         let cols = m.len().checked_div(n).unwrap_or(0);
         let value = |p: u32, j: usize| {
-            m.get(j * n + p as usize)
-                .copied()
-                .filter(|v| !v.is_nan())
-                .unwrap_or(f64::NEG_INFINITY)
+            let v = m[j * n + p as usize];
+            if v.is_nan() { f64::NEG_INFINITY } else { v }
         };
         let keys = &s.scores;
         s.idx.sort_by(|&a, &b| {
@@ -1194,15 +1175,18 @@ pub fn eliminate_by_aspects(
         columns().nth(k).map(|(_, c)| c)
     };
     match chosen {
-        Some(column) => {
-            out.extend((0..n as u32).filter(|&p| column.get(p as usize).is_some_and(|v| *v > 0.0)))
-        }
+        Some(column) => out.extend(
+            (0..n as u32)
+                .zip(column)
+                .filter(|(_, v)| **v > 0.0)
+                .map(|(p, _)| p),
+        ),
         None => out.extend(0..n as u32),
     }
 }
 
 fn rank_of(ranks: &[u32], p: u32) -> u32 {
-    ranks.get(p as usize).copied().unwrap_or(u32::MAX)
+    ranks[p as usize]
 }
 
 /// ACCEPT. `taken` holds positions in `C`; `m` is the `n`-row assessment matrix whose columns
@@ -1278,7 +1262,7 @@ pub fn unmet(
                 let value = col.and_then(|col| m.get(col * n + p as usize).copied());
                 let fails = value.is_none_or(|v| !q.holds(v));
                 fails.then(|| crate::Unmet::Quality {
-                    alternative: c.get(p as usize).copied().unwrap_or(p),
+                    alternative: c[p as usize],
                     cue: q.cue,
                     value,
                     relation: q.rel,

@@ -536,7 +536,8 @@ fn run_decision<O: Observer>(
     let result = iterate(run, id, sub, depth, frame, deeper, cues);
     match &result {
         Ok(()) if frame.remembers => {
-            let deciding = frame.w.get(frame.w_fresh..).unwrap_or(&[]);
+            // `w_fresh` counts the kept part of W, which W starts with.
+            let deciding = &frame.w[frame.w_fresh..];
             run.memory
                 .decided(program.id(), id, sub.gap.cues.len(), deciding);
         }
@@ -748,7 +749,7 @@ fn iterate<O: Observer>(
                         special::take_by_value(
                             order,
                             take,
-                            e.get(..n).unwrap_or(e),
+                            &e[..n],
                             &mut run.rng,
                             &mut frame.taken_pos,
                         );

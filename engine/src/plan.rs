@@ -112,12 +112,8 @@ impl Plan {
         }
     }
 
-    /// The facts of sub-program `index` (empty ones for an index out of range).
+    /// The facts of sub-program `index`, which validation checked is one of the program's.
     pub(crate) fn sub(&self, index: usize) -> &SubPlan {
-        static EMPTY: SubPlan = SubPlan {
-            validity_order: Vec::new(),
-            fused_take: None,
-        };
-        self.subs.get(index).unwrap_or(&EMPTY)
+        &self.subs[index]
     }
 }
