@@ -388,3 +388,19 @@ fn a_field_of_libraries_that_fill_no_slot_is_a_diagnostic() {
     assert_eq!(exit, 1);
     assert!(err.contains("tournament::empty-field"), "{err}");
 }
+
+#[test]
+fn a_regression_that_overflows_is_a_diagnostic_not_all_guesses() {
+    // A criterion near ±f64::MAX overflows least squares: before, the tournament scored the
+    // failed fit as all guesses (50%) without a word.
+    let err = fails_with(
+        "overflowing_regression.csv",
+        "tournament::regression-failed",
+        &[],
+    );
+    assert!(
+        err.contains("multiple regression cannot be fitted"),
+        "{err}"
+    );
+    assert!(err.contains("help"), "{err}");
+}

@@ -390,6 +390,8 @@ fn tournament_diagnostic(e: &TournamentError) -> Diagnostic {
         }
         TournamentError::Shard(_) => Diagnostic::error(Code::BadShard, e.to_string())
             .help("write --shard I/N with 1 <= I <= N"),
+        TournamentError::Regression { .. } => Diagnostic::error(Code::RegressionFailed, e.to_string())
+            .help("rescale the criterion or the cues (for instance to logarithms or to units near 1), or --exclude the cue with extreme values"),
         TournamentError::Named { .. } | TournamentError::Library(_) | TournamentError::Pool(_) => {
             Diagnostic::error(Code::Internal, e.to_string())
                 .help("report this as a bug, with the command")

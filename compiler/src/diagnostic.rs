@@ -162,6 +162,8 @@ codes! {
     MergeMismatch => "tournament::merge",
     /// Libraries that assemble no heuristic at all.
     EmptyField => "tournament::empty-field",
+    /// Multiple regression whose least-squares fit cannot be solved or overflows.
+    RegressionFailed => "tournament::regression-failed",
     /// Rows in criterion order, which rewards always taking the first alternative.
     SortedRows => "tournament::sorted-rows",
     /// A file given to `satisfice import --from btcpp` that is not a tree satisfice writes.

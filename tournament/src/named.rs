@@ -61,8 +61,16 @@ pub fn definitions() -> Result<Vec<Named>, String> {
 }
 
 /// Multiple regression, fitted on `training` and scored on `pairs`: the larger prediction
-/// wins, equal predictions are a guess. It reads every cue of both objects.
-pub fn regression(criterion: &[f64], fit: &Fit, training: &[u32], pairs: &[Pair]) -> Score {
+/// wins, equal predictions are a guess. It reads every cue of both objects (its frugality is
+/// the number of cues by definition, not a measurement). A fit that cannot be solved, or whose
+/// coefficients or predictions are not finite (values so large or small that least squares
+/// overflows), is an error: scoring it would count every pair as a guess.
+pub fn regression(
+    criterion: &[f64],
+    fit: &Fit,
+    training: &[u32],
+    pairs: &[Pair],
+) -> Result<Score, String> {
     let k = fit.cues.len();
     // Training means of the coded, oriented values, for imputation.
     let means: Vec<f64> = fit
@@ -98,15 +106,26 @@ pub fn regression(criterion: &[f64], fit: &Fit, training: &[u32], pairs: &[Pair]
     let beta = design
         .svd(true, true)
         .solve(&y, 1e-10)
-        .unwrap_or_else(|_| DVector::zeros(k + 1));
+        .map_err(|e| format!("least squares could not be solved: {e}"))?;
+    if let Some(b) = beta.iter().find(|b| !b.is_finite()) {
+        return Err(format!(
+            "least squares gave the coefficient {b}: the values are too large or too small for it"
+        ));
+    }
     let predict = |i: u32| -> f64 { beta[0] + (0..k).map(|j| beta[j + 1] * x(i, j)).sum::<f64>() };
     let mut score = Score::default();
     for p in pairs {
         let (a, b) = (predict(p.a), predict(p.b));
+        if !a.is_finite() || !b.is_finite() {
+            return Err(format!(
+                "a prediction came out as {}: the values are too large for least squares",
+                if a.is_finite() { b } else { a }
+            ));
+        }
         let predicted = if a == b { None } else { Some(a > b) };
         score.add(predicted, p.a_larger);
         score.cues += k as u64;
         score.values += 2 * k as u64;
     }
-    score
+    Ok(score)
 }

@@ -94,6 +94,13 @@ pub enum TournamentError {
     Pool(String),
     /// A shard that does not exist (`index` must lie in 1..=`count`).
     Shard(ShardInfo),
+    /// Multiple regression could not be fitted on a training set.
+    Regression {
+        /// The cross-validation repeat (0 when fitting on all objects).
+        repeat: u32,
+        /// Why.
+        message: String,
+    },
 }
 
 impl std::fmt::Display for TournamentError {
@@ -115,6 +122,13 @@ impl std::fmt::Display for TournamentError {
             TournamentError::Pool(e) => write!(f, "cannot start the worker threads: {e}"),
             TournamentError::Shard(s) => {
                 write!(f, "shard {}/{} does not exist", s.index, s.count)
+            }
+            TournamentError::Regression { repeat, message } => {
+                write!(f, "multiple regression cannot be fitted")?;
+                if *repeat > 0 {
+                    write!(f, " on repeat {repeat}'s training half")?;
+                }
+                write!(f, ": {message}")
             }
         }
     }
@@ -328,7 +342,11 @@ impl Tournament {
                     }
                 }
             }
-            let regression = named::regression(&env.criterion, &fit, training, &test_pairs);
+            let regression = named::regression(&env.criterion, &fit, training, &test_pairs)
+                .map_err(|message| TournamentError::Regression {
+                    repeat: if options.mode == Mode::Cv { r + 1 } else { 0 },
+                    message,
+                })?;
             if let Some(list) = named_scores.last_mut() {
                 list.push(regression);
             }
