@@ -188,11 +188,11 @@ fn take_the_best(c: &mut Criterion) {
             black_box(aot::one_room::decide(&mut state, &mut aot_world, seed).nested_runs)
         })
     });
-    g.bench_function("hand_written", |b| {
-        let used = [false; 4];
+    let mut hand = Hand::default();
+    g.bench_function("hand_written_in_a_one_room_decision", |b| {
         b.iter(|| {
             seed = seed.wrapping_add(1);
-            black_box(Hand::take_the_best(&used, &mut Rng::new(seed)))
+            black_box(hand.one_room(&mut Rng::new(seed)))
         })
     });
     g.finish();

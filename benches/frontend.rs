@@ -29,7 +29,9 @@ use satisfice::engine::Machine;
 
 const CUES: usize = 8;
 
-/// Writes `decision.toml`, `data.toml` and `data.json` for `n` alternatives into `dir`.
+/// Writes `decision.toml` and the same data three ways for `n` alternatives into `dir`:
+/// `data.toml` (a `[cues.values]` table per cue, a line per value), `data_inline.toml`
+/// (README's shape: `values = { ... }` on one line per cue) and `data.json`.
 fn write_files(dir: &Path, n: usize) {
     std::fs::create_dir_all(dir).unwrap();
     let mut d = String::from("kind = \"decision\"\nid = \"big\"\n\n[gap]\nalternatives = [");
@@ -50,9 +52,11 @@ fn write_files(dir: &Path, n: usize) {
     std::fs::write(dir.join("decision.toml"), d).unwrap();
     let value = |i: usize, j: usize| ((i * 31 + j * 17) % 1000) as f64 / 1000.0;
     let mut t = String::from("kind = \"data\"\ndecision = \"big\"\n");
+    let mut inline = t.clone();
     let mut js = String::from("{\"kind\": \"data\", \"decision\": \"big\", \"cues\": [");
     for j in 0..CUES {
         write!(t, "\n[[cues]]\nid = \"/c{j}\"\n[cues.values]\n").unwrap();
+        write!(inline, "\n[[cues]]\nid = \"/c{j}\"\nvalues = {{ ").unwrap();
         write!(
             js,
             "{}{{\"id\": \"/c{j}\", \"values\": {{",
@@ -61,6 +65,8 @@ fn write_files(dir: &Path, n: usize) {
         .unwrap();
         for i in 0..n {
             writeln!(t, "a{i} = {}", value(i, j)).unwrap();
+            let sep = if i == 0 { "" } else { ", " };
+            write!(inline, "{sep}a{i} = {}", value(i, j)).unwrap();
             write!(
                 js,
                 "{}\"a{i}\": {}",
@@ -70,9 +76,11 @@ fn write_files(dir: &Path, n: usize) {
             .unwrap();
         }
         js.push_str("}}");
+        inline.push_str(" }\n");
     }
     js.push_str("]}\n");
     std::fs::write(dir.join("data.toml"), t).unwrap();
+    std::fs::write(dir.join("data_inline.toml"), inline).unwrap();
     std::fs::write(dir.join("data.json"), js).unwrap();
 }
 
@@ -106,6 +114,12 @@ fn stages_once(n: usize) {
     let json = time(&mut || {
         black_box(check_paths(&[decision.clone(), dir.join("data.json")]));
     });
+    let inline = time(&mut || {
+        black_box(check_paths(&[
+            decision.clone(),
+            dir.join("data_inline.toml"),
+        ]));
+    });
     let mut checked = None;
     let check =
         time(&mut || checked = Some(check_paths(&[decision.clone(), dir.join("data.toml")])));
@@ -136,9 +150,11 @@ fn stages_once(n: usize) {
         assert!(d.accepted);
     });
     println!(
-        "| {n} | check (TOML) {check:.2?} | check (JSON) {json:.2?} | compile {compile:.2?} | \
-         cues {cues:.2?} | run {run:.2?} | total (TOML) {:.2?} | total (JSON) {:.2?} |",
+        "| {n} | check (TOML) {check:.2?} | check (TOML inline) {inline:.2?} | check (JSON) \
+         {json:.2?} | compile {compile:.2?} | cues {cues:.2?} | run {run:.2?} | total (TOML) \
+         {:.2?} | total (TOML inline) {:.2?} | total (JSON) {:.2?} |",
         check + compile + cues + run,
+        inline + compile + cues + run,
         json + compile + cues + run
     );
     let _ = std::fs::remove_dir_all(&dir);
@@ -164,8 +180,12 @@ fn frontend(c: &mut Criterion) {
         let dir: PathBuf = root.join(n.to_string());
         write_files(&dir, n);
         let decision = dir.join("decision.toml");
-        for format in ["toml", "json"] {
-            let data = dir.join(format!("data.{format}"));
+        for (format, file) in [
+            ("toml", "data.toml"),
+            ("toml_inline", "data_inline.toml"),
+            ("json", "data.json"),
+        ] {
+            let data = dir.join(file);
             g.bench_with_input(
                 BenchmarkId::new(format!("files_to_decision_{format}"), n),
                 &n,

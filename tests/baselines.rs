@@ -99,48 +99,62 @@ fn decide_on_room_baselines_agree_with_the_engine() {
     assert_eq!(both_rooms.len(), 2, "{both_rooms:?}");
 }
 
-/// The first working set of the room decision: the cue take-the-best chose.
+/// The cues each iteration of the entry decision added to its working set.
 #[derive(Default)]
-struct FirstCues(Option<Vec<u32>>);
+struct CuesAdded(Vec<u32>);
 
-impl Observer for FirstCues {
+impl Observer for CuesAdded {
     fn event(&mut self, event: Event<'_>) {
-        if let (
-            Event::Cues {
-                depth: 0,
-                working_set,
-            },
-            None,
-        ) = (event, &self.0)
+        if let Event::Cues {
+            depth: 0,
+            working_set,
+        } = event
         {
-            self.0 = Some(working_set.to_vec());
+            for &j in working_set {
+                if !self.0.contains(&j) {
+                    self.0.push(j);
+                }
+            }
         }
     }
 }
 
+/// The hand-written baselines run the whole decision the engine runs, not a part of it: the
+/// same choice and the same cues, in the same order, on every seed.
 #[test]
-fn take_the_best_baseline_agrees_with_the_engine() {
-    let (_, room, _) = common::programs();
-    let mut one_room = room.program.program().clone();
-    one_room.subprograms[0].gap.alternatives =
-        satisfice::engine::program::AlternativesSpec::Named(vec!["bedroom".into()]);
-    let one_room = satisfice::engine::ValidProgram::new(one_room).unwrap();
-    let binding = one_room.bind(common::ROOM_CUES).unwrap();
+fn the_hand_written_room_decisions_look_at_the_cues_the_engine_looks_at() {
+    let (_, room, fixed) = common::programs();
+    let one_room = common::one_room(&room.program);
+    let one_room_cues = one_room.bind(common::ROOM_CUES).unwrap();
     let mut machine = Machine::new();
+    let mut hand = Hand::default();
     let (mut v, mut h, mut d, mut dist) = room_cues();
     let mut cues: [&mut dyn Cue; 4] = [&mut v, &mut h, &mut d, &mut dist];
     for seed in 0..SEEDS {
-        let mut first = FirstCues::default();
-        let decision = machine.run_with(
-            &one_room,
-            &binding,
-            Options::seed(seed),
-            &mut cues,
-            &mut first,
-        );
-        assert!(decision.accepted);
-        let hand = Hand::take_the_best(&[false; 4], &mut Rng::new(seed)).map(|c| vec![c as u32]);
-        assert_eq!(first.0, hand, "seed {seed}");
+        let runs = [
+            (&one_room, &one_room_cues, "one room"),
+            (&room.program, &room.cues, "take-the-best"),
+            (&fixed.program, &fixed.cues, "fixed order"),
+        ];
+        for (program, binding, which) in runs {
+            let mut added = CuesAdded::default();
+            let decision =
+                machine.run_with(program, binding, Options::seed(seed), &mut cues, &mut added);
+            assert!(decision.accepted, "{which}, seed {seed}");
+            let mut rng = Rng::new(seed);
+            let hand_choice = match which {
+                "one room" => hand.one_room(&mut rng),
+                "take-the-best" => hand.room(&mut rng, false),
+                _ => hand.room(&mut rng, true),
+            };
+            assert_eq!(
+                hand_choice.map(|r| vec![r]),
+                Some(decision.choice.to_vec()),
+                "{which}, seed {seed}"
+            );
+            let hand_cues: Vec<u32> = hand.cues_used.iter().map(|&c| c as u32).collect();
+            assert_eq!(hand_cues, added.0, "{which}, seed {seed}");
+        }
     }
 }
 

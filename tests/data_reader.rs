@@ -229,14 +229,32 @@ fn generate(rng: &mut Rng) -> String {
             line(rng, &mut t, &id);
         }
         if rng.chance(ODD) {
-            let extra = rng.pick(&[
-                "id = \"/again\"",
-                "uniform = { min = 0, max = 1 }",
-                "values = { a = 1 }",
-            ]);
+            let extra = rng.pick(&["id = \"/again\"", "uniform = { min = 0, max = 1 }"]);
             line(rng, &mut t, extra);
         }
-        if rng.chance(90) {
+        if rng.chance(30) {
+            // README's shape: the values as an inline table on one line.
+            let items: Vec<String> = (0..rng.below(6))
+                .map(|i| {
+                    let own = format!("n{i}");
+                    let name = if rng.chance(70) {
+                        own
+                    } else {
+                        choose(rng, &NAMES[..9], &NAMES[9..]).to_owned()
+                    };
+                    let number = choose(rng, &NUMBERS[..19], &NUMBERS[19..]);
+                    format!("{name}{}{number}", eq(rng))
+                })
+                .collect();
+            let sep = choose(rng, &[", ", ",", " , ", ",\t"], &[",\n", ",,", " "]);
+            let open = choose(rng, &["{ ", "{"], &["{\n"]);
+            let close = choose(rng, &[" }", "}"], &[", }", "\n}"]);
+            let body = format!("values{}{open}{}{close}", eq(rng), items.join(sep));
+            line(rng, &mut t, &body);
+            if rng.chance(ODD) {
+                line(rng, &mut t, "[cues.values]");
+            }
+        } else if rng.chance(90) {
             let header = choose(
                 rng,
                 &["[cues.values]"],
@@ -292,7 +310,8 @@ fn the_reader_reads_what_the_parser_reads_the_same_way() {
 fn byte_edits_of_a_plain_file_never_make_the_reader_and_parser_differ() {
     let plain = "kind = \"data\"\ndecision = \"pick\"\nalternatives = [\"a\", \"b\"]\n\n\
                  [[cues]]\nid = \"/x\"\n[cues.values]\na = 1.5\n\"b\" = -2 # two\n\n\
-                 [[cues]]\nid = \"/y\"\n[cues.values]\na = 0\nb = 1e-3\n";
+                 [[cues]]\nid = \"/y\"\n[cues.values]\na = 0\nb = 1e-3\n\n\
+                 [[cues]]\nid = \"/z\"\nvalues = { a = 3, \"b\" = 0.25 }\n";
     assert!(agree(plain), "the plain file must be read");
     let bytes: &[u8] = b" \t\n\r#=\"'[].,-+_0123456789eE.abxyz\\{}\x07\x7f\xc3\xa9";
     let mut rng = Rng::seeded(7);
@@ -331,10 +350,51 @@ fn the_reader_reads_the_benchmark_shape_and_a_large_file() {
         }
     }
     assert!(agree(&t));
+    // The same values in README's shape, as `benches/frontend.rs` writes `data_inline.toml`.
+    let mut inline = String::from("kind = \"data\"\ndecision = \"big\"\n");
+    for j in 0..3 {
+        inline.push_str(&format!("\n[[cues]]\nid = \"/c{j}\"\nvalues = {{ "));
+        for i in 0..10_000 {
+            let sep = if i == 0 { "" } else { ", " };
+            let v = ((i * 31 + j * 17) % 1000) as f64 / 1000.0;
+            inline.push_str(&format!("{sep}a{i} = {v}"));
+        }
+        inline.push_str(" }\n");
+    }
+    assert!(agree(&inline));
+    assert_eq!(
+        exact(&read_toml(&inline).unwrap()),
+        exact(&read_toml(&t).unwrap())
+    );
     let m = read_toml(&t).unwrap();
     assert_eq!(m.cues.len(), 3);
     let values = m.cues[2].values.as_ref().unwrap();
     assert_eq!(values.len(), 10_000);
     assert_eq!(values.name(9_999), Some("a9999"));
     assert_eq!(values.get("a3"), Some(0.127));
+}
+
+#[test]
+fn the_reader_reads_readmes_data_format_in_every_shipped_example() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = Vec::new();
+    for dir in ["examples/data", "examples/literature"] {
+        for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml")
+                && path.to_string_lossy().ends_with(".data.toml") == (dir == "examples/literature")
+            {
+                files.push(path);
+            }
+        }
+    }
+    assert!(files.len() >= 10, "{files:?}");
+    for path in files {
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            agree(&text),
+            "the reader left {} to the parser",
+            path.display()
+        );
+    }
 }

@@ -270,6 +270,8 @@ pub struct Hand {
     alive: Vec<bool>,
     values: Vec<f64>,
     chosen: Vec<u32>,
+    /// The cues the last room decision looked at, in order.
+    pub cues_used: Vec<usize>,
 }
 
 impl Hand {
@@ -337,8 +339,20 @@ impl Hand {
     /// Decide-On-Room by hand: one cue per iteration (by take-the-best, or in validity order
     /// when `fixed`), eliminate all tied for worst unless all tie, until one room is left.
     pub fn room(&mut self, rng: &mut Rng, fixed: bool) -> Option<u32> {
+        self.rooms(rng, fixed, 4)
+    }
+
+    /// The room decision of the take-the-best bench, by hand: the same loop over a gap of one
+    /// room, so one take-the-best choice, one assessment and an accepted choice.
+    pub fn one_room(&mut self, rng: &mut Rng) -> Option<u32> {
+        self.rooms(rng, false, 1)
+    }
+
+    /// The room decision over the first `count` rooms.
+    fn rooms(&mut self, rng: &mut Rng, fixed: bool, count: usize) -> Option<u32> {
         self.alive.clear();
-        self.alive.resize(4, true);
+        self.alive.resize(count, true);
+        self.cues_used.clear();
         let mut used = [false; 4];
         for _ in 0..16 {
             let cue = if fixed {
@@ -347,8 +361,9 @@ impl Hand {
                 Hand::take_the_best(&used, rng)?
             };
             used[cue] = true;
+            self.cues_used.push(cue);
             self.values.clear();
-            for room in 0..4 {
+            for room in 0..count {
                 let v = if self.alive[room] {
                     Hand::room_cue(cue, room, rng)
                 } else {
@@ -356,19 +371,19 @@ impl Hand {
                 };
                 self.values.push(v);
             }
-            let live = || (0..4).filter(|&r| self.alive[r]);
+            let live = || (0..count).filter(|&r| self.alive[r]);
             let worst = live().map(|r| self.values[r]).fold(f64::INFINITY, f64::min);
             let best = live()
                 .map(|r| self.values[r])
                 .fold(f64::NEG_INFINITY, f64::max);
             if worst < best {
-                for r in 0..4 {
+                for r in 0..count {
                     if self.alive[r] && self.values[r] == worst {
                         self.alive[r] = false;
                     }
                 }
             }
-            let mut left = (0..4u32).filter(|&r| self.alive[r as usize]);
+            let mut left = (0..count as u32).filter(|&r| self.alive[r as usize]);
             if let (Some(only), None) = (left.next(), left.next()) {
                 return Some(only);
             }

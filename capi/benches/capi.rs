@@ -1,7 +1,9 @@
 //! One decision through the C ABI against the same decision from Rust: Decide-On-Objects and
 //! Decide-On-Room (with its take-the-best meta-decision) on the paper's facts, the same
-//! program, the same machine reuse; the only difference is the C boundary and the cues as C
-//! callbacks reading the same tables.
+//! program, the same machine reuse, the same seeds. Both sides' cues read the same tables the
+//! same way (a bounds-checked look-up per alternative, values the machine checks for
+//! finiteness), and both build their cue slices once, before timing; the only difference is
+//! the C boundary. Before timing, both sides are run on 1000 seeds and must decide alike.
 //!
 //! `cargo bench -p satisfice-capi --bench capi`
 
@@ -20,7 +22,7 @@ use std::ptr::null_mut;
 use criterion::{Criterion, criterion_group, criterion_main};
 use satisfice_c::*;
 use satisfice_compiler::Catalog;
-use satisfice_engine::{Cue, Machine, TableCue};
+use satisfice_engine::{Cue, Machine};
 
 unsafe extern "C" fn table(
     user: *mut c_void,
@@ -32,13 +34,40 @@ unsafe extern "C" fn table(
     _capacity: usize,
 ) -> i32 {
     // SAFETY: `user` is the bench's table; `choice` and `values` hold `n` elements.
-    unsafe {
-        let table = &*(user as *const Vec<f64>);
-        for i in 0..n {
-            *values.add(i) = *table.get_unchecked(*choice.add(i) as usize);
-        }
-    }
+    let (table, choice, values) = unsafe {
+        (
+            &*(user as *const Vec<f64>),
+            std::slice::from_raw_parts(choice, n),
+            std::slice::from_raw_parts_mut(values, n),
+        )
+    };
+    look_up(table, choice, values);
     0
+}
+
+/// What both sides' cues do: one bounds-checked look-up per member of the choice set.
+fn look_up(table: &[f64], choice: &[u32], out: &mut [f64]) {
+    for (slot, &a) in out.iter_mut().zip(choice) {
+        *slot = table[a as usize];
+    }
+}
+
+/// The Rust side's cue: the table, read as the C callback reads it. It does not claim
+/// `always_finite`, so the machine checks its values as it checks a C cue's.
+struct Lookup(Vec<f64>);
+
+impl Cue for Lookup {
+    fn evaluate(
+        &mut self,
+        choice: &[u32],
+        _: &mut satisfice_engine::Rng,
+        out: &mut Vec<f64>,
+    ) -> Result<(), satisfice_engine::CueError> {
+        let start = out.len();
+        out.resize(start + choice.len(), 0.0);
+        look_up(&self.0, choice, &mut out[start..]);
+        Ok(())
+    }
 }
 
 fn decision(c: &mut Criterion, id: &str, names: &[&str], tables: &[Vec<f64>]) {
@@ -46,24 +75,12 @@ fn decision(c: &mut Criterion, id: &str, names: &[&str], tables: &[Vec<f64>]) {
     let catalog = Catalog::shipped().unwrap();
     let program = catalog.compile(id).unwrap().program;
     let binding = program.bind(names.iter().copied()).unwrap();
-    let mut cues: Vec<TableCue> = tables.iter().map(|t| TableCue::new(t.clone())).collect();
+    let mut cues: Vec<Lookup> = tables.iter().map(|t| Lookup(t.clone())).collect();
+    let mut dyn_cues: Vec<&mut dyn Cue> = cues.iter_mut().map(|c| c as &mut dyn Cue).collect();
     let mut machine = Machine::new();
-    let mut group = c.benchmark_group(id);
-    group.bench_function("rust", |b| {
-        b.iter(|| {
-            let mut dyn_cues: Vec<&mut dyn Cue> =
-                cues.iter_mut().map(|c| c as &mut dyn Cue).collect();
-            black_box(
-                machine
-                    .run(&program, &binding, &mut dyn_cues, 3)
-                    .choice
-                    .len(),
-            )
-        })
-    });
     // C.
     let (mut cat, mut prog, mut bind, mut mach) = (null_mut(), null_mut(), null_mut(), null_mut());
-    let id = CString::new(id).unwrap();
+    let c_id = CString::new(id).unwrap();
     let names: Vec<CString> = names.iter().map(|n| CString::new(*n).unwrap()).collect();
     let ptrs: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
     let c_cues: Vec<SatisficeCue> = tables
@@ -80,7 +97,7 @@ fn decision(c: &mut Criterion, id: &str, names: &[&str], tables: &[Vec<f64>]) {
             SatisficeStatus::Ok
         );
         assert_eq!(
-            satisfice_catalog_compile(cat, id.as_ptr(), &mut prog, null_mut()),
+            satisfice_catalog_compile(cat, c_id.as_ptr(), &mut prog, null_mut()),
             SatisficeStatus::Ok
         );
         assert_eq!(
@@ -89,25 +106,55 @@ fn decision(c: &mut Criterion, id: &str, names: &[&str], tables: &[Vec<f64>]) {
         );
         assert_eq!(satisfice_machine_new(&mut mach), SatisficeStatus::Ok);
     }
+    let c_run = |seed: u64| {
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        // SAFETY: as above.
+        let status = unsafe {
+            satisfice_machine_run(
+                mach,
+                prog,
+                bind,
+                c_cues.as_ptr(),
+                c_cues.len(),
+                seed,
+                0,
+                d.as_mut_ptr(),
+                null_mut(),
+            )
+        };
+        assert_eq!(status, SatisficeStatus::Ok);
+        // SAFETY: written on success.
+        unsafe { d.assume_init() }
+    };
+    // Both sides decide alike, seed by seed.
+    for seed in 0..1000 {
+        let rust = machine.run(&program, &binding, &mut dyn_cues, seed).owned();
+        let c = c_run(seed);
+        // SAFETY: the decision's choice holds `choice_len` indices until the machine runs again.
+        let choice = unsafe { std::slice::from_raw_parts(c.choice, c.choice_len) };
+        assert_eq!(
+            (rust.accepted, rust.choice.as_slice(), rust.iterations),
+            (c.accepted, choice, c.iterations),
+            "{id}, seed {seed}"
+        );
+    }
+    let mut group = c.benchmark_group(id);
+    let mut seed = 0u64;
+    group.bench_function("rust", |b| {
+        b.iter(|| {
+            seed = seed.wrapping_add(1);
+            black_box(
+                machine
+                    .run(&program, &binding, &mut dyn_cues, seed)
+                    .choice
+                    .len(),
+            )
+        })
+    });
     group.bench_function("c_abi", |b| {
         b.iter(|| {
-            let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
-            // SAFETY: as above.
-            let status = unsafe {
-                satisfice_machine_run(
-                    mach,
-                    prog,
-                    bind,
-                    c_cues.as_ptr(),
-                    c_cues.len(),
-                    3,
-                    0,
-                    d.as_mut_ptr(),
-                    null_mut(),
-                )
-            };
-            // SAFETY: written on success.
-            black_box((status, unsafe { d.assume_init().choice_len }))
+            seed = seed.wrapping_add(1);
+            black_box(c_run(seed).choice_len)
         })
     });
     group.finish();

@@ -1,5 +1,7 @@
 """Per-decision cost of a call from Python: Decide-On-Objects on the paper's facts with cues as
-lists, as float64 NumPy arrays (read in place) and as callables, in one reused Machine.
+lists, as float64 NumPy arrays (read in place) and as callables, in one reused Machine, and
+the same decision run from Rust in the same process (`Machine._time_native`, the cues
+converted once), so that the overhead is the difference of two figures from one run.
 Prints microseconds per decision (the median of 7 timings of 20,000 runs each).
 
     python python/benches/overhead.py
@@ -33,7 +35,13 @@ def as_callable(values):
 
 cases["callables"] = {k: as_callable(v) for k, v in lists.items()}
 N = 20_000
+native = statistics.median(machine._time_native(program, lists, N) for _ in range(7))
+print(f"decide_on_objects from Rust (cues converted once): {native * 1e9:.0f} ns per decision")
 for name, cues in cases.items():
     assert machine.run(program, cues).choice == ["object_5", "object_6"]
     times = timeit.repeat(lambda: machine.run(program, cues), number=N, repeat=7)
-    print(f"decide_on_objects, cues as {name}: {statistics.median(times) / N * 1e6:.2f} µs per decision")
+    per = statistics.median(times) / N
+    print(
+        f"decide_on_objects, cues as {name}: {per * 1e6:.2f} µs per decision, "
+        f"+{(per - native) * 1e6:.2f} µs over the Rust run"
+    )

@@ -83,6 +83,13 @@ class Machine:
         seed: int = 0,
         alternatives: Optional[int] = None,
     ) -> tuple[Decision, dict[str, Any]]: ...
+    def _time_native(
+        self,
+        program: Program,
+        cues: Mapping[str, CueValue],
+        runs: int,
+        seed: int = 0,
+    ) -> float: ...
 
 def tournament(
     data: Union[str, PathLike[str], Any],

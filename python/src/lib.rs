@@ -612,6 +612,45 @@ impl Machine {
         let dict = json.call_method1("loads", (text,))?;
         Ok((decision, dict))
     }
+
+    /// For benchmarks (`python/benches/overhead.py`): the mean seconds per decision of `runs`
+    /// runs of `run(program, cues, seed + i)` made from Rust, without crossing into Python:
+    /// the cues are converted once and read as `run` reads them. Lists and buffers only; a
+    /// callable cue is a `ValueError`, since calling it is the boundary being measured.
+    #[pyo3(signature = (program, cues, runs, seed = 0))]
+    fn _time_native(
+        &mut self,
+        py: Python<'_>,
+        program: &Program,
+        cues: &Bound<'_, PyDict>,
+        runs: u32,
+        seed: u64,
+    ) -> PyResult<f64> {
+        let (names, mut given) = Machine::cues(cues)?;
+        if given.iter().any(|c| matches!(c, PyCue::Callable(..))) {
+            return Err(PyValueError::new_err(
+                "_time_native times lists and buffers; a callable cue calls into Python",
+            ));
+        }
+        let binding = program.binding(py, names)?;
+        let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
+        let start = std::time::Instant::now();
+        for i in 0..runs {
+            let options = Options {
+                seed: seed.wrapping_add(u64::from(i)),
+                alternatives: None,
+            };
+            let d = self.inner.run_with(
+                &program.inner,
+                &binding,
+                options,
+                &mut dyn_cues,
+                &mut satisfice_engine::NoObserver,
+            );
+            std::hint::black_box(d.accepted);
+        }
+        Ok(start.elapsed().as_secs_f64() / f64::from(runs.max(1)))
+    }
 }
 
 /// Runs the tournament on an environment given as columns and returns the report as JSON

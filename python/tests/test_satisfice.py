@@ -211,3 +211,18 @@ def test_assembling_checks_the_decision_as_check_does():
     with pytest.raises(satisfice.SatisficeError) as e:
         satisfice.Catalog.shipped().assemble(toml.replace("max_iterations = 16", "max_iterations = 0"))
     assert e.value.code == "satisfice::schema::invalid-value"
+
+
+def test_native_timing_runs_the_decision_and_refuses_callables():
+    catalog = satisfice.Catalog.open([HEURISTICS])
+    program = catalog.compile("decide_on_objects")
+    machine = satisfice.Machine()
+    per = machine._time_native(program, paper_objects(), 100)
+    assert 0.0 < per < 0.01
+    # The machine ran the decision: the next run from Python decides as before.
+    assert machine.run(program, paper_objects()).choice == ["object_5", "object_6"]
+    cues = dict(paper_objects(), **{"/distance": lambda choice, stream: [0.0 for _ in choice]})
+    with pytest.raises(ValueError, match="callable"):
+        machine._time_native(program, cues, 10)
+    with pytest.raises(satisfice.SatisficeError, match="unknown-cue"):
+        machine._time_native(program, {"/distance": [1.0] * 6}, 10)

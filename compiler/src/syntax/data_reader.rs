@@ -14,11 +14,16 @@
 //! [cues.values]
 //! a = 1.5
 //! "b" = 2        # bare or double-quoted names without escapes
+//!
+//! [[cues]]
+//! id = "/weight"
+//! values = { a = 3, "b" = 0.5 }   # README's shape: an inline table on one line
 //! ```
 //!
 //! Comments, blank lines, spaces, tabs and CRLF line ends may stand where TOML allows them.
-//! Anything else (escapes, literal strings, inline tables, `uniform`, dotted keys, numbers
-//! with underscores, hex, `inf`, a key given twice outside `values`, unknown keys) makes it
+//! Anything else (escapes, literal strings, an inline table over several lines or with a
+//! trailing comma, `uniform`, dotted keys, numbers with underscores, hex, `inf`, a key given
+//! twice outside `values`, unknown keys) makes it
 //! give up and return `None`, and the loader parses the file with the general parser, which
 //! accepts or refuses it as before. So the reader never accepts what the general parser would
 //! not, and reads what it accepts to the same values (the `data_reader` tests and fuzz target
@@ -91,14 +96,23 @@ impl<'a> Reader<'a> {
                             values.push(name, value);
                         }
                         Table::Cue => {
-                            if self.key()? != "id" {
-                                return None;
-                            }
+                            let key = self.key()?;
                             self.equals()?;
-                            let id = self.string()?;
                             let cue = cues.last_mut()?;
-                            if cue.0.replace(id.to_owned()).is_some() {
-                                return None;
+                            match key {
+                                "id" => {
+                                    let id = self.string()?;
+                                    if cue.0.replace(id.to_owned()).is_some() {
+                                        return None;
+                                    }
+                                }
+                                "values" => {
+                                    let values = self.inline_values()?;
+                                    if cue.1.replace(values).is_some() {
+                                        return None;
+                                    }
+                                }
+                                _ => return None,
                             }
                         }
                         Table::Top => {
@@ -258,6 +272,37 @@ impl<'a> Reader<'a> {
         self.text.get(start..end)
     }
 
+    /// `{ a = 1, "b" = 2.5 }` on one line, without a trailing comma (TOML 1.0's inline
+    /// table, which TOML 1.1 parsers read the same way).
+    fn inline_values(&mut self) -> Option<CueValues> {
+        if self.bytes.get(self.at) != Some(&b'{') {
+            return None;
+        }
+        self.at += 1;
+        let mut values = CueValues::new();
+        self.spaces();
+        if self.bytes.get(self.at) == Some(&b'}') {
+            self.at += 1;
+            return Some(values);
+        }
+        loop {
+            self.spaces();
+            let name = self.key()?;
+            self.equals()?;
+            let value = self.number()?;
+            values.push(name, value);
+            self.spaces();
+            match self.bytes.get(self.at) {
+                Some(b',') => self.at += 1,
+                Some(b'}') => {
+                    self.at += 1;
+                    return Some(values);
+                }
+                _ => return None,
+            }
+        }
+    }
+
     /// `[ "a", "b", ]`, over one line or several.
     fn string_array(&mut self) -> Option<Vec<String>> {
         if self.bytes.get(self.at) != Some(&b'[') {
@@ -286,8 +331,8 @@ impl<'a> Reader<'a> {
 
     /// A decimal TOML integer or float without underscores, read as `f64` the way the general
     /// parser reads it: a float by the standard library's correctly rounded parse, an integer
-    /// as an `i64` converted to `f64`. The number must end where a value may end, and be
-    /// finite.
+    /// as an `i64` converted to `f64`. The number must end where a value may end (the caller
+    /// checks that what follows may follow), and be finite.
     fn number(&mut self) -> Option<f64> {
         let start = self.at;
         let digits = |r: &mut Self| {
@@ -325,7 +370,7 @@ impl<'a> Reader<'a> {
         }
         if !matches!(
             self.bytes.get(self.at),
-            None | Some(b' ' | b'\t' | b'\n' | b'\r' | b'#')
+            None | Some(b' ' | b'\t' | b'\n' | b'\r' | b'#' | b',' | b'}')
         ) {
             return None;
         }
