@@ -149,3 +149,54 @@ fn the_other_lockfiles_lock_only_versions_the_root_locks() {
         );
     }
 }
+
+/// Every workspace crate that may be published depends (normally or to build) only on
+/// workspace crates that may be published too, so `cargo publish` of the command line is not
+/// stopped by an example it runs. Dev-dependencies are left out: publishing drops them.
+#[test]
+fn a_publishable_crate_depends_only_on_publishable_crates() {
+    let root: toml::Table = std::fs::read_to_string("Cargo.toml")
+        .unwrap()
+        .parse()
+        .unwrap();
+    let members: Vec<String> = root["workspace"]["members"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m.as_str().unwrap().to_owned())
+        .chain(std::iter::once(".".to_owned()))
+        .collect();
+    let mut publishable = BTreeMap::new();
+    let mut depends = BTreeMap::new();
+    for member in &members {
+        let manifest: toml::Table = std::fs::read_to_string(format!("{member}/Cargo.toml"))
+            .unwrap()
+            .parse()
+            .unwrap();
+        let package = manifest["package"].as_table().unwrap();
+        let name = package["name"].as_str().unwrap().to_owned();
+        let publish = package
+            .get("publish")
+            .is_none_or(|p| p.as_bool() != Some(false));
+        let mut deps = BTreeSet::new();
+        for table in ["dependencies", "build-dependencies"] {
+            if let Some(t) = manifest.get(table).and_then(|t| t.as_table()) {
+                deps.extend(t.keys().cloned());
+            }
+        }
+        publishable.insert(name.clone(), publish);
+        depends.insert(name, deps);
+    }
+    assert!(publishable.len() >= 9, "{publishable:?}");
+    for (name, deps) in &depends {
+        if !publishable[name] {
+            continue;
+        }
+        for dep in deps {
+            if let Some(false) = publishable.get(dep) {
+                panic!("{name} may be published but depends on {dep}, which may not");
+            }
+        }
+    }
+    assert!(publishable["satisfice-cli"], "the command line is published");
+}
