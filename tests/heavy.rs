@@ -1,6 +1,6 @@
 //! The checks `.ci/run` runs in release mode: the soundness sweep (a sample by default, every
 //! assembly with `SATISFICE_SOUNDNESS_ALL=1`) and the emitted winner replayed on ../shared's
-//! environments (ignored by default). Apart from `tests/main.rs` so the release build compiles
+//! environments and a sample of RESULTS.md's record reproduced (both ignored by default). Apart from `tests/main.rs` so the release build compiles
 //! only these.
 
 #![allow(
@@ -11,4 +11,5 @@
 )]
 
 mod emitted;
+mod reproduce;
 mod soundness;

@@ -43,6 +43,7 @@ mod limits;
 mod lint_fixes;
 mod measure;
 mod readme;
+mod results;
 mod schemas;
 mod selection;
 mod shipped;
