@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # Runs every fuzz target for SECONDS (default 60) each, on a stable toolchain, and prints
 # per target the executions, executions per second and coverage libFuzzer reports.
-# Fails on the first finding; libFuzzer writes the input to fuzz/artifacts/TARGET/, and it
-# becomes a regression fixture (ERRORS.md, "Fuzzing").
+# Fails when any target finds a problem; libFuzzer writes the input to fuzz/artifacts/TARGET/,
+# and it becomes a regression fixture (ERRORS.md, "Fuzzing").
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
+#
+# SATISFICE_FUZZ_JOBS=N runs N targets at a time (each libFuzzer process uses one core; the
+# default is 1). Every target still runs for SECONDS.
 #
 # Needs cargo-fuzz (`cargo install cargo-fuzz --locked`). The committed seed corpora under
 # fuzz/corpus/ are read, never written: new inputs go to a temporary folder.
@@ -33,25 +36,43 @@ fi
 cargo fuzz build "${flags[@]}"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for t in "${targets[@]}"; do
+jobs="${SATISFICE_FUZZ_JOBS:-1}"
+# One target: fuzz it, then print its figures (or its log, and fail, on a finding).
+fuzz_one() {
+  local t="$1"
   mkdir -p "$work/$t"
-  seeds=()
+  local seeds=()
   [ -d "corpus/$t" ] && seeds+=("corpus/$t")
   # The cue-data reader starts from the manifests' corpus (its data files among them).
   [ "$t" = data_reader ] && seeds+=("corpus/manifest")
-  dict=()
+  local dict=()
   case "$t" in manifest | decision | data_reader) dict=("-dict=manifest.dict") ;; esac
-  log="$work/$t.log"
+  local log="$work/$t.log"
   if ! cargo fuzz run "${flags[@]}" "$t" "$work/$t" "${seeds[@]}" -- \
       -max_total_time="$seconds" -print_final_stats=1 "${dict[@]}" >"$log" 2>&1; then
     tail -40 "$log"
     echo "fuzz target $t found a problem: see fuzz/artifacts/$t/" >&2
-    exit 1
+    return 1
   fi
+  local execs rate cov ft corpus
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo '?')
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo '?')
   ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo '?')
   corpus=$(ls "$work/$t" | wc -l)
   echo "fuzz $t: ${seconds} s, $execs executions, $rate per second, cov $cov, ft $ft, $corpus new corpus inputs, no findings"
+}
+failed=0
+running=()
+for t in "${targets[@]}"; do
+  fuzz_one "$t" &
+  running+=("$!")
+  if [ ${#running[@]} -ge "$jobs" ]; then
+    wait "${running[0]}" || failed=1
+    running=("${running[@]:1}")
+  fi
 done
+for pid in "${running[@]}"; do
+  wait "$pid" || failed=1
+done
+exit "$failed"
