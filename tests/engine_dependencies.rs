@@ -198,5 +198,8 @@ fn a_publishable_crate_depends_only_on_publishable_crates() {
             }
         }
     }
-    assert!(publishable["satisfice-cli"], "the command line is published");
+    assert!(
+        publishable["satisfice-cli"],
+        "the command line is published"
+    );
 }
