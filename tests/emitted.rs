@@ -186,7 +186,11 @@ fn the_emitted_winner_scores_what_the_tournament_measured_on_the_1999_environmen
         eprintln!("{name}: tournament {tournament}%, emitted manifest {replayed}%");
         assert_eq!(tournament.to_bits(), replayed.to_bits(), "{name}");
     }
-    assert_eq!(replayed_count, 11);
+    assert_eq!(
+        replayed_count,
+        envs.len() - 1,
+        "every environment but bodyfat"
+    );
 }
 
 /// `np.float64(1.5)` as `1.5`.

@@ -1090,8 +1090,8 @@ pub fn k_best(
         }
         let cols = m.len().checked_div(n).unwrap_or(0);
         let value = |p: u32, j: usize| {
-            let v = m[j * n + p as usize];
-            if v.is_nan() { f64::NEG_INFINITY } else { v }
+            // ASSESS checked every value finite, so there is no missing one to order.
+            m[j * n + p as usize]
         };
         let keys = &s.scores;
         s.idx.sort_by(|&a, &b| {
