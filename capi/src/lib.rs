@@ -3,24 +3,28 @@
 //! reusable machine. `include/satisfice.h` is generated from this file by cbindgen (a test
 //! fails when it is stale); `include/satisfice.hpp` wraps it for C++17.
 //!
-//! Conventions, for every function:
-//! - it returns a [`SatisficeStatus`]; `SATISFICE_STATUS_OK` is 0. Results come back through
-//!   out-parameters, written only on success;
-//! - `error` (nullable) receives a [`SatisficeError`] with the diagnostics when the status is
-//!   `SATISFICE_STATUS_ERROR` (and a one-line diagnostic for the other failures); the caller
-//!   frees it with [`satisfice_error_free`];
+//! The header is C99 (it uses `bool`, `stdint.h` and `//` comments) and C++ compatible.
+//!
+//! Conventions, for every function (ERRORS.md, "The C ABI", says the same):
+//! - it returns a [`SatisficeStatus`]; `SATISFICE_STATUS_OK` is 0. Out-parameters are checked
+//!   before any work (null is `SATISFICE_STATUS_NULL_ARGUMENT`) and written only on success;
+//! - `error` (nullable) is written on every call: an error handle with the diagnostics on
+//!   failure, NULL on success. The caller frees an error with [`satisfice_error_free`];
 //! - nothing unwinds across the boundary: a panic inside is caught and reported as
 //!   `SATISFICE_STATUS_INTERNAL`;
-//! - a null handle is `SATISFICE_STATUS_NULL_ARGUMENT`; a handle of the wrong kind, or one
-//!   already freed, is `SATISFICE_STATUS_INVALID_HANDLE` (freed handles stay recognisable for
-//!   the next 4096 frees; older ones cannot be told from live memory);
+//! - every handle starts with a kind word, read through a raw pointer before anything else: a
+//!   null handle is `SATISFICE_STATUS_NULL_ARGUMENT`; a handle of another kind, a freed one
+//!   (recognised for the next 4096 frees, until [`satisfice_shutdown`]) or any other aligned
+//!   object of eight bytes or more is `SATISFICE_STATUS_INVALID_HANDLE`;
+//! - a run that is not well formed (a binding of another program, a cue count or number of
+//!   alternatives that does not fit) is `SATISFICE_STATUS_INVALID_ARGUMENT`, never a decision;
 //! - strings are UTF-8 and NUL-terminated; strings the library returns belong to the handle
 //!   they came from.
 //!
 //! Threads: catalogs, programs and bindings are immutable once made and may be shared by any
-//! number of threads; a machine is used by one thread at a time (a second concurrent run on
-//! it returns `SATISFICE_STATUS_BUSY` instead of corrupting it); error handles belong to the
-//! caller.
+//! number of threads (free them when no thread uses them); a machine runs one decision at a
+//! time: a second run on it, from another thread or from one of its own cue callbacks, and a
+//! free while it runs, return `SATISFICE_STATUS_BUSY`. Error handles belong to the caller.
 
 #![allow(
     unsafe_code,
@@ -31,7 +35,7 @@ use std::collections::VecDeque;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicU32, AtomicU64, Ordering};
 
 use satisfice_compiler::Catalog;
 use satisfice_compiler::check::{Checked, check_paths, check_texts};
@@ -136,40 +140,52 @@ pub struct SatisficeCue {
 }
 
 /// A catalog: the manifests' components and decisions, ready to compile and assemble.
+/// Opaque: C sees only pointers to it.
 pub struct SatisficeCatalog {
-    magic: u64,
-    inner: Option<Catalog>,
+    _opaque: [u8; 0],
 }
 
 /// A program: a compiled decision, with the names of its alternatives and cues.
 pub struct SatisficeProgram {
-    magic: u64,
-    inner: Option<ProgramData>,
+    _opaque: [u8; 0],
 }
 
 /// A binding: which callback (by position) supplies which cue of a program.
 pub struct SatisficeBinding {
-    magic: u64,
-    inner: Option<Binding>,
+    _opaque: [u8; 0],
 }
 
-/// A machine: the reusable state of runs. One thread at a time.
+/// A machine: the reusable state of runs. One run at a time.
 pub struct SatisficeMachine {
-    magic: u64,
-    busy: AtomicBool,
-    inner: Option<MachineData>,
+    _opaque: [u8; 0],
 }
 
 /// Diagnostics from a failed call.
 pub struct SatisficeError {
-    magic: u64,
-    inner: Option<ErrorData>,
+    _opaque: [u8; 0],
 }
 
 /// The random stream of a run, lent to cue callbacks.
 pub struct SatisficeRng {
     rng: *mut Rng,
 }
+
+/// What every handle points to. `#[repr(C)]` with the kind word first: a pointer of any kind
+/// (or a foreign one) is checked by reading its first eight bytes, through a raw pointer,
+/// before any reference to the rest exists.
+#[repr(C)]
+struct Shell<T> {
+    /// The handle's kind ([`CATALOG`], ...), or [`DEAD`] once freed.
+    kind: AtomicU64,
+    /// For machines: [`IDLE`], [`BUSY`] while a run holds it, [`FREED`]. Others stay idle.
+    state: AtomicU32,
+    /// The contents; `None` once freed.
+    inner: Option<T>,
+}
+
+const IDLE: u32 = 0;
+const BUSY: u32 = 1;
+const FREED: u32 = 2;
 
 struct ProgramData {
     program: ValidProgram,
@@ -242,84 +258,230 @@ const DEAD: u64 = 0xDEAD_DEAD_DEAD_DEAD;
 /// How many freed handles stay allocated (marked dead) so that a use after free is reported.
 const QUARANTINE: usize = 4096;
 
-static FREED: Mutex<VecDeque<Box<dyn Send>>> = Mutex::new(VecDeque::new());
+static QUARANTINED: Mutex<VecDeque<Box<dyn Send>>> = Mutex::new(VecDeque::new());
 
-trait Handle: Send + 'static {
-    const MAGIC: u64;
-    type Inner;
-    fn magic(&self) -> u64;
-    fn kill(&mut self);
-    fn inner(&self) -> Option<&Self::Inner>;
+/// A kind of handle: the opaque type C sees, its kind word and what its shell holds.
+trait Handle {
+    const KIND: u64;
+    type Inner: Send + 'static;
 }
 
-macro_rules! handle {
-    ($t:ty, $magic:expr, $inner:ty) => {
-        impl Handle for $t {
-            const MAGIC: u64 = $magic;
-            type Inner = $inner;
-            fn magic(&self) -> u64 {
-                self.magic
-            }
-            fn kill(&mut self) {
-                self.magic = DEAD;
-                self.inner = None;
-            }
-            fn inner(&self) -> Option<&$inner> {
-                self.inner.as_ref()
-            }
-        }
-    };
+impl Handle for SatisficeCatalog {
+    const KIND: u64 = CATALOG;
+    type Inner = Catalog;
 }
 
-handle!(SatisficeCatalog, CATALOG, Catalog);
-handle!(SatisficeProgram, PROGRAM, ProgramData);
-handle!(SatisficeBinding, BINDING, Binding);
-handle!(SatisficeMachine, MACHINE, MachineData);
-handle!(SatisficeError, ERROR, ErrorData);
+impl Handle for SatisficeProgram {
+    const KIND: u64 = PROGRAM;
+    type Inner = ProgramData;
+}
 
-/// A handle's contents, or the status that says why not.
+impl Handle for SatisficeBinding {
+    const KIND: u64 = BINDING;
+    type Inner = Binding;
+}
+
+impl Handle for SatisficeMachine {
+    const KIND: u64 = MACHINE;
+    type Inner = MachineData;
+}
+
+impl Handle for SatisficeError {
+    const KIND: u64 = ERROR;
+    type Inner = ErrorData;
+}
+
+/// The shell behind a handle of kind `H`, or the status that says why there is none.
 ///
 /// # Safety
-/// `ptr` is null or points to a handle this library made (live, or freed and still in
-/// quarantine, which keeps the memory allocated).
-unsafe fn get<'a, H: Handle>(ptr: *const H) -> Result<&'a H::Inner, SatisficeStatus> {
+/// `ptr` is null, or points to at least eight readable bytes: a handle this library made
+/// (live, or freed and still in quarantine, which keeps the memory allocated) of any kind, or
+/// any other aligned object of eight bytes or more (which is then rejected).
+unsafe fn live<H: Handle>(ptr: *const H) -> Result<*mut Shell<H::Inner>, SatisficeStatus> {
     if ptr.is_null() {
         return Err(SatisficeStatus::NullArgument);
     }
-    // SAFETY: by the contract above the pointee is allocated and was written as an `H`.
-    let handle = unsafe { &*ptr };
-    if handle.magic() != H::MAGIC {
+    if (ptr as usize) % std::mem::align_of::<AtomicU64>() != 0 {
         return Err(SatisficeStatus::InvalidHandle);
     }
-    handle.inner().ok_or(SatisficeStatus::InvalidHandle)
+    // SAFETY: by the contract eight bytes are readable at `ptr`, which is aligned; every
+    // shell starts with its kind word, an `AtomicU64` (`#[repr(C)]`), and only atomics are
+    // read or written there. Nothing past the first eight bytes is read before the kind
+    // matches.
+    let kind = unsafe { &*ptr.cast::<AtomicU64>() }.load(Ordering::Acquire);
+    if kind != H::KIND {
+        return Err(SatisficeStatus::InvalidHandle);
+    }
+    Ok(ptr.cast::<Shell<H::Inner>>().cast_mut())
 }
 
-fn into_raw<H: Handle>(handle: H) -> *mut H {
-    Box::into_raw(Box::new(handle))
-}
-
-/// Frees a handle's contents and keeps its shell, marked dead, in quarantine.
+/// The contents of an immutable handle (catalog, program, binding, error).
 ///
 /// # Safety
-/// As for [`get`]; `ptr` is not used by another thread.
+/// As for [`live`]; a live handle is not freed during the borrow (the caller's contract).
+unsafe fn get<'a, H: Handle>(ptr: *const H) -> Result<&'a H::Inner, SatisficeStatus> {
+    // SAFETY: per the contract.
+    let shell = unsafe { live(ptr) }?;
+    // SAFETY: the kind matched, so `shell` is a live shell of `H`; immutable handles are only
+    // read once made, so a shared borrow of their contents aliases no `&mut`.
+    unsafe { (*shell).inner.as_ref() }.ok_or(SatisficeStatus::InvalidHandle)
+}
+
+fn into_raw<H: Handle>(inner: H::Inner) -> *mut H {
+    Box::into_raw(Box::new(Shell {
+        kind: AtomicU64::new(H::KIND),
+        state: AtomicU32::new(IDLE),
+        inner: Some(inner),
+    }))
+    .cast::<H>()
+}
+
+/// Frees a handle's contents and keeps its shell, marked dead, in quarantine. A machine that
+/// is running is not freed: the status is `SATISFICE_STATUS_BUSY`.
+///
+/// # Safety
+/// As for [`live`]; an immutable handle is not in use by another thread.
 unsafe fn free<H: Handle>(ptr: *mut H) -> SatisficeStatus {
     if ptr.is_null() {
         return SatisficeStatus::Ok;
     }
-    // SAFETY: see the contract; the magic check rejects dead and foreign handles.
-    let live = unsafe { (*ptr).magic() } == H::MAGIC;
-    if !live {
+    // SAFETY: per the contract.
+    let shell = match unsafe { live(ptr) } {
+        Ok(s) => s,
+        Err(status) => return status,
+    };
+    // SAFETY: `shell` is a shell of `H`; its atomics are shared by every thread that holds
+    // the handle, and only they are touched until this call owns the shell.
+    let (kind, state) = unsafe { (&(*shell).kind, &(*shell).state) };
+    // A run holds the state; the free takes it from idle, or fails.
+    match state.compare_exchange(IDLE, FREED, Ordering::AcqRel, Ordering::Acquire) {
+        Ok(_) => {}
+        Err(BUSY) => return SatisficeStatus::Busy,
+        Err(_) => return SatisficeStatus::InvalidHandle,
+    }
+    // Of two frees at once, one wins.
+    if kind
+        .compare_exchange(H::KIND, DEAD, Ordering::AcqRel, Ordering::Acquire)
+        .is_err()
+    {
         return SatisficeStatus::InvalidHandle;
     }
-    // SAFETY: a live handle was made by `into_raw` and is owned by the caller, who gives it up.
-    let mut shell = unsafe { Box::from_raw(ptr) };
-    shell.kill();
-    let mut freed = FREED.lock().unwrap_or_else(|e| e.into_inner());
+    // SAFETY: the shell was made by `into_raw` as a `Box<Shell<H::Inner>>`, and this call now
+    // owns it: it is dead and freed, so no other call reads past its atomics.
+    let mut owned = unsafe { Box::from_raw(shell) };
+    owned.inner = None;
+    quarantine(owned);
+    SatisficeStatus::Ok
+}
+
+fn quarantine(shell: Box<dyn Send>) {
+    let _seen = visible::lock();
+    let mut freed = QUARANTINED.lock().unwrap_or_else(|e| e.into_inner());
     freed.push_back(shell);
     while freed.len() > QUARANTINE {
         freed.pop_front();
     }
-    SatisficeStatus::Ok
+}
+
+/// A pthread mutex held around the quarantine's own `Mutex`. The standard library's mutex is
+/// built on futexes, whose ordering race detectors such as helgrind do not see: without this,
+/// two threads freeing handles look like a data race to them. The `Mutex` still guards the
+/// data; this lock only makes the ordering visible.
+#[cfg(unix)]
+mod visible {
+    use std::cell::UnsafeCell;
+
+    struct PthreadMutex(UnsafeCell<libc::pthread_mutex_t>);
+
+    // SAFETY: a pthread mutex is made to be shared between threads; it is only used through
+    // `pthread_mutex_lock` and `pthread_mutex_unlock`.
+    unsafe impl Sync for PthreadMutex {}
+
+    static LOCK: PthreadMutex = PthreadMutex(UnsafeCell::new(libc::PTHREAD_MUTEX_INITIALIZER));
+
+    /// Held until dropped.
+    pub(super) struct Held;
+
+    pub(super) fn lock() -> Held {
+        // SAFETY: a statically initialised mutex, never moved, locked once per `Held`.
+        unsafe { libc::pthread_mutex_lock(LOCK.0.get()) };
+        Held
+    }
+
+    impl Drop for Held {
+        fn drop(&mut self) {
+            // SAFETY: this thread locked it when the `Held` was made.
+            unsafe { libc::pthread_mutex_unlock(LOCK.0.get()) };
+        }
+    }
+}
+
+/// Elsewhere the quarantine's `Mutex` is the only lock.
+#[cfg(not(unix))]
+mod visible {
+    pub(super) struct Held;
+
+    pub(super) fn lock() -> Held {
+        Held
+    }
+}
+
+/// A machine held for one run: its state is `BUSY` until this is dropped, on every path out
+/// of the run (an unwinding panic included).
+struct Held<'m> {
+    state: &'m AtomicU32,
+    data: &'m mut MachineData,
+}
+
+impl Drop for Held<'_> {
+    fn drop(&mut self) {
+        self.state.store(IDLE, Ordering::Release);
+    }
+}
+
+/// Takes a machine for a run: `BUSY` if a run holds it already (on another thread, or the
+/// caller's own run, from a cue callback).
+///
+/// # Safety
+/// As for [`live`].
+unsafe fn hold<'m>(ptr: *mut SatisficeMachine) -> Result<Held<'m>, SatisficeStatus> {
+    // SAFETY: per the contract.
+    let shell = unsafe { live(ptr) }?;
+    // SAFETY: a machine's shell; its state is an atomic shared by every holder of the handle.
+    let state = unsafe { &(*shell).state };
+    match state.compare_exchange(IDLE, BUSY, Ordering::Acquire, Ordering::Acquire) {
+        Ok(_) => {}
+        Err(BUSY) => return Err(SatisficeStatus::Busy),
+        Err(_) => return Err(SatisficeStatus::InvalidHandle),
+    }
+    // SAFETY: this call took the state from idle to busy, which no other call can do until
+    // it is released, and `free` refuses a busy machine: the contents are this call's alone.
+    // The borrow covers the `inner` field only, never the atomics others read.
+    let inner = unsafe { &mut (*shell).inner };
+    match inner.as_mut() {
+        Some(data) => Ok(Held { state, data }),
+        None => {
+            state.store(IDLE, Ordering::Release);
+            Err(SatisficeStatus::InvalidHandle)
+        }
+    }
+}
+
+/// Frees what the library keeps for the process's life: the shells of freed handles (after
+/// this, a freed handle can no longer be told from live memory) and the compiler's caches (the
+/// schema validators and the built-in manifests, built again on next use). Live handles stay
+/// valid. Call it last, for a leak checker to report nothing of satisfice's (ERRORS.md,
+/// "The C ABI under valgrind").
+#[unsafe(no_mangle)]
+pub extern "C" fn satisfice_shutdown() {
+    let _ = catch_unwind(|| {
+        let freed = {
+            let _seen = visible::lock();
+            std::mem::take(&mut *QUARANTINED.lock().unwrap_or_else(|e| e.into_inner()))
+        };
+        drop(freed);
+        satisfice_compiler::check::release_caches();
+    });
 }
 
 /// Runs `f`, turning a panic into `SATISFICE_STATUS_INTERNAL` with a diagnostic.
@@ -339,23 +501,25 @@ fn guard(
                 .help("this is a bug in satisfice; please report it"),
         ))
     });
-    match outcome {
-        Ok(()) => SatisficeStatus::Ok,
+    // `*error` is written on every call: null on success, so that a caller who tests it
+    // never reads an error of an earlier call.
+    let (status, written) = match outcome {
+        Ok(()) => (SatisficeStatus::Ok, std::ptr::null_mut()),
         Err(failure) => {
             let status = failure.status;
-            if !error.is_null() {
-                let data = failure.into_error_data();
-                // SAFETY: the caller passes a writable `SatisficeError*` slot or null.
-                unsafe {
-                    *error = into_raw(SatisficeError {
-                        magic: ERROR,
-                        inner: Some(data),
-                    });
-                }
-            }
-            status
+            let handle = if error.is_null() {
+                std::ptr::null_mut()
+            } else {
+                into_raw::<SatisficeError>(failure.into_error_data())
+            };
+            (status, handle)
         }
+    };
+    if !error.is_null() {
+        // SAFETY: the caller passes a writable `SatisficeError*` slot or null.
+        unsafe { error.write(written) };
     }
+    status
 }
 
 /// A failed call: its status and what to tell the caller.
@@ -380,18 +544,24 @@ impl Failure {
             SatisficeStatus::InvalidHandle => {
                 format!("{what} is not a live handle of its kind (freed already, or another kind)")
             }
-            SatisficeStatus::Busy => format!("{what} is running a decision on another thread"),
+            SatisficeStatus::Busy => format!(
+                "{what} is running a decision (on another thread, or this call came from one of its cue callbacks)"
+            ),
             _ => what.to_owned(),
         };
         let help = match status {
-            SatisficeStatus::Busy => "give each thread a machine of its own",
+            SatisficeStatus::Busy => {
+                "give each thread a machine of its own, and free a machine after its run returns"
+            }
             SatisficeStatus::NullArgument => "pass a valid pointer",
             _ => "pass a handle this library made and has not freed",
         };
-        Failure::new(
-            status,
-            Diagnostic::error(Code::InvalidArgument, message).help(help),
-        )
+        let code = if status == SatisficeStatus::Busy {
+            Code::MachineBusy
+        } else {
+            Code::InvalidArgument
+        };
+        Failure::new(status, Diagnostic::error(code, message).help(help))
     }
 
     fn checked(checked: Checked) -> Failure {
@@ -448,6 +618,29 @@ fn program_json(program: &satisfice_engine::Program) -> Result<String, Failure> 
     })
 }
 
+/// A run that is not well formed: `SATISFICE_STATUS_INVALID_ARGUMENT`, never a decision.
+fn misuse(e: &satisfice_engine::RunError) -> Failure {
+    let help = match e {
+        satisfice_engine::RunError::ForeignBinding => {
+            "bind the cues to this program (satisfice_program_bind) and pass that binding"
+        }
+        satisfice_engine::RunError::CueCount { .. } => {
+            "pass one cue per name given to satisfice_program_bind, in that order"
+        }
+        satisfice_engine::RunError::AlternativeCount { .. } => {
+            "pass 0 (or the gap's own number) for a gap that names its alternatives"
+        }
+        satisfice_engine::RunError::AlternativesNeeded => {
+            "pass the number of alternatives the host supplies, at least 1"
+        }
+        _ => "run the decision's entry program",
+    };
+    Failure::new(
+        SatisficeStatus::InvalidArgument,
+        Diagnostic::error(Code::InvalidRun, e.to_string()).help(help),
+    )
+}
+
 fn handle_failure(what: &str) -> impl Fn(SatisficeStatus) -> Failure + '_ {
     move |status| Failure::status(status, what)
 }
@@ -498,17 +691,24 @@ unsafe fn texts<'a>(
         .collect()
 }
 
-/// Writes `value` through `out`.
-///
-/// # Safety
-/// `out` is null or writable.
-unsafe fn put<T>(out: *mut T, value: T, what: &str) -> Result<(), Failure> {
-    if out.is_null() {
-        return Err(Failure::status(SatisficeStatus::NullArgument, what));
+/// An out-parameter, checked to be non-null before the call does any work (so that nothing
+/// is built only to be leaked).
+struct Out<T>(std::ptr::NonNull<T>);
+
+impl<T> Out<T> {
+    /// # Safety
+    /// `ptr` is null or writable for the call.
+    unsafe fn new(ptr: *mut T) -> Result<Out<T>, Failure> {
+        std::ptr::NonNull::new(ptr)
+            .map(Out)
+            .ok_or_else(|| Failure::status(SatisficeStatus::NullArgument, "the out-parameter"))
     }
-    // SAFETY: per the contract.
-    unsafe { out.write(value) };
-    Ok(())
+
+    fn put(self, value: T) -> Result<(), Failure> {
+        // SAFETY: writable, by the contract of `new`.
+        unsafe { self.0.as_ptr().write(value) };
+        Ok(())
+    }
 }
 
 fn program_handle(program: ValidProgram) -> *mut SatisficeProgram {
@@ -518,21 +718,15 @@ fn program_handle(program: ValidProgram) -> *mut SatisficeProgram {
         .map(|a| a.iter().map(|s| name(s)).collect())
         .unwrap_or_default();
     let cues = program.cue_names().map(name).collect();
-    into_raw(SatisficeProgram {
-        magic: PROGRAM,
-        inner: Some(ProgramData {
-            program,
-            alternatives,
-            cues,
-        }),
+    into_raw::<SatisficeProgram>(ProgramData {
+        program,
+        alternatives,
+        cues,
     })
 }
 
 fn catalog_handle(catalog: Catalog) -> *mut SatisficeCatalog {
-    into_raw(SatisficeCatalog {
-        magic: CATALOG,
-        inner: Some(catalog),
-    })
+    into_raw::<SatisficeCatalog>(catalog)
 }
 
 fn assemble_failure(e: &satisfice_compiler::AssembleError) -> Failure {
@@ -657,6 +851,8 @@ pub unsafe extern "C" fn satisfice_catalog_open(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let paths = unsafe { texts(paths, n, "a path") }?;
         let paths: Vec<std::path::PathBuf> = paths.iter().map(std::path::PathBuf::from).collect();
         let checked = check_paths(&paths);
@@ -664,8 +860,7 @@ pub unsafe extern "C" fn satisfice_catalog_open(
             return Err(Failure::checked(checked));
         }
         let catalog = Catalog::new(&checked.workspace);
-        // SAFETY: per the contract.
-        unsafe { put(out, catalog_handle(catalog), "out") }
+        out.put(catalog_handle(catalog))
     })
 }
 
@@ -685,6 +880,8 @@ pub unsafe extern "C" fn satisfice_catalog_from_texts(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let names = unsafe { texts(names, n, "a name") }?;
         // SAFETY: per the contract.
         let bodies = unsafe { texts(texts_, n, "a manifest text") }?;
@@ -694,8 +891,7 @@ pub unsafe extern "C" fn satisfice_catalog_from_texts(
             return Err(Failure::checked(checked));
         }
         let catalog = Catalog::new(&checked.workspace);
-        // SAFETY: per the contract.
-        unsafe { put(out, catalog_handle(catalog), "out") }
+        out.put(catalog_handle(catalog))
     })
 }
 
@@ -710,14 +906,15 @@ pub unsafe extern "C" fn satisfice_catalog_shipped(
     error: *mut *mut SatisficeError,
 ) -> SatisficeStatus {
     guard(error, || {
+        // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
         let catalog = Catalog::shipped().map_err(|e| {
             Failure::new(
                 SatisficeStatus::Internal,
                 Diagnostic::error(Code::Internal, e.to_string()).help("this is a bug in satisfice"),
             )
         })?;
-        // SAFETY: per the contract.
-        unsafe { put(out, catalog_handle(catalog), "out") }
+        out.put(catalog_handle(catalog))
     })
 }
 
@@ -734,6 +931,8 @@ pub unsafe extern "C" fn satisfice_catalog_compile(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let catalog = unsafe { get(catalog) }.map_err(handle_failure("the catalog"))?;
         // SAFETY: per the contract.
         let id = unsafe { text(id, "the decision id") }?;
@@ -748,8 +947,7 @@ pub unsafe extern "C" fn satisfice_catalog_compile(
             ));
         }
         let compiled = catalog.compile(id).map_err(|e| assemble_failure(&e))?;
-        // SAFETY: per the contract.
-        unsafe { put(out, program_handle(compiled.program), "out") }
+        out.put(program_handle(compiled.program))
     })
 }
 
@@ -780,6 +978,8 @@ pub unsafe extern "C" fn satisfice_catalog_assemble(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let catalog = unsafe { get(catalog) }.map_err(handle_failure("the catalog"))?;
         // SAFETY: per the contract.
         let body = unsafe { text(decision_toml, "the decision's TOML") }?;
@@ -787,8 +987,7 @@ pub unsafe extern "C" fn satisfice_catalog_assemble(
         let program = catalog
             .assemble(&decision.id, &decision.gap, &decision.heuristic)
             .map_err(|e| assemble_failure(&e))?;
-        // SAFETY: per the contract.
-        unsafe { put(out, program_handle(program), "out") }
+        out.put(program_handle(program))
     })
 }
 
@@ -815,6 +1014,8 @@ pub unsafe extern "C" fn satisfice_catalog_assemble_with_data(
     error: *mut *mut SatisficeError,
 ) -> SatisficeStatus {
     guard(error, || {
+        // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
         // SAFETY: per the contract.
         let catalog = unsafe { get(catalog) }.map_err(handle_failure("the catalog"))?;
         // SAFETY: per the contract.
@@ -853,8 +1054,7 @@ pub unsafe extern "C" fn satisfice_catalog_assemble_with_data(
         let (compiled, _) = catalog
             .assemble_measured(&decision.id, &decision.gap, &decision.heuristic, &sample)
             .map_err(|e| assemble_failure(&e))?;
-        // SAFETY: per the contract.
-        unsafe { put(out, program_handle(compiled.program), "out") }
+        out.put(program_handle(compiled.program))
     })
 }
 
@@ -882,6 +1082,8 @@ pub unsafe extern "C" fn satisfice_program_load(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let path = unsafe { text(path, "the path") }?;
         let json = std::fs::read_to_string(path).map_err(|e| {
             let code = if e.kind() == std::io::ErrorKind::NotFound {
@@ -896,8 +1098,7 @@ pub unsafe extern "C" fn satisfice_program_load(
             )
         })?;
         let program = from_json(&json, path)?;
-        // SAFETY: per the contract.
-        unsafe { put(out, program_handle(program), "out") }
+        out.put(program_handle(program))
     })
 }
 
@@ -926,10 +1127,11 @@ pub unsafe extern "C" fn satisfice_program_from_json(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let json = unsafe { text(json, "the JSON") }?;
         let program = from_json(json, "the JSON")?;
-        // SAFETY: per the contract.
-        unsafe { put(out, program_handle(program), "out") }
+        out.put(program_handle(program))
     })
 }
 
@@ -974,6 +1176,8 @@ pub unsafe extern "C" fn satisfice_program_to_json(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
         let json = CString::new(program_json(data.program.program())?).map_err(|e| {
             Failure::new(
@@ -985,8 +1189,7 @@ pub unsafe extern "C" fn satisfice_program_to_json(
                 .help("this is a bug in satisfice; please report it"),
             )
         })?;
-        // SAFETY: per the contract.
-        unsafe { put(out, json.into_raw(), "out") }
+        out.put(json.into_raw())
     })
 }
 
@@ -1061,23 +1264,21 @@ pub unsafe extern "C" fn satisfice_program_bind(
 ) -> SatisficeStatus {
     guard(error, || {
         // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract.
         let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
         // SAFETY: per the contract.
         let names = unsafe { texts(names, n, "a cue name") }?;
         let binding = data.program.bind(names).map_err(|e| {
             Failure::new(
                 SatisficeStatus::Error,
-                Diagnostic::error(Code::UnknownCue, e.to_string()).help(
+                Diagnostic::error(Code::BindFailed, e.to_string()).help(
                     "name every cue of the program once (satisfice_program_cue_name lists them)",
                 ),
             )
         })?;
-        let handle = into_raw(SatisficeBinding {
-            magic: BINDING,
-            inner: Some(binding),
-        });
-        // SAFETY: per the contract.
-        unsafe { put(out, handle, "out") }
+        let handle = into_raw::<SatisficeBinding>(binding);
+        out.put(handle)
     })
 }
 
@@ -1110,34 +1311,33 @@ pub unsafe extern "C" fn satisfice_binding_free(binding: *mut SatisficeBinding) 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn satisfice_machine_new(out: *mut *mut SatisficeMachine) -> SatisficeStatus {
     guard(std::ptr::null_mut(), || {
-        let handle = into_raw(SatisficeMachine {
-            magic: MACHINE,
-            busy: AtomicBool::new(false),
-            inner: Some(MachineData::default()),
-        });
         // SAFETY: per the contract.
-        unsafe { put(out, handle, "out") }
+        let out = unsafe { Out::new(out) }?;
+        out.put(into_raw::<SatisficeMachine>(MachineData::default()))
     })
 }
 
-/// Frees a machine. Null is ignored.
+/// Frees a machine. Null is ignored. A machine that is running a decision (on another
+/// thread, or from one of its own cue callbacks) is not freed: the status is
+/// `SATISFICE_STATUS_BUSY`, and the caller frees it after the run returns.
 ///
 /// # Safety
-/// `machine` is null or a handle, not running.
+/// `machine` is null or a handle.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn satisfice_machine_free(machine: *mut SatisficeMachine) -> SatisficeStatus {
     // SAFETY: per the contract.
     unsafe { free(machine) }
 }
 
-/// The next number in [0, 1) of a run's random stream (for a stochastic cue).
+/// The next number in [0, 1) of a run's random stream (for a stochastic cue). NaN for a null
+/// `rng`: a cue value of NaN rejects the decision (`cue_failed`), so the mistake shows.
 ///
 /// # Safety
-/// `rng` is the pointer a cue callback was given, during that call.
+/// `rng` is null or the pointer a cue callback was given, during that call.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn satisfice_rng_next_f64(rng: *mut SatisficeRng) -> f64 {
     if rng.is_null() {
-        return 0.0;
+        return f64::NAN;
     }
     // SAFETY: during the callback `rng` points to a live `SatisficeRng` whose `rng` is the
     // run's stream, borrowed mutably for the call.
@@ -1246,38 +1446,23 @@ pub unsafe extern "C" fn satisfice_machine_run(
     error: *mut *mut SatisficeError,
 ) -> SatisficeStatus {
     guard(error, || {
-        if machine.is_null() {
-            return Err(Failure::status(
-                SatisficeStatus::NullArgument,
-                "the machine",
-            ));
-        }
-        // SAFETY: checked non-null; the magic check below rejects dead and foreign handles.
-        let shell = unsafe { &mut *machine };
-        if shell.magic != MACHINE {
-            return Err(Failure::status(
-                SatisficeStatus::InvalidHandle,
-                "the machine",
-            ));
-        }
-        if shell.busy.swap(true, Ordering::Acquire) {
-            return Err(Failure::status(SatisficeStatus::Busy, "the machine"));
-        }
-        let result = (|| {
+        // SAFETY: per the contract.
+        let out = unsafe { Out::new(out) }?;
+        // SAFETY: per the contract. The machine is held (busy) from here until `held` drops,
+        // on every path out of this closure.
+        let held = unsafe { hold(machine) }.map_err(handle_failure("the machine"))?;
+        {
             // SAFETY: per the contract.
             let data = unsafe { get(program) }.map_err(handle_failure("the program"))?;
             // SAFETY: per the contract.
             let binding = unsafe { get(binding) }.map_err(handle_failure("the binding"))?;
-            if n_cues != binding.len() {
-                return Err(Failure::new(
-                    SatisficeStatus::InvalidArgument,
-                    Diagnostic::error(
-                        Code::InvalidArgument,
-                        format!("{n_cues} cues given; the binding has {}", binding.len()),
-                    )
-                    .help("pass one cue per name given to satisfice_program_bind, in that order"),
-                ));
-            }
+            let options = Options {
+                seed,
+                alternatives: (alternatives > 0).then_some(alternatives),
+            };
+            data.program
+                .check_run(binding, n_cues, options)
+                .map_err(|e| misuse(&e))?;
             let given: &[SatisficeCue] = if n_cues == 0 {
                 &[]
             } else if cues.is_null() {
@@ -1286,10 +1471,7 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 // SAFETY: per the contract `cues` holds `n_cues` cues.
                 unsafe { std::slice::from_raw_parts(cues, n_cues) }
             };
-            let m = shell
-                .inner
-                .as_mut()
-                .ok_or_else(|| Failure::status(SatisficeStatus::InvalidHandle, "the machine"))?;
+            let m = &mut *held.data;
             let MachineData {
                 machine,
                 choice,
@@ -1314,10 +1496,6 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 );
                 let mut dyn_cues: Vec<&mut dyn Cue> = recycle(std::mem::take(refs));
                 dyn_cues.extend(wrapped.iter_mut().map(|c| c as &mut dyn Cue));
-                let options = Options {
-                    seed,
-                    alternatives: (alternatives > 0).then_some(alternatives),
-                };
                 let d = machine.run_with(
                     &data.program,
                     binding,
@@ -1371,25 +1549,58 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 outcome
             };
             let (accepted, iterations, nested_runs) = decision;
-            // SAFETY: per the contract.
-            unsafe {
-                put(
-                    out,
-                    SatisficeDecision {
-                        accepted,
-                        iterations,
-                        nested_runs,
-                        choice: choice.as_ptr(),
-                        choice_len: choice.len(),
-                        reason_code: reason_code.as_ptr().cast::<c_char>(),
-                        reason_message: reason_message.as_ptr().cast::<c_char>(),
-                        unmet: unmet.as_ptr().cast::<c_char>(),
-                    },
-                    "out",
-                )
-            }
-        })();
-        shell.busy.store(false, Ordering::Release);
-        result
+            out.put(SatisficeDecision {
+                accepted,
+                iterations,
+                nested_runs,
+                // An empty choice is null, never a dangling pointer.
+                choice: if choice.is_empty() {
+                    std::ptr::null()
+                } else {
+                    choice.as_ptr()
+                },
+                choice_len: choice.len(),
+                reason_code: reason_code.as_ptr().cast::<c_char>(),
+                reason_message: reason_message.as_ptr().cast::<c_char>(),
+                unmet: unmet.as_ptr().cast::<c_char>(),
+            })
+        }
     })
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::panic, reason = "tests fail by panicking")]
+
+    use super::*;
+
+    /// A panic while a run holds a machine (a bug inside satisfice, caught at the boundary)
+    /// still releases it: the next run and the free find it idle.
+    #[test]
+    fn a_panic_during_a_run_releases_the_machine() {
+        let mut machine = std::ptr::null_mut();
+        // SAFETY: a writable out-parameter.
+        assert_eq!(
+            unsafe { satisfice_machine_new(&mut machine) },
+            SatisficeStatus::Ok
+        );
+        let caught = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: a live machine.
+            let _held = unsafe { hold(machine) }.unwrap();
+            // SAFETY: as above; a second hold while the first is alive is refused.
+            assert!(matches!(
+                unsafe { hold(machine) },
+                Err(SatisficeStatus::Busy)
+            ));
+            panic!("a bug inside a run");
+        }));
+        assert!(caught.is_err());
+        // SAFETY: as above.
+        assert!(unsafe { hold(machine) }.is_ok());
+        // SAFETY: as above.
+        assert_eq!(
+            unsafe { satisfice_machine_free(machine) },
+            SatisficeStatus::Ok
+        );
+    }
 }

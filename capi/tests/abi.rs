@@ -295,7 +295,7 @@ fn misuse_is_reported_not_undefined() {
             satisfice_program_bind(o.program, ptrs.as_ptr(), 1, &mut binding, &mut error),
             SatisficeStatus::Error
         );
-        assert_eq!(codes(error), ["satisfice::resolve::unknown-cue"]);
+        assert_eq!(codes(error), ["satisfice::bind::cue-names"]);
         // Counts that do not match.
         let mut machine = null_mut();
         satisfice_machine_new(&mut machine);
@@ -315,7 +315,7 @@ fn misuse_is_reported_not_undefined() {
             ),
             SatisficeStatus::InvalidArgument
         );
-        assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+        assert_eq!(codes(error), ["satisfice::run::invalid"]);
         // Use after free, and double free.
         assert_eq!(satisfice_machine_free(machine), SatisficeStatus::Ok);
         assert_eq!(
@@ -493,6 +493,7 @@ fn a_machine_in_use_on_another_thread_is_busy() {
         });
         gate.entered.wait();
         let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        let mut error = null_mut();
         let status = unsafe {
             satisfice_machine_run(
                 machine,
@@ -503,10 +504,16 @@ fn a_machine_in_use_on_another_thread_is_busy() {
                 0,
                 0,
                 d.as_mut_ptr(),
-                null_mut(),
+                &mut error,
             )
         };
         assert_eq!(status, SatisficeStatus::Busy);
+        assert_eq!(codes(error), ["satisfice::capi::busy"]);
+        // Freeing it while it runs is refused too; the run goes on.
+        assert_eq!(
+            unsafe { satisfice_machine_free(machine) },
+            SatisficeStatus::Busy
+        );
         gate.tried.wait();
         // The other cues of the worker's run pass the gates too.
         for _ in 0..3 {
@@ -516,6 +523,134 @@ fn a_machine_in_use_on_another_thread_is_busy() {
         assert_eq!(worker.join().unwrap(), SatisficeStatus::Ok);
     });
     unsafe {
+        assert_eq!(satisfice_machine_free(machine), SatisficeStatus::Ok);
+        satisfice_binding_free(o.binding);
+        satisfice_program_free(o.program);
+        satisfice_catalog_free(o.catalog);
+    }
+}
+
+/// The header's conventions, from Rust (the C client `hostile/hostile.c` checks them all under
+/// valgrind and the sanitizers): a handle of every other kind is refused, a null
+/// out-parameter is refused before the run reads a cue, a success writes null to `*error`, an
+/// empty choice is null.
+#[test]
+fn the_headers_conventions_hold() {
+    let o = objects();
+    unsafe {
+        let mut machine = null_mut();
+        assert_eq!(satisfice_machine_new(&mut machine), SatisficeStatus::Ok);
+        let mut error = null_mut();
+        let mut d = std::mem::MaybeUninit::<SatisficeDecision>::uninit();
+        // Every other kind as a machine, and eight bytes of something else.
+        let word: u64 = 42;
+        let others: [*mut SatisficeMachine; 4] = [
+            o.catalog.cast(),
+            o.program.cast(),
+            o.binding.cast(),
+            (&word as *const u64).cast_mut().cast(),
+        ];
+        for other in others {
+            assert_eq!(
+                satisfice_machine_run(
+                    other,
+                    o.program,
+                    o.binding,
+                    null(),
+                    0,
+                    0,
+                    0,
+                    d.as_mut_ptr(),
+                    &mut error
+                ),
+                SatisficeStatus::InvalidHandle
+            );
+            assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+            assert_eq!(
+                satisfice_machine_free(other),
+                SatisficeStatus::InvalidHandle
+            );
+        }
+        // A null out-parameter: refused before the run calls a cue.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        unsafe extern "C" fn counting(
+            _user: *mut c_void,
+            _choice: *const u32,
+            n: usize,
+            _rng: *mut SatisficeRng,
+            values: *mut f64,
+            _message: *mut c_char,
+            _capacity: usize,
+        ) -> i32 {
+            CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            for i in 0..n {
+                unsafe { *values.add(i) = 0.0 };
+            }
+            0
+        }
+        let cue = SatisficeCue {
+            evaluate: Some(counting),
+            user: null_mut(),
+        };
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_machine_run(
+                machine,
+                o.program,
+                o.binding,
+                [cue; 4].as_ptr(),
+                4,
+                0,
+                0,
+                null_mut(),
+                &mut error
+            ),
+            SatisficeStatus::NullArgument
+        );
+        assert_eq!(codes(error), ["satisfice::capi::invalid-argument"]);
+        assert_eq!(CALLS.load(std::sync::atomic::Ordering::Relaxed), 0);
+        // A success writes null over a stale error variable.
+        let mut stale = null_mut();
+        let mut program = null_mut();
+        let id = cstr("no_such_decision");
+        assert_eq!(
+            satisfice_catalog_compile(o.catalog, id.as_ptr(), &mut program, &mut stale),
+            SatisficeStatus::Error
+        );
+        let first = stale;
+        assert!(!first.is_null());
+        let id = cstr("decide_on_room");
+        assert_eq!(
+            satisfice_catalog_compile(o.catalog, id.as_ptr(), &mut program, &mut stale),
+            SatisficeStatus::Ok
+        );
+        assert!(stale.is_null());
+        satisfice_error_free(first);
+        satisfice_program_free(program);
+        // A rejected decision with no choice: null, not a dangling pointer.
+        let cues = [SatisficeCue {
+            evaluate: Some(failing),
+            user: null_mut(),
+        }; 4];
+        assert_eq!(
+            satisfice_machine_run(
+                machine,
+                o.program,
+                o.binding,
+                cues.as_ptr(),
+                4,
+                0,
+                0,
+                d.as_mut_ptr(),
+                null_mut()
+            ),
+            SatisficeStatus::Ok
+        );
+        let d = d.assume_init();
+        assert!(!d.accepted);
+        assert_eq!((d.choice, d.choice_len), (null(), 0));
+        // The random stream of a null pointer is NaN, which no cue value may be.
+        assert!(satisfice_rng_next_f64(null_mut()).is_nan());
         satisfice_machine_free(machine);
         satisfice_binding_free(o.binding);
         satisfice_program_free(o.program);

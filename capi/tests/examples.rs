@@ -1,6 +1,8 @@
 //! The C and C++ examples, built with the system's compilers against this build's static
 //! library and run: their decisions equal the Rust robot's on the same seeds, the C example
-//! runs clean under AddressSanitizer and UndefinedBehaviorSanitizer, and under valgrind. They
+//! runs clean under AddressSanitizer and UndefinedBehaviorSanitizer, and under valgrind; a
+//! hostile client of the C ABI (`hostile/hostile.c`) keeps every promise of the header under
+//! valgrind's memcheck (every leak kind), ASan, UBSan and helgrind. They
 //! need `cc`, `c++` and valgrind, which a fresh clone's machine may lack, so they are ignored
 //! by `cargo test` and `.ci/run` (which installs the tools) runs them with `--ignored`; a
 //! missing tool then fails the test.
@@ -135,20 +137,107 @@ fn the_c_example_decides_as_the_rust_robot_and_runs_clean() {
         !err.contains("ERROR: AddressSanitizer") && !err.contains("runtime error"),
         "{err}"
     );
+    // valgrind with every leak kind an error: the example calls satisfice_shutdown() last.
+    let tool = memcheck();
     let (_, err) = run(
         &binary,
+        &tool.iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert!(!err.contains("Invalid read"), "{err}");
+}
+
+/// valgrind's memcheck with every leak kind an error, and the suppressions of the
+/// dependencies' statics that nothing can free (`capi/valgrind.supp`).
+fn memcheck() -> Vec<String> {
+    [
+        "valgrind",
+        "--error-exitcode=9",
+        "--leak-check=full",
+        "--show-leak-kinds=all",
+        "--errors-for-leak-kinds=all",
+        "--num-callers=500",
+        "--quiet",
+    ]
+    .iter()
+    .map(|s| (*s).to_owned())
+    .chain([format!(
+        "--suppressions={}",
+        root().join("capi/valgrind.supp").display()
+    )])
+    .collect()
+}
+
+/// The scenarios `capi/tests/hostile/hostile.c` prints, one per promise group.
+const HOSTILE: [&str; 9] = [
+    "wrong-kind, foreign, misaligned, freed and null handles: refused",
+    "null out-parameters: refused before any work",
+    "a success clears the error variable",
+    "foreign bindings and wrong counts: INVALID_ARGUMENT",
+    "a rejected decision with no choice: choice is NULL",
+    "free and run from the machine's own callback: BUSY",
+    "free and run from another thread during a run: BUSY",
+    "four threads, a machine each, one program: the serial decision",
+    "hostile client: every promise kept",
+];
+
+#[test]
+#[ignore = "needs cc and valgrind, which a fresh clone may lack; .ci/run runs it"]
+fn a_hostile_client_runs_clean_under_every_tool() {
+    need("cc");
+    need("valgrind");
+    let c99 = "-std=c99";
+    let source = "capi/tests/hostile/hostile.c";
+    let plain = build("cc", source, c99, &["-Wpedantic"], "hostile");
+    let (out, _) = run(&plain, &[]);
+    assert_eq!(out.lines().collect::<Vec<_>>(), HOSTILE, "{out}");
+    // AddressSanitizer (with its leak checker) and UndefinedBehaviorSanitizer.
+    let sanitized = build(
+        "cc",
+        source,
+        c99,
+        &[
+            "-fsanitize=address,undefined",
+            "-fno-sanitize-recover=undefined",
+            "-fno-omit-frame-pointer",
+        ],
+        "hostile-asan",
+    );
+    let (out, err) = run(&sanitized, &[]);
+    assert_eq!(out.lines().last(), HOSTILE.last().copied(), "{out}");
+    assert!(
+        !err.contains("AddressSanitizer") && !err.contains("runtime error"),
+        "{err}"
+    );
+    // memcheck: no invalid access, and no leak of any kind.
+    let tool = memcheck();
+    let tool: Vec<&str> = tool.iter().map(String::as_str).collect();
+    let (out, err) = run(&plain, &tool);
+    assert_eq!(out.lines().last(), HOSTILE.last().copied(), "{out}\n{err}");
+    // The suppressions hide only the dependencies' statics: without satisfice_shutdown() the
+    // library's own caches are reported.
+    let output = Command::new(tool[0])
+        .args(&tool[1..])
+        .arg(&plain)
+        .arg(root().join("heuristics"))
+        .env("SATISFICE_HOSTILE_NO_SHUTDOWN", "1")
+        .output()
+        .unwrap();
+    assert_eq!(output.status.code(), Some(9), "{output:?}");
+    assert!(
+        String::from_utf8_lossy(&output.stderr).contains("satisfice_compiler"),
+        "the unsuppressed blocks are satisfice's caches"
+    );
+    // helgrind: no data race, no lock-order problem, in the threaded scenarios.
+    let (_, err) = run(
+        &plain,
         &[
             "valgrind",
+            "--tool=helgrind",
             "--error-exitcode=9",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite,indirect",
             "--quiet",
         ],
     );
-    assert!(
-        !err.contains("Invalid read") && !err.contains("definitely lost"),
-        "{err}"
-    );
+    assert!(!err.contains("Possible data race"), "{err}");
 }
 
 #[test]

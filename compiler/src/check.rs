@@ -7,6 +7,7 @@
 //! [`Catalog::from_paths`] build a catalog from checked manifests in one call.
 
 use std::path::PathBuf;
+use std::sync::{Arc, Mutex};
 
 use crate::catalog::Catalog;
 use crate::diagnostic::{self, Code, Diagnostic, Severity};
@@ -15,7 +16,7 @@ use crate::resolve::{Input, Workspace, resolve};
 use crate::shipped;
 use crate::source::{FileId, SourceFile, Sources};
 use crate::syntax::limits::Limits;
-use crate::syntax::load::{Loaded, Manifest, SchemaError, Validators};
+use crate::syntax::load::{Loaded, Manifest, Validators};
 
 /// The outcome of checking a set of paths.
 #[derive(Debug)]
@@ -98,14 +99,29 @@ impl Catalog {
     }
 }
 
-/// The schema validators, compiled once per process (compiling them costs milliseconds).
-fn validators() -> Result<&'static Validators, String> {
-    static VALIDATORS: std::sync::OnceLock<Result<Validators, SchemaError>> =
-        std::sync::OnceLock::new();
-    VALIDATORS
-        .get_or_init(Validators::new)
-        .as_ref()
-        .map_err(ToString::to_string)
+/// The schema validators, compiled on first use and kept (compiling them costs
+/// milliseconds) until [`release_caches`].
+static VALIDATORS: Mutex<Option<Arc<Validators>>> = Mutex::new(None);
+
+/// The built-in manifests, loaded on first use and kept until [`release_caches`].
+static BUILTINS: Mutex<Option<Arc<Builtins>>> = Mutex::new(None);
+
+fn validators() -> Result<Arc<Validators>, String> {
+    let mut slot = VALIDATORS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(v) = slot.as_ref() {
+        return Ok(Arc::clone(v));
+    }
+    let v = Arc::new(Validators::new().map_err(|e| e.to_string())?);
+    *slot = Some(Arc::clone(&v));
+    Ok(v)
+}
+
+/// Drops what the checker keeps between calls (the schema validators and the built-in
+/// manifests), so that a host that embeds the compiler (the C ABI's `satisfice_shutdown`)
+/// can leave no allocation of satisfice's behind. The next check builds them again.
+pub fn release_caches() {
+    *VALIDATORS.lock().unwrap_or_else(|e| e.into_inner()) = None;
+    *BUILTINS.lock().unwrap_or_else(|e| e.into_inner()) = None;
 }
 
 /// Checks manifest files and folders.
@@ -135,6 +151,7 @@ pub fn check_paths_with(paths: &[PathBuf], limits: Limits, shipped: Shipped) -> 
         Ok(v) => v,
         Err(message) => return internal(message),
     };
+    let validators = &*validators;
     let loaded = Loaded::from_paths(paths, limits, validators);
     finish(loaded, validators, shipped)
 }
@@ -155,6 +172,7 @@ pub fn check_texts_as(texts: &[(&str, &str)], limits: Limits, shipped: Shipped) 
         Ok(v) => v,
         Err(message) => return internal(message),
     };
+    let validators = &*validators;
     let mut loaded = Loaded::with_limits(limits);
     for (name, text) in texts {
         loaded.load_text(name, (*text).to_owned(), validators);
@@ -186,7 +204,8 @@ fn finish(mut loaded: Loaded, validators: &Validators, shipped: Shipped) -> Chec
     // given, and the built-in decisions only when one is run but not declared.
     let mut fallback_library: Vec<(FileId, &LibraryManifest)> = Vec::new();
     let mut fallback_decisions: Vec<(FileId, &DecisionManifest)> = Vec::new();
-    match builtins(validators) {
+    let builtins = builtins(validators);
+    match &builtins {
         Ok(b) => {
             for (file, library) in &b.library {
                 let given = library
@@ -262,32 +281,35 @@ struct Builtins {
     decisions: Vec<(SourceFile, DecisionManifest)>,
 }
 
-fn builtins(validators: &Validators) -> Result<&'static Builtins, String> {
-    static BUILTINS: std::sync::OnceLock<Result<Builtins, String>> = std::sync::OnceLock::new();
-    BUILTINS
-        .get_or_init(|| {
-            let mut b = Builtins {
-                library: Vec::new(),
-                decisions: Vec::new(),
-            };
-            let mut loaded = Loaded::with_limits(Limits::DEFAULT);
-            for (name, text) in shipped::LIBRARY.iter().chain(shipped::FALLBACK_DECISIONS) {
-                let id = loaded.load_text(name, (*text).to_owned(), validators);
-                let broken = || format!("the built-in manifest `{name}` does not load");
-                if let Some(d) = loaded.diagnostics.first() {
-                    return Err(format!("{}: {}", broken(), d.message));
-                }
-                let file = loaded.sources.get(id).ok_or_else(broken)?.clone();
-                match loaded.manifests.pop() {
-                    Some(Manifest::Library(_, l)) => b.library.push((file, l)),
-                    Some(Manifest::Decision(_, d)) => b.decisions.push((file, *d)),
-                    _ => return Err(broken()),
-                }
+fn builtins(validators: &Validators) -> Result<Arc<Builtins>, String> {
+    let mut slot = BUILTINS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(b) = slot.as_ref() {
+        return Ok(Arc::clone(b));
+    }
+    let built = (|| {
+        let mut b = Builtins {
+            library: Vec::new(),
+            decisions: Vec::new(),
+        };
+        let mut loaded = Loaded::with_limits(Limits::DEFAULT);
+        for (name, text) in shipped::LIBRARY.iter().chain(shipped::FALLBACK_DECISIONS) {
+            let id = loaded.load_text(name, (*text).to_owned(), validators);
+            let broken = || format!("the built-in manifest `{name}` does not load");
+            if let Some(d) = loaded.diagnostics.first() {
+                return Err(format!("{}: {}", broken(), d.message));
             }
-            Ok(b)
-        })
-        .as_ref()
-        .map_err(Clone::clone)
+            let file = loaded.sources.get(id).ok_or_else(broken)?.clone();
+            match loaded.manifests.pop() {
+                Some(Manifest::Library(_, l)) => b.library.push((file, l)),
+                Some(Manifest::Decision(_, d)) => b.decisions.push((file, *d)),
+                _ => return Err(broken()),
+            }
+        }
+        Ok(b)
+    })()?;
+    let built = Arc::new(built);
+    *slot = Some(Arc::clone(&built));
+    Ok(built)
 }
 
 fn internal(message: String) -> Checked {
@@ -320,7 +342,7 @@ pub fn decision_text(
         ))
     })?;
     let mut loaded = Loaded::with_limits(Limits::DEFAULT);
-    let file = loaded.load_text(name, text.to_owned(), validators);
+    let file = loaded.load_text(name, text.to_owned(), &validators);
     if loaded
         .diagnostics
         .iter()

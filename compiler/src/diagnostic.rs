@@ -171,6 +171,13 @@ codes! {
     /// A C API call with a null pointer, a handle that is freed or of another kind, a machine
     /// in use on another thread, or counts that do not match.
     InvalidArgument => "capi::invalid-argument",
+    /// A machine asked to run, or to be freed, while a run holds it.
+    MachineBusy => "capi::busy",
+    /// A run that is not well formed: a binding made for another program, a cue count other
+    /// than the binding names, a number of alternatives the gap does not have.
+    InvalidRun => "run::invalid",
+    /// Cue names that do not bind a program's cues: unknown, missing, twice, or a meta cue.
+    BindFailed => "bind::cue-names",
     /// No assembly meets the decision's requirements under its pins.
     NoAdmissible => "select::no-admissible",
     /// A size bound too large for requirement reasoning.

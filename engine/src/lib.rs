@@ -89,7 +89,7 @@ pub use machine::{Decision, Machine, Options, OwnedDecision};
 pub use observe::{Event, NoObserver, Observer, Trace, TraceEvent};
 pub use program::{Program, ProgramError, State, StateId, SubProgram, SubProgramId};
 pub use rng::Rng;
-pub use valid::{BindError, Binding, ValidProgram};
+pub use valid::{BindError, Binding, RunError, ValidProgram};
 
 use serde::{Deserialize, Serialize};
 

@@ -237,6 +237,38 @@ impl ValidProgram {
         })
     }
 
+    /// Whether a run of this program with `binding`, `cues` host cues and `options` is well
+    /// formed: the binding was made for this program, the host passes as many cues as it
+    /// names, and the number of alternatives agrees with the entry gap. A run that is not is
+    /// rejected by the machine with reason `malformed`; embedders (the C ABI, Python) call this
+    /// first, so that the misuse is an error of the call, not a decision.
+    pub fn check_run(
+        &self,
+        binding: &Binding,
+        cues: usize,
+        options: crate::machine::Options,
+    ) -> Result<(), RunError> {
+        if !binding.fits(self) {
+            return Err(RunError::ForeignBinding);
+        }
+        if cues != binding.len() {
+            return Err(RunError::CueCount {
+                given: cues,
+                bound: binding.len(),
+            });
+        }
+        let named = match self.program.entry().map(|s| &s.gap.alternatives) {
+            Some(AlternativesSpec::Named(names)) => Some(names.len()),
+            Some(AlternativesSpec::Host) => None,
+            Some(AlternativesSpec::ParentCues) | None => return Err(RunError::MetaEntry),
+        };
+        match (named, options.alternatives) {
+            (Some(n), Some(m)) if n != m => Err(RunError::AlternativeCount { named: n, given: m }),
+            (None, None | Some(0)) => Err(RunError::AlternativesNeeded),
+            _ => Ok(()),
+        }
+    }
+
     /// The identity a binding of this program carries.
     pub(crate) fn id(&self) -> u64 {
         self.id
@@ -327,3 +359,69 @@ impl std::fmt::Display for BindError {
 }
 
 impl std::error::Error for BindError {}
+
+/// Why a run is not well formed ([`ValidProgram::check_run`]): a mistake of the caller's, not
+/// an outcome of the decision.
+#[derive(Clone, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum RunError {
+    /// The binding was made for another program.
+    ForeignBinding,
+    /// The host passes a number of cues other than the binding names.
+    CueCount {
+        /// The cues passed.
+        given: usize,
+        /// The cues the binding names.
+        bound: usize,
+    },
+    /// The host gives a number of alternatives other than the gap names.
+    AlternativeCount {
+        /// The alternatives the gap names.
+        named: usize,
+        /// The number the host gave.
+        given: usize,
+    },
+    /// The gap takes its alternatives from the host, and the host gave none.
+    AlternativesNeeded,
+    /// The entry is a meta-decision, which runs only inside its parent.
+    MetaEntry,
+}
+
+impl RunError {
+    /// A stable code for the kind of mistake (`foreign-binding`, `cue-count`,
+    /// `alternative-count`, `alternatives-needed`, `meta-entry`).
+    pub fn code(&self) -> &'static str {
+        match self {
+            RunError::ForeignBinding => "foreign-binding",
+            RunError::CueCount { .. } => "cue-count",
+            RunError::AlternativeCount { .. } => "alternative-count",
+            RunError::AlternativesNeeded => "alternatives-needed",
+            RunError::MetaEntry => "meta-entry",
+        }
+    }
+}
+
+impl std::fmt::Display for RunError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunError::ForeignBinding => {
+                f.write_str("the cues were bound to another program; bind them to this one")
+            }
+            RunError::CueCount { given, bound } => {
+                write!(f, "{given} cues were passed, but the binding names {bound}")
+            }
+            RunError::AlternativeCount { named, given } => write!(
+                f,
+                "the gap names {named} alternatives, but the run was given {given}"
+            ),
+            RunError::AlternativesNeeded => f.write_str(
+                "the gap takes its alternatives from the host, and the run was given none",
+            ),
+            RunError::MetaEntry => f.write_str(
+                "the program's entry is a meta-decision, which runs only inside its parent",
+            ),
+        }
+    }
+}
+
+impl std::error::Error for RunError {}

@@ -11,8 +11,8 @@ use crate::common;
 
 use satisfice_engine::program::*;
 use satisfice_engine::{
-    Cue, CueError, Machine, Options, PROGRAM_FORMAT_VERSION, Program, ProgramError, RejectReason,
-    Rng, TableCue, ValidProgram,
+    Binding, Cue, CueError, Machine, NoObserver, Options, PROGRAM_FORMAT_VERSION, Program,
+    ProgramError, RejectReason, Rng, RunError, TableCue, ValidProgram,
 };
 
 fn steps() -> [Step; 7] {
@@ -345,6 +345,62 @@ fn bad_cue_answers_reject_the_decision_with_the_cues_name() {
             .run(&other, &other_binding, &mut cues, 0)
             .accepted
     );
+}
+
+/// `check_run` names, before a run, every mistake of the caller's that the machine would
+/// reject as `malformed`, and passes the runs that decide.
+#[test]
+fn check_run_names_the_callers_mistakes_the_machine_rejects_as_malformed() {
+    let (valid, binding) = common::ready(program());
+    let (_, foreign) = common::ready(program());
+    let mut host = program();
+    host.subprograms[0].gap.alternatives = AlternativesSpec::Host;
+    let (host, host_binding) = common::ready(host);
+    let named = Options::seed(0);
+    let given = |n| Options {
+        seed: 0,
+        alternatives: Some(n),
+    };
+    let cases: [(&ValidProgram, &Binding, usize, Options, Option<&str>); 7] = [
+        (&valid, &binding, 1, named, None),
+        (&valid, &binding, 1, given(3), None),
+        (&valid, &foreign, 1, named, Some("foreign-binding")),
+        (&valid, &binding, 0, named, Some("cue-count")),
+        (&valid, &binding, 1, given(7), Some("alternative-count")),
+        (&host, &host_binding, 1, named, Some("alternatives-needed")),
+        (
+            &host,
+            &host_binding,
+            1,
+            given(0),
+            Some("alternatives-needed"),
+        ),
+    ];
+    for (i, (program, binding, n, options, expected)) in cases.into_iter().enumerate() {
+        let checked = program.check_run(binding, n, options);
+        assert_eq!(
+            checked.as_ref().err().map(RunError::code),
+            expected,
+            "case {i}"
+        );
+        let mut score = TableCue::new(vec![1.0, 2.0, 3.0]);
+        let mut one: [&mut dyn Cue; 1] = [&mut score];
+        let cues: &mut [&mut dyn Cue] = if n == 1 { &mut one } else { &mut [] };
+        let d = Machine::new()
+            .run_with(program, binding, options, cues, &mut NoObserver)
+            .owned();
+        // Every case check_run refuses the machine rejects as malformed (a host gap given no
+        // alternatives decides on none: refused here, so that a host sees its mistake).
+        if expected.is_some() && expected != Some("alternatives-needed") {
+            assert!(
+                matches!(d.reason, Some(RejectReason::Malformed { .. })),
+                "case {i}: {d:?}"
+            );
+        }
+        if expected.is_none() {
+            assert!(d.accepted, "case {i}: {d:?}");
+        }
+    }
 }
 
 #[test]

@@ -148,5 +148,8 @@ int main(int argc, char **argv) {
     satisfice_program_free(room);
     satisfice_program_free(objects);
     satisfice_catalog_free(catalog);
+    /* Last: free what the library keeps for the process's life, so that a leak checker
+     * reports nothing of satisfice's (ERRORS.md, "The C ABI under valgrind"). */
+    satisfice_shutdown();
     return 0;
 }

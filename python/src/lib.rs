@@ -217,7 +217,7 @@ impl Program {
             .map_err(|e| {
                 one(
                     py,
-                    Diagnostic::error(Code::UnknownCue, e.to_string())
+                    Diagnostic::error(Code::BindFailed, e.to_string())
                         .help("give every cue of the program once (Program.cues lists them)"),
                 )
             })?;
@@ -497,6 +497,12 @@ impl Machine {
         let binding = program.binding(py, names)?;
         let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
         let options = Options { seed, alternatives };
+        // A run that is not well formed (a number of alternatives the gap does not have) is a
+        // mistake of the caller's: a ValueError, not a rejected decision.
+        program
+            .inner
+            .check_run(&binding, dyn_cues.len(), options)
+            .map_err(|e| PyValueError::new_err(format!("{e} (satisfice::run::invalid)")))?;
         let d = match trace {
             Some(t) => self
                 .inner

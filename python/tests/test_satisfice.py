@@ -224,5 +224,16 @@ def test_native_timing_runs_the_decision_and_refuses_callables():
     cues = dict(paper_objects(), **{"/distance": lambda choice, stream: [0.0 for _ in choice]})
     with pytest.raises(ValueError, match="callable"):
         machine._time_native(program, cues, 10)
-    with pytest.raises(satisfice.SatisficeError, match="unknown-cue"):
+    with pytest.raises(satisfice.SatisficeError, match="bind::cue-names"):
         machine._time_native(program, {"/distance": [1.0] * 6}, 10)
+
+
+def test_a_run_that_is_not_well_formed_raises_instead_of_deciding():
+    catalog = satisfice.Catalog.open([HEURISTICS])
+    program = catalog.compile("decide_on_objects")
+    machine = satisfice.Machine()
+    n = len(program.alternatives)
+    with pytest.raises(ValueError, match="run::invalid"):
+        machine.run(program, paper_objects(), alternatives=n + 2)
+    # The gap's own number is fine, and the machine still decides.
+    assert machine.run(program, paper_objects(), alternatives=n).choice == ["object_5", "object_6"]
