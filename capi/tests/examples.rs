@@ -230,12 +230,7 @@ fn a_hostile_client_runs_clean_under_every_tool() {
     // helgrind: no data race, no lock-order problem, in the threaded scenarios.
     let (_, err) = run(
         &plain,
-        &[
-            "valgrind",
-            "--tool=helgrind",
-            "--error-exitcode=9",
-            "--quiet",
-        ],
+        &helgrind().iter().map(String::as_str).collect::<Vec<_>>(),
     );
     assert!(!err.contains("Possible data race"), "{err}");
 }
@@ -273,4 +268,73 @@ fn the_cpp_example_decides_as_the_rust_robot() {
         !err.contains("ERROR: AddressSanitizer") && !err.contains("runtime error"),
         "{err}"
     );
+}
+
+/// valgrind's helgrind, with the suppressions of the standard library's own spin lock
+/// (`capi/helgrind.supp`).
+fn helgrind() -> Vec<String> {
+    vec![
+        "valgrind".to_owned(),
+        "--tool=helgrind".to_owned(),
+        "--error-exitcode=9".to_owned(),
+        "--quiet".to_owned(),
+        format!(
+            "--suppressions={}",
+            root().join("capi/helgrind.supp").display()
+        ),
+    ]
+}
+
+/// The scenarios `capi/tests/hostile/hostile.cpp` prints; the last but one differs between
+/// the builds with and without exceptions.
+const HOSTILE_CPP: [&str; 5] = [
+    "names with NUL bytes: INVALID_ARGUMENT",
+    "moved-from handles: NULL_ARGUMENT",
+    "a run from the machine's own cue: BUSY",
+    "a run from another thread during a run: BUSY",
+    "four threads, a machine each: the serial choice",
+];
+
+#[test]
+#[ignore = "needs c++ and valgrind, which a fresh clone may lack; .ci/run runs it"]
+fn a_hostile_cpp_client_runs_clean_under_thread_sanitizer_and_helgrind() {
+    need("c++");
+    need("valgrind");
+    let source = "capi/tests/hostile/hostile.cpp";
+    let expect = |out: &str, exceptions: &str| {
+        let lines: Vec<&str> = out.lines().collect();
+        let mut expected: Vec<&str> = HOSTILE_CPP.to_vec();
+        expected.extend([exceptions, "hostile C++ client: every promise kept"]);
+        assert_eq!(lines, expected, "{out}");
+    };
+    let with = "exceptions: a throwing cue rejects, a failing call throws";
+    let plain = build("c++", source, "-std=c++17", &["-Wpedantic"], "hostile-cpp");
+    let (out, _) = run(&plain, &[]);
+    expect(&out, with);
+    // ThreadSanitizer: the wrapper's own state is never raced on (a report exits non-zero).
+    let tsan = build(
+        "c++",
+        source,
+        "-std=c++17",
+        &["-fsanitize=thread"],
+        "hostile-tsan",
+    );
+    let (out, err) = run(&tsan, &[]);
+    expect(&out, with);
+    assert!(!err.contains("ThreadSanitizer"), "{err}");
+    let (_, err) = run(
+        &plain,
+        &helgrind().iter().map(String::as_str).collect::<Vec<_>>(),
+    );
+    assert!(!err.contains("Possible data race"), "{err}");
+    // Without exceptions: the `try_` forms are the whole interface.
+    let bare = build(
+        "c++",
+        source,
+        "-std=c++17",
+        &["-Wpedantic", "-fno-exceptions"],
+        "hostile-noexcept",
+    );
+    let (out, _) = run(&bare, &[]);
+    expect(&out, "no exceptions: a failing call returns its error");
 }
