@@ -267,7 +267,9 @@ enum SatisficeStatus satisfice_program_from_json(const char *json,
                                                  struct SatisficeError **error);
 
 // Saves a program as its artifact (JSON) to a file, through a temporary file in the same
-// folder, so that a failed write leaves any previous file intact.
+// folder, so that a failed write leaves any previous file intact. An existing file is
+// replaced only when it is a program artifact: anything else (a manifest, say) is
+// `SATISFICE_STATUS_ERROR` with `satisfice::cli::output-exists`, and stays as it was.
 //
 // # Safety
 // `program` is a handle; `path` a string; `error` null or writable.

@@ -1136,7 +1136,9 @@ pub unsafe extern "C" fn satisfice_program_from_json(
 }
 
 /// Saves a program as its artifact (JSON) to a file, through a temporary file in the same
-/// folder, so that a failed write leaves any previous file intact.
+/// folder, so that a failed write leaves any previous file intact. An existing file is
+/// replaced only when it is a program artifact: anything else (a manifest, say) is
+/// `SATISFICE_STATUS_ERROR` with `satisfice::cli::output-exists`, and stays as it was.
 ///
 /// # Safety
 /// `program` is a handle; `path` a string; `error` null or writable.
@@ -1152,15 +1154,25 @@ pub unsafe extern "C" fn satisfice_program_save(
         // SAFETY: per the contract.
         let path = unsafe { text(path, "the path") }?;
         let body = program_json(data.program.program())? + "\n";
-        satisfice_compiler::output::write_atomically(std::path::Path::new(path), &body).map_err(
-            |e| {
-                Failure::new(
-                    SatisficeStatus::Error,
-                    Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}"))
-                        .help("check that the folder exists and is writable"),
+        let target = std::path::Path::new(path);
+        let ours = |text: &str| ValidProgram::from_json(text).is_ok();
+        if !satisfice_compiler::output::may_replace(target, false, ours) {
+            return Err(Failure::new(
+                SatisficeStatus::Error,
+                Diagnostic::error(
+                    Code::OutputExists,
+                    format!("`{path}` exists and is not a program artifact"),
                 )
-            },
-        )
+                .help("choose another path, or remove the file first"),
+            ));
+        }
+        satisfice_compiler::output::write_atomically(target, &body).map_err(|e| {
+            Failure::new(
+                SatisficeStatus::Error,
+                Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}"))
+                    .help("check that the folder exists and is writable"),
+            )
+        })
     })
 }
 
@@ -1461,7 +1473,7 @@ pub unsafe extern "C" fn satisfice_machine_run(
                 alternatives: (alternatives > 0).then_some(alternatives),
             };
             data.program
-                .check_run(binding, n_cues, options)
+                .check_run(binding, n_cues, options.alternatives)
                 .map_err(|e| misuse(&e))?;
             let given: &[SatisficeCue] = if n_cues == 0 {
                 &[]

@@ -183,6 +183,26 @@ fn manifests_to_a_named_choice() {
             satisfice_program_save(o.program, p.as_ptr(), null_mut()),
             SatisficeStatus::Ok
         );
+        // Saving over its own artifact is fine; over a file it did not write, refused.
+        assert_eq!(
+            satisfice_program_save(o.program, p.as_ptr(), null_mut()),
+            SatisficeStatus::Ok
+        );
+        let manifest =
+            std::env::temp_dir().join(format!("satisfice-capi-{}.toml", std::process::id()));
+        std::fs::write(&manifest, "kind = \"library\"\n").unwrap();
+        let m = cstr(manifest.to_str().unwrap());
+        let mut error = null_mut();
+        assert_eq!(
+            satisfice_program_save(o.program, m.as_ptr(), &mut error),
+            SatisficeStatus::Error
+        );
+        assert_eq!(codes(error), ["satisfice::cli::output-exists"]);
+        assert_eq!(
+            std::fs::read_to_string(&manifest).unwrap(),
+            "kind = \"library\"\n"
+        );
+        std::fs::remove_file(&manifest).unwrap();
         let mut loaded = null_mut();
         assert_eq!(
             satisfice_program_load(p.as_ptr(), &mut loaded, null_mut()),

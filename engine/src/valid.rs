@@ -237,8 +237,8 @@ impl ValidProgram {
         })
     }
 
-    /// Whether a run of this program with `binding`, `cues` host cues and `options` is well
-    /// formed: the binding was made for this program, the host passes as many cues as it
+    /// Whether a run of this program with `binding`, `cues` host cues and `alternatives` (as
+    /// `Options::alternatives` gives them) is well formed: the binding was made for this program, the host passes as many cues as it
     /// names, and the number of alternatives agrees with the entry gap. A run that is not is
     /// rejected by the machine with reason `malformed`; embedders (the C ABI, Python) call this
     /// first, so that the misuse is an error of the call, not a decision.
@@ -246,7 +246,7 @@ impl ValidProgram {
         &self,
         binding: &Binding,
         cues: usize,
-        options: crate::machine::Options,
+        alternatives: Option<usize>,
     ) -> Result<(), RunError> {
         if !binding.fits(self) {
             return Err(RunError::ForeignBinding);
@@ -262,7 +262,7 @@ impl ValidProgram {
             Some(AlternativesSpec::Host) => None,
             Some(AlternativesSpec::ParentCues) | None => return Err(RunError::MetaEntry),
         };
-        match (named, options.alternatives) {
+        match (named, alternatives) {
             (Some(n), Some(m)) if n != m => Err(RunError::AlternativeCount { named: n, given: m }),
             (None, None | Some(0)) => Err(RunError::AlternativesNeeded),
             _ => Ok(()),

@@ -377,7 +377,7 @@ fn check_run_names_the_callers_mistakes_the_machine_rejects_as_malformed() {
         ),
     ];
     for (i, (program, binding, n, options, expected)) in cases.into_iter().enumerate() {
-        let checked = program.check_run(binding, n, options);
+        let checked = program.check_run(binding, n, options.alternatives);
         assert_eq!(
             checked.as_ref().err().map(RunError::code),
             expected,
