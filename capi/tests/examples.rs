@@ -338,3 +338,85 @@ fn a_hostile_cpp_client_runs_clean_under_thread_sanitizer_and_helgrind() {
     let (out, _) = run(&bare, &[]);
     expect(&out, "no exceptions: a failing call returns its error");
 }
+
+/// Runs `command`, failing the test with its output unless it succeeds; returns its stdout.
+fn ok(command: &mut Command) -> String {
+    let output = command.output().unwrap();
+    let (out, err) = (
+        String::from_utf8_lossy(&output.stdout).into_owned(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    );
+    assert!(output.status.success(), "{command:?}\n{out}\n{err}");
+    out
+}
+
+#[test]
+#[ignore = "needs cmake, pkg-config, cc and c++, which a fresh clone may lack; .ci/run runs it"]
+fn the_examples_build_through_the_cmake_package_and_pkg_config() {
+    need("cmake");
+    need("pkg-config");
+    need("c++");
+    let expected = expected();
+    let work = std::env::temp_dir().join(format!("satisfice-install-{}", std::process::id()));
+    let prefix = work.join("prefix");
+    let lib = static_lib();
+    ok(Command::new("bash")
+        .arg(root().join("scripts/install-capi.sh"))
+        .arg(&prefix)
+        .arg(lib.parent().unwrap()));
+    let check = |binary: &Path| {
+        let out = ok(Command::new(binary).arg(root().join("heuristics")));
+        let lines: Vec<&str> = out.lines().collect();
+        assert_eq!(
+            lines[..5],
+            expected.iter().map(String::as_str).collect::<Vec<_>>()[..],
+            "{out}"
+        );
+    };
+    // CMake: find_package(satisfice 0.1) and the imported target.
+    let build = work.join("cmake");
+    ok(Command::new("cmake")
+        .arg("-S")
+        .arg(root().join("examples/cpp"))
+        .arg("-B")
+        .arg(&build)
+        .arg(format!("-DCMAKE_PREFIX_PATH={}", prefix.display())));
+    ok(Command::new("cmake").arg("--build").arg(&build));
+    check(&build.join("book_search"));
+    // A version the package is not compatible with is refused.
+    let newer = work.join("newer");
+    std::fs::create_dir_all(&newer).unwrap();
+    std::fs::write(
+        newer.join("CMakeLists.txt"),
+        "cmake_minimum_required(VERSION 3.16)\nproject(p CXX)\nfind_package(satisfice 9.0 REQUIRED)\n",
+    )
+    .unwrap();
+    let refused = Command::new("cmake")
+        .arg("-S")
+        .arg(&newer)
+        .arg("-B")
+        .arg(newer.join("build"))
+        .arg(format!("-DCMAKE_PREFIX_PATH={}", prefix.display()))
+        .output()
+        .unwrap();
+    assert!(!refused.status.success());
+    // pkg-config: the C and the C++ example.
+    let flags = ok(Command::new("pkg-config")
+        .args(["--cflags", "--libs", "satisfice"])
+        .env("PKG_CONFIG_PATH", prefix.join("lib/pkgconfig")));
+    let flags: Vec<&str> = flags.split_whitespace().collect();
+    for (compiler, source, std) in [
+        ("cc", "examples/c/book_search.c", "-std=c11"),
+        ("c++", "examples/cpp/book_search.cpp", "-std=c++17"),
+    ] {
+        let binary = work.join(format!("{compiler}-pkg-config"));
+        ok(Command::new(compiler)
+            .arg(std)
+            .arg(root().join(source))
+            .arg("-o")
+            .arg(&binary)
+            .args(&flags));
+        check(&binary);
+    }
+    std::fs::remove_dir_all(&work).unwrap();
+}
