@@ -1,9 +1,24 @@
 """Type stubs for satisfice."""
 
 from os import PathLike
-from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union
+from typing import Any, Callable, Iterable, Mapping, Optional, Sequence, Union, final
+
+__all__ = [
+    "Catalog",
+    "CueFn",
+    "CueValue",
+    "Decision",
+    "Machine",
+    "Program",
+    "SatisficeError",
+    "Stream",
+    "decide",
+    "tournament",
+]
 
 __version__: str
+
+_Path = Union[str, PathLike[str]]
 
 class SatisficeError(Exception):
     """Diagnostics: the first one's fields, and all of them as dicts."""
@@ -15,25 +30,27 @@ class SatisficeError(Exception):
     column: int
     diagnostics: list[dict[str, Any]]
 
+@final
 class Program:
     """A compiled decision."""
 
     @staticmethod
-    def load(path: str) -> Program: ...
+    def load(path: _Path) -> Program: ...
     @staticmethod
     def from_json(json: str) -> Program: ...
     def to_json(self) -> str: ...
-    def save(self, path: str) -> None: ...
+    def save(self, path: _Path, overwrite: bool = False) -> None: ...
     @property
     def alternatives(self) -> list[str]: ...
     @property
     def cues(self) -> list[str]: ...
 
+@final
 class Catalog:
     """Manifests ready to compile and assemble decisions."""
 
     @staticmethod
-    def open(paths: Sequence[str]) -> Catalog: ...
+    def open(paths: Sequence[_Path]) -> Catalog: ...
     @staticmethod
     def from_texts(texts: Mapping[str, str]) -> Catalog: ...
     @staticmethod
@@ -43,6 +60,7 @@ class Catalog:
         self, decision_toml: str, cues: dict[str, list[float]] | None = None
     ) -> Program: ...
 
+@final
 class Decision:
     """What a run decided."""
 
@@ -56,6 +74,7 @@ class Decision:
     unmet: Optional[str]
     cue_error: Optional[BaseException]
 
+@final
 class Stream:
     """The run's seeded random stream, lent to a cue callable."""
 
@@ -65,8 +84,18 @@ class Stream:
 CueFn = Callable[[list[int], Stream], Sequence[float]]
 CueValue = Union[CueFn, Sequence[float], Any]
 
+def decide(
+    manifests: Union[Catalog, _Path, Iterable[_Path]],
+    decision: str,
+    cues: Mapping[str, CueValue],
+    *,
+    seed: int = 0,
+    alternatives: Optional[int] = None,
+) -> Decision: ...
+
+@final
 class Machine:
-    """The reusable state of runs; one thread at a time."""
+    """The reusable state of runs; one run at a time."""
 
     def __init__(self) -> None: ...
     def run(

@@ -88,8 +88,7 @@ struct Catalog {
 impl Catalog {
     /// Opens manifest files or folders. Raises SatisficeError with every diagnostic.
     #[staticmethod]
-    fn open(py: Python<'_>, paths: Vec<String>) -> PyResult<Catalog> {
-        let paths: Vec<std::path::PathBuf> = paths.iter().map(std::path::PathBuf::from).collect();
+    fn open(py: Python<'_>, paths: Vec<std::path::PathBuf>) -> PyResult<Catalog> {
         let checked = py.detach(|| check_paths(&paths));
         if checked.failed(false) {
             return Err(checked_error(py, &checked));
@@ -108,7 +107,7 @@ impl Catalog {
             .map(|(k, v)| (k.as_str(), v.as_str()))
             .collect();
         items.sort();
-        let checked = check_texts(&items);
+        let checked = py.detach(|| check_texts(&items));
         if checked.failed(false) {
             return Err(checked_error(py, &checked));
         }
@@ -137,8 +136,8 @@ impl Catalog {
                 .help("open the catalog with the manifest that declares it"),
             ));
         }
-        self.inner
-            .compile(id)
+        // Selection and lowering release the GIL.
+        py.detach(|| self.inner.compile(id))
             .map(|c| Program::new(c.program))
             .map_err(|e| assemble_error(py, &e))
     }
@@ -163,9 +162,11 @@ impl Catalog {
                 },
             )?;
         let Some(cues) = cues else {
-            return self
-                .inner
-                .assemble(&decision.id, &decision.gap, &decision.heuristic)
+            return py
+                .detach(|| {
+                    self.inner
+                        .assemble(&decision.id, &decision.gap, &decision.heuristic)
+                })
                 .map(Program::new)
                 .map_err(|e| assemble_error(py, &e));
         };
@@ -175,10 +176,12 @@ impl Catalog {
             .collect();
         let sample = satisfice_compiler::measure::Sample::new(&decision.gap, &columns)
             .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
-        self.inner
-            .assemble_measured(&decision.id, &decision.gap, &decision.heuristic, &sample)
-            .map(|(c, _)| Program::new(c.program))
-            .map_err(|e| assemble_error(py, &e))
+        py.detach(|| {
+            self.inner
+                .assemble_measured(&decision.id, &decision.gap, &decision.heuristic, &sample)
+        })
+        .map(|(c, _)| Program::new(c.program))
+        .map_err(|e| assemble_error(py, &e))
     }
 }
 
@@ -233,8 +236,8 @@ impl Program {
 impl Program {
     /// Loads a program artifact (the JSON `satisfice compile` writes) from a file.
     #[staticmethod]
-    fn load(py: Python<'_>, path: &str) -> PyResult<Program> {
-        let text = std::fs::read_to_string(path).map_err(|e| {
+    fn load(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Program> {
+        let text = std::fs::read_to_string(&path).map_err(|e| {
             let code = if e.kind() == std::io::ErrorKind::NotFound {
                 Code::NotFound
             } else {
@@ -242,7 +245,7 @@ impl Program {
             };
             one(
                 py,
-                Diagnostic::error(code, format!("cannot read `{path}`: {e}")),
+                Diagnostic::error(code, format!("cannot read `{}`: {e}", path.display())),
             )
         })?;
         Program::from_json(py, &text)
@@ -275,18 +278,33 @@ impl Program {
         })
     }
 
-    /// Saves the artifact, through a temporary file and a rename.
-    fn save(&self, py: Python<'_>, path: &str) -> PyResult<()> {
-        satisfice_compiler::output::write_atomically(
-            std::path::Path::new(path),
-            &(self.to_json(py)? + "\n"),
-        )
-        .map_err(|e| {
-            one(
+    /// Saves the artifact, through a temporary file and a rename. An existing file is
+    /// replaced only when it is a program artifact, or with `overwrite=True` (as the command
+    /// line's `--force`): anything else raises SatisficeError (`satisfice::cli::output-exists`).
+    #[pyo3(signature = (path, overwrite = false))]
+    fn save(&self, py: Python<'_>, path: std::path::PathBuf, overwrite: bool) -> PyResult<()> {
+        let ours = |text: &str| ValidProgram::from_json(text).is_ok();
+        if !satisfice_compiler::output::may_replace(&path, overwrite, ours) {
+            return Err(one(
                 py,
-                Diagnostic::error(Code::WriteFailed, format!("cannot write `{path}`: {e}")),
-            )
-        })
+                Diagnostic::error(
+                    Code::OutputExists,
+                    format!("`{}` exists and is not a program artifact", path.display()),
+                )
+                .help("choose another path, or pass overwrite=True to replace it"),
+            ));
+        }
+        satisfice_compiler::output::write_atomically(&path, &(self.to_json(py)? + "\n")).map_err(
+            |e| {
+                one(
+                    py,
+                    Diagnostic::error(
+                        Code::WriteFailed,
+                        format!("cannot write `{}`: {e}", path.display()),
+                    ),
+                )
+            },
+        )
     }
 
     /// The named alternatives of the entry decision (empty when the host supplies them).
@@ -333,12 +351,15 @@ struct Decision {
 #[pymethods]
 impl Decision {
     fn __repr__(&self) -> String {
+        let quoted = |s: &str| format!("'{}'", s.replace('\\', "\\\\").replace('\'', "\\'"));
+        let text = |s: &Option<String>| s.as_deref().map_or_else(|| "None".to_owned(), quoted);
+        let choice: Vec<String> = self.choice.iter().map(|c| quoted(c)).collect();
         format!(
-            "Decision(accepted={}, choice={:?}, iterations={}, reason={:?})",
+            "Decision(accepted={}, choice=[{}], iterations={}, reason={})",
             if self.accepted { "True" } else { "False" },
-            self.choice,
+            choice.join(", "),
             self.iterations,
-            self.reason
+            text(&self.reason)
         )
     }
 }
@@ -362,24 +383,15 @@ impl Stream {
     }
 }
 
-/// A cue given from Python: a callable, or values (a buffer such as a NumPy array, read in
-/// place, or a list).
-enum PyCue<'py> {
-    Callable(Bound<'py, PyAny>, Option<PyErr>),
-    Buffer(PyBuffer<f64>, Python<'py>),
+/// A cue given from Python, owned by the run so that the run goes on without the GIL: a
+/// callable, called with the GIL taken back for each call (and the exception it raised), or
+/// values, one per alternative (a list, or a 1-D array copied once per run).
+enum PyCue {
+    Callable(Py<PyAny>, Option<PyErr>),
     Values(Vec<f64>),
 }
 
-impl PyCue<'_> {
-    fn value(values: &[f64], a: u32) -> Result<f64, CueError> {
-        values
-            .get(a as usize)
-            .copied()
-            .ok_or_else(|| CueError::new(format!("no value for alternative {a}")))
-    }
-}
-
-impl Cue for PyCue<'_> {
+impl Cue for PyCue {
     fn evaluate(
         &mut self,
         choice: &[u32],
@@ -389,25 +401,15 @@ impl Cue for PyCue<'_> {
         match self {
             PyCue::Values(values) => {
                 for &a in choice {
-                    out.push(PyCue::value(values, a)?);
-                }
-                Ok(())
-            }
-            PyCue::Buffer(buffer, py) => {
-                let Some(cells) = buffer.as_slice(*py) else {
-                    return Err(CueError::new("the array is not contiguous"));
-                };
-                for &a in choice {
-                    let v = cells
+                    let v = values
                         .get(a as usize)
-                        .map(pyo3::buffer::ReadOnlyCell::get)
+                        .copied()
                         .ok_or_else(|| CueError::new(format!("no value for alternative {a}")))?;
                     out.push(v);
                 }
                 Ok(())
             }
-            PyCue::Callable(f, pending) => {
-                let py = f.py();
+            PyCue::Callable(f, pending) => Python::attach(|py| {
                 // The callable draws from a copy of the run's stream, which then replaces it:
                 // the draws are the run's, in order, as many as the cue makes.
                 let stream = match Py::new(
@@ -420,6 +422,7 @@ impl Cue for PyCue<'_> {
                     Err(e) => return Err(CueError::new(e.to_string())),
                 };
                 let result = f
+                    .bind(py)
                     .call1((choice.to_vec(), stream.clone_ref(py)))
                     .and_then(|r| r.extract::<Vec<f64>>());
                 if let Ok(state) = stream.get().rng.lock() {
@@ -441,82 +444,166 @@ impl Cue for PyCue<'_> {
                         Err(CueError::new(message))
                     }
                 }
-            }
+            }),
         }
     }
 
-    // A list's values are a table: the same for the same choice set, so a loop that comes
-    // back to where it started is rejected at once (`repeats`), as with `TableCue`. A buffer
-    // or a callable may change under the run, so neither promises it.
+    // Values are copied when the run starts, so they are a table for the whole run: a loop
+    // that comes back to where it started is rejected at once (`repeats`), as with
+    // `TableCue`. A callable may answer differently each time, so it does not promise it.
     fn repeatable(&self) -> bool {
         matches!(self, PyCue::Values(_))
     }
 }
 
 /// The reusable state of runs: reuse one Machine for every decision (it allocates no engine
-/// state per run once warm). One thread at a time.
-#[pyclass(module = "satisfice")]
+/// state per run once warm). One run at a time: a second, from another thread or from one
+/// of the run's own cue callables, raises SatisficeError (`satisfice::capi::busy`).
+#[pyclass(frozen, module = "satisfice")]
 struct Machine {
-    inner: RustMachine,
+    inner: std::sync::Mutex<RustMachine>,
+}
+
+/// The values of a cue given as a list or an array: exactly `n` of them, one per alternative.
+/// A float64 array is read through the buffer protocol (strided views too, copied once); any
+/// other array (int64, float32, bool, a pandas Series) goes through `numpy.asarray(...,
+/// dtype="float64")`, one conversion per run; a sequence is read item by item.
+fn cue_values(name: &str, v: &Bound<'_, PyAny>, n: Option<usize>) -> PyResult<Vec<f64>> {
+    let py = v.py();
+    let buffer = match PyBuffer::<f64>::get(v) {
+        Ok(b) => Some(b),
+        // Not float64: an array-like converts through NumPy, when it is there.
+        Err(_) if v.hasattr("__array__").unwrap_or(false) => {
+            let array = py
+                .import("numpy")?
+                .call_method1("asarray", (v,))
+                .and_then(|a| a.call_method1("astype", ("float64",)))?;
+            Some(PyBuffer::<f64>::get(&array).map_err(|e| {
+                PyTypeError::new_err(format!("cue `{name}`: cannot read it as float64: {e}"))
+            })?)
+        }
+        Err(_) => None,
+    };
+    let values = match buffer {
+        Some(b) => {
+            let shape = b.shape().to_vec();
+            if shape.len() != 1 {
+                let shape: Vec<String> = shape.iter().map(ToString::to_string).collect();
+                return Err(PyValueError::new_err(format!(
+                    "cue `{name}`: expected a 1-D array of {} values, got shape ({})",
+                    n.map_or_else(|| "n".to_owned(), |n| n.to_string()),
+                    shape.join(", ") + if shape.len() == 1 { "," } else { "" }
+                )));
+            }
+            b.to_vec(py)?
+        }
+        None => v.extract::<Vec<f64>>().map_err(|_| {
+            PyTypeError::new_err(format!(
+                "cue `{name}`: give a callable, a sequence of numbers or a 1-D array"
+            ))
+        })?,
+    };
+    if let Some(n) = n
+        && values.len() != n
+    {
+        return Err(PyValueError::new_err(format!(
+            "cue `{name}`: expected {n} values (one per alternative), got {}",
+            values.len()
+        )));
+    }
+    Ok(values)
 }
 
 impl Machine {
-    fn cues<'py>(cues: &Bound<'py, PyDict>) -> PyResult<(Vec<String>, Vec<PyCue<'py>>)> {
+    /// The cues of a mapping from name to cue, for a run on `n` alternatives.
+    fn cues(cues: &Bound<'_, PyAny>, n: Option<usize>) -> PyResult<(Vec<String>, Vec<PyCue>)> {
+        let items = cues
+            .cast::<pyo3::types::PyMapping>()
+            .map_err(|_| PyTypeError::new_err("cues: give a mapping from cue name to cue"))?
+            .items()?;
         let mut names = Vec::new();
         let mut given = Vec::new();
-        for (k, v) in cues.iter() {
-            names.push(k.extract::<String>()?);
+        for item in items.iter() {
+            let (k, v): (String, Bound<'_, PyAny>) = item.extract()?;
             let cue = if v.is_callable() {
-                PyCue::Callable(v, None)
-            } else if let Ok(buffer) = PyBuffer::<f64>::get(&v) {
-                PyCue::Buffer(buffer, cues.py())
-            } else if let Ok(values) = v.extract::<Vec<f64>>() {
-                PyCue::Values(values)
+                PyCue::Callable(v.unbind(), None)
             } else {
-                return Err(PyTypeError::new_err(format!(
-                    "cue `{}`: give a callable, a list of numbers or a float64 array",
-                    names.last().map_or("", String::as_str)
-                )));
+                PyCue::Values(cue_values(&k, &v, n)?)
             };
+            names.push(k);
             given.push(cue);
         }
         Ok((names, given))
     }
 
+    /// The machine, or the error that says a run holds it.
+    fn lock(&self, py: Python<'_>) -> PyResult<std::sync::MutexGuard<'_, RustMachine>> {
+        match self.inner.try_lock() {
+            Ok(m) => Ok(m),
+            Err(std::sync::TryLockError::Poisoned(p)) => Ok(p.into_inner()),
+            Err(std::sync::TryLockError::WouldBlock) => Err(one(
+                py,
+                Diagnostic::error(
+                    Code::MachineBusy,
+                    "the machine is running a decision (on another thread, or this call came \
+                     from one of its cues)",
+                )
+                .help(
+                    "give each thread a Machine of its own; never run a machine from its own cues",
+                ),
+            )),
+        }
+    }
+
     #[allow(clippy::too_many_arguments, reason = "the run's inputs")]
     fn go(
-        &mut self,
+        &self,
         py: Python<'_>,
         program: &Program,
-        cues: &Bound<'_, PyDict>,
+        cues: &Bound<'_, PyAny>,
         seed: u64,
         alternatives: Option<usize>,
         trace: Option<&mut Trace>,
     ) -> PyResult<Decision> {
-        let (names, mut given) = Machine::cues(cues)?;
+        let named = program.inner.alternative_names().map(<[String]>::len);
+        let (names, mut given) = Machine::cues(cues, named.or(alternatives))?;
         let binding = program.binding(py, names)?;
-        let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
         let options = Options { seed, alternatives };
         // A run that is not well formed (a number of alternatives the gap does not have) is a
         // mistake of the caller's: a ValueError, not a rejected decision.
         program
             .inner
-            .check_run(&binding, dyn_cues.len(), options)
+            .check_run(&binding, given.len(), options.alternatives)
             .map_err(|e| PyValueError::new_err(format!("{e} (satisfice::run::invalid)")))?;
-        let d = match trace {
-            Some(t) => self
-                .inner
-                .run_with(&program.inner, &binding, options, &mut dyn_cues, t),
-            None => self.inner.run_with(
-                &program.inner,
-                &binding,
-                options,
-                &mut dyn_cues,
-                &mut satisfice_engine::NoObserver,
-            ),
-        };
+        let mut machine = self.lock(py)?;
+        let machine = &mut *machine;
+        let valid = &program.inner;
+        // The run goes on without the GIL; a callable cue takes it back for its call.
+        let d = py.detach(|| {
+            let mut dyn_cues: Vec<&mut dyn Cue> =
+                given.iter_mut().map(|c| c as &mut dyn Cue).collect();
+            match trace {
+                Some(t) => machine
+                    .run_with(valid, &binding, options, &mut dyn_cues, t)
+                    .owned(),
+                None => machine
+                    .run_with(
+                        valid,
+                        &binding,
+                        options,
+                        &mut dyn_cues,
+                        &mut satisfice_engine::NoObserver,
+                    )
+                    .owned(),
+            }
+        });
         let names = program.inner.alternative_names();
-        let decision = Decision {
+        let cues: Vec<&str> = program.inner.cue_names().collect();
+        let cue_error = given.iter().find_map(|cue| match cue {
+            PyCue::Callable(_, Some(e)) => Some(e.value(py).clone().into_any().unbind()),
+            _ => None,
+        });
+        Ok(Decision {
             accepted: d.accepted,
             choice: d
                 .choice
@@ -528,13 +615,11 @@ impl Machine {
                         .unwrap_or_else(|| i.to_string())
                 })
                 .collect(),
-            indices: d.choice.to_vec(),
             iterations: d.iterations,
             nested_runs: d.nested_runs,
-            reason: d.reason.map(|r| r.code().to_owned()),
-            reason_message: d.reason.map(ToString::to_string),
+            reason: d.reason.as_ref().map(|r| r.code().to_owned()),
+            reason_message: d.reason.as_ref().map(ToString::to_string),
             unmet: d.unmet.map(|u| {
-                let cues: Vec<&str> = program.inner.cue_names().collect();
                 u.describe(
                     |a| {
                         names
@@ -548,17 +633,8 @@ impl Machine {
                     },
                 )
             }),
-            cue_error: None,
-        };
-        drop(dyn_cues);
-        // A cue's exception is not lost: the decision keeps the one that rejected it.
-        let cue_error = given.iter().find_map(|cue| match cue {
-            PyCue::Callable(_, Some(e)) => Some(e.value(py).clone().into_any().unbind()),
-            _ => None,
-        });
-        Ok(Decision {
+            indices: d.choice,
             cue_error,
-            ..decision
         })
     }
 }
@@ -568,23 +644,26 @@ impl Machine {
     #[new]
     fn new() -> Machine {
         Machine {
-            inner: RustMachine::new(),
+            inner: std::sync::Mutex::new(RustMachine::new()),
         }
     }
 
     /// Runs `program`. `cues` maps each cue name to a callable `f(choice, stream) -> values`
     /// (the chosen alternatives' indices, and the run's seeded random stream: `stream()` is
-    /// the next number in [0, 1), so stochastic cues replay with the seed), a list
-    /// of numbers or a float64 array with one value per alternative. `alternatives` is the
-    /// number of alternatives for a program whose alternatives the host supplies. A cue that
-    /// raises rejects the decision (reason `cue_failed`, naming the cue); the exception is
-    /// kept as the decision's `cue_error`.
+    /// the next number in [0, 1), so stochastic cues replay with the seed), a sequence of
+    /// numbers or a 1-D array with one value per alternative (any dtype: float64 is read as
+    /// is, others are converted; each is copied once per run). A wrong number of values is a
+    /// ValueError naming the expected and given shapes. `alternatives` is the number of
+    /// alternatives for a program whose alternatives the host supplies. The run releases the
+    /// GIL (a callable cue takes it back for its call). A cue that raises rejects the
+    /// decision (reason `cue_failed`, naming the cue); the exception is kept as the
+    /// decision's `cue_error`.
     #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
     fn run(
-        &mut self,
+        &self,
         py: Python<'_>,
         program: &Program,
-        cues: &Bound<'_, PyDict>,
+        cues: &Bound<'_, PyAny>,
         seed: u64,
         alternatives: Option<usize>,
     ) -> PyResult<Decision> {
@@ -596,10 +675,10 @@ impl Machine {
     /// `satisfice explain --format json`'s `trace`).
     #[pyo3(signature = (program, cues, seed = 0, alternatives = None))]
     fn explain<'py>(
-        &mut self,
+        &self,
         py: Python<'py>,
         program: &Program,
-        cues: &Bound<'py, PyDict>,
+        cues: &Bound<'py, PyAny>,
         seed: u64,
         alternatives: Option<usize>,
     ) -> PyResult<(Decision, Bound<'py, PyAny>)> {
@@ -621,24 +700,26 @@ impl Machine {
 
     /// For benchmarks (`python/benches/overhead.py`): the mean seconds per decision of `runs`
     /// runs of `run(program, cues, seed + i)` made from Rust, without crossing into Python:
-    /// the cues are converted once and read as `run` reads them. Lists and buffers only; a
+    /// the cues are converted once and read as `run` reads them. Sequences and arrays only; a
     /// callable cue is a `ValueError`, since calling it is the boundary being measured.
     #[pyo3(signature = (program, cues, runs, seed = 0))]
     fn _time_native(
-        &mut self,
+        &self,
         py: Python<'_>,
         program: &Program,
-        cues: &Bound<'_, PyDict>,
+        cues: &Bound<'_, PyAny>,
         runs: u32,
         seed: u64,
     ) -> PyResult<f64> {
-        let (names, mut given) = Machine::cues(cues)?;
+        let named = program.inner.alternative_names().map(<[String]>::len);
+        let (names, mut given) = Machine::cues(cues, named)?;
         if given.iter().any(|c| matches!(c, PyCue::Callable(..))) {
             return Err(PyValueError::new_err(
-                "_time_native times lists and buffers; a callable cue calls into Python",
+                "_time_native times sequences and arrays; a callable cue calls into Python",
             ));
         }
         let binding = program.binding(py, names)?;
+        let mut machine = self.lock(py)?;
         let mut dyn_cues: Vec<&mut dyn Cue> = given.iter_mut().map(|c| c as &mut dyn Cue).collect();
         let start = std::time::Instant::now();
         for i in 0..runs {
@@ -646,7 +727,7 @@ impl Machine {
                 seed: seed.wrapping_add(u64::from(i)),
                 alternatives: None,
             };
-            let d = self.inner.run_with(
+            let d = machine.run_with(
                 &program.inner,
                 &binding,
                 options,
@@ -675,8 +756,19 @@ fn tournament_columns(
         .into_iter()
         .map(|(name, values)| satisfice_tournament::CueColumn { name, values })
         .collect();
-    let env = satisfice_tournament::Environment::new(name, objects, criterion, columns)
-        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let env =
+        satisfice_tournament::Environment::new(name, objects, criterion, columns).map_err(|e| {
+            use satisfice_tournament::EnvError;
+            let code = match &e {
+                EnvError::TooFewObjects(_) => Code::TooFewObjects,
+                EnvError::ConstantCriterion => Code::ConstantCriterion,
+                EnvError::NoCues => Code::NoCues,
+                EnvError::TooLarge { .. } => Code::TooManyPairValues,
+                EnvError::Length { .. } | EnvError::NonFinite { .. } => Code::NotANumber,
+                _ => Code::Internal,
+            };
+            one(py, Diagnostic::error(code, e.to_string()))
+        })?;
     run_tournament(py, &env, options)
 }
 

@@ -4,7 +4,12 @@ after `pip install ./python` (`.ci/run` does it in a fresh virtual environment).
 import importlib
 import json
 import os
+import pathlib
+import re
 import subprocess
+import threading
+import time
+import types
 
 import pytest
 
@@ -164,6 +169,15 @@ def test_tournament_on_a_csv_path_and_a_data_frame():
     with pytest.raises(satisfice.SatisficeError) as e:
         satisfice.tournament(os.path.join(ROOT, "tests", "data", "tournament", "constant.csv"), "population", object="city")
     assert e.value.code == "satisfice::csv::constant-criterion"
+    # From a data frame: the same codes, with the diagnostics the extension's errors carry.
+    with pytest.raises(satisfice.SatisficeError) as e:
+        satisfice.tournament(frame, "inhabitants", object="city")
+    assert e.value.code == "satisfice::csv::unknown-column"
+    assert e.value.diagnostics[0]["help"].startswith("name one of its columns")
+    constant = frame.assign(population=1.0)
+    with pytest.raises(satisfice.SatisficeError) as e:
+        satisfice.tournament(constant, "population", object="city")
+    assert e.value.code == "satisfice::csv::constant-criterion"
 
 
 def test_a_rejection_says_which_requirement_the_last_choice_failed():
@@ -237,3 +251,145 @@ def test_a_run_that_is_not_well_formed_raises_instead_of_deciding():
         machine.run(program, paper_objects(), alternatives=n + 2)
     # The gap's own number is fine, and the machine still decides.
     assert machine.run(program, paper_objects(), alternatives=n).choice == ["object_5", "object_6"]
+
+
+def _objects():
+    catalog = satisfice.Catalog.open([pathlib.Path(HEURISTICS)])
+    return catalog.compile("decide_on_objects"), satisfice.Machine()
+
+
+def test_cue_shapes_are_checked_before_the_run():
+    np = need("numpy")
+    program, machine = _objects()
+    cues = paper_objects()
+    for bad, shape in [
+        (np.zeros(7), "got 7"),
+        (np.zeros(4), "got 4"),
+        (np.zeros(0), "got 0"),
+        (np.zeros((6, 1)), "shape (6, 1)"),
+        (np.zeros((1, 6)), "shape (1, 6)"),
+        ([1.0] * 5, "got 5"),
+    ]:
+        with pytest.raises(ValueError, match=re.escape(shape)):
+            machine.run(program, dict(cues, **{"/is_book": bad}))
+    with pytest.raises(ValueError, match="expected 6 values"):
+        machine.run(program, dict(cues, **{"/is_book": np.zeros(7)}))
+
+
+def test_any_one_dimensional_array_is_accepted():
+    np = need("numpy")
+    program, machine = _objects()
+    cues = paper_objects()
+    expected = machine.run(program, cues).choice
+    book = np.asarray(cues["/is_book"], dtype=np.float64)
+    # A strided view: every other element of a C-ordered matrix's column.
+    matrix = np.zeros((6, 3))
+    matrix[:, 1] = book
+    assert not matrix[:, 1].flags["C_CONTIGUOUS"]
+    assert machine.run(program, dict(cues, **{"/is_book": matrix[:, 1]})).choice == expected
+    # Other dtypes convert; a pandas Series too.
+    visited = np.asarray(cues["/visited"])
+    for converted in [visited.astype(np.int64), visited.astype(np.float32), visited.astype(bool)]:
+        run = machine.run(program, dict(cues, **{"/visited": converted}))
+        assert run.choice == expected, converted.dtype
+    pd = need("pandas")
+    assert machine.run(program, dict(cues, **{"/is_book": pd.Series(book)})).choice == expected
+
+
+def test_a_run_releases_the_gil():
+    np = need("numpy")
+    _, machine = _objects()
+    # A decision on many alternatives, so that each run takes a while.
+    alternatives = 1 << 15
+    names = ", ".join(f'"a{i}"' for i in range(alternatives))
+    toml = (
+        'kind = "decision"\nid = "wide"\n[gap]\n'
+        f"alternatives = [{names}]\n"
+        'cues = [{ id = "/c" }]\n[heuristic]\nupdate_alternatives = "?"\nupdate_cues = "?"\n'
+        'assess = "?"\naggregate = "?"\norder = "?"\ntake = "?"\naccept = "?"\n'
+    )
+    wide = satisfice.Catalog.shipped().assemble(toml)
+    values = np.random.default_rng(0).random(alternatives)
+    ticks = [0]
+    done = threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks[0] += 1
+
+    t = threading.Thread(target=count)
+    t.start()
+
+    def rate(work):
+        start, begin = ticks[0], time.perf_counter()
+        work()
+        return (ticks[0] - start) / (time.perf_counter() - begin)
+
+    def runs():
+        begin = time.perf_counter()
+        seed = 0
+        while time.perf_counter() - begin < 0.5:
+            machine.run(wide, {"/c": values}, seed=seed)
+            seed += 1
+
+    idle = rate(lambda: time.sleep(0.5))
+    during = rate(runs)
+    done.set()
+    t.join()
+    # Held for the whole run, the GIL leaves the counter about a quarter of its idle progress
+    # (it gets the GIL only between runs: `_time_native`, which holds it, measured 27 %);
+    # released, it counts on beside the runs (133 % on two cores).
+    assert during > 0.6 * idle, (during, idle)
+
+
+def test_a_shared_machine_raises_a_satisfice_error_with_a_code():
+    program, machine = _objects()
+    cues = paper_objects()
+    seen = []
+
+    def reentrant(choice, stream):
+        if not seen:
+            try:
+                machine.run(program, cues)
+            except satisfice.SatisficeError as e:
+                seen.append(e.code)
+        return [1.0 for _ in choice]
+
+    machine.run(program, dict(cues, **{"/distance": reentrant}))
+    assert seen == ["satisfice::capi::busy"]
+
+
+def test_save_refuses_a_file_it_did_not_write(tmp_path):
+    program, _ = _objects()
+    manifest = tmp_path / "library.toml"
+    manifest.write_text('kind = "library"\n')
+    with pytest.raises(satisfice.SatisficeError) as e:
+        program.save(manifest)
+    assert e.value.code == "satisfice::cli::output-exists"
+    assert manifest.read_text() == 'kind = "library"\n'
+    program.save(manifest, overwrite=True)
+    artifact = tmp_path / "objects.json"
+    program.save(artifact)
+    program.save(artifact)  # its own artifact: replaced without asking
+    assert satisfice.Program.load(artifact).cues == program.cues
+
+
+def test_reprs_are_pythonic():
+    program, machine = _objects()
+    d = machine.run(program, paper_objects())
+    assert repr(d) == "Decision(accepted=True, choice=['object_5', 'object_6'], iterations=%d, reason=None)" % d.iterations
+    cues = dict(paper_objects(), **{"/is_book": lambda c, s: 1 / 0})
+    assert "reason='cue_failed'" in repr(machine.run(program, cues))
+
+
+def test_cues_may_be_any_mapping():
+    program, machine = _objects()
+    cues = types.MappingProxyType(paper_objects())
+    assert machine.run(program, cues).choice == ["object_5", "object_6"]
+
+
+def test_decide_does_a_whole_decision_in_one_call():
+    d = satisfice.decide(pathlib.Path(HEURISTICS), "decide_on_objects", paper_objects())
+    assert d.choice == ["object_5", "object_6"]
+    same = satisfice.decide(satisfice.Catalog.shipped(), "decide_on_objects", paper_objects())
+    assert same.choice == d.choice
