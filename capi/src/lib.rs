@@ -266,30 +266,20 @@ trait Handle {
     type Inner: Send + 'static;
 }
 
-impl Handle for SatisficeCatalog {
-    const KIND: u64 = CATALOG;
-    type Inner = Catalog;
+macro_rules! handle {
+    ($t:ty, $kind:expr, $inner:ty) => {
+        impl Handle for $t {
+            const KIND: u64 = $kind;
+            type Inner = $inner;
+        }
+    };
 }
 
-impl Handle for SatisficeProgram {
-    const KIND: u64 = PROGRAM;
-    type Inner = ProgramData;
-}
-
-impl Handle for SatisficeBinding {
-    const KIND: u64 = BINDING;
-    type Inner = Binding;
-}
-
-impl Handle for SatisficeMachine {
-    const KIND: u64 = MACHINE;
-    type Inner = MachineData;
-}
-
-impl Handle for SatisficeError {
-    const KIND: u64 = ERROR;
-    type Inner = ErrorData;
-}
+handle!(SatisficeCatalog, CATALOG, Catalog);
+handle!(SatisficeProgram, PROGRAM, ProgramData);
+handle!(SatisficeBinding, BINDING, Binding);
+handle!(SatisficeMachine, MACHINE, MachineData);
+handle!(SatisficeError, ERROR, ErrorData);
 
 /// The shell behind a handle of kind `H`, or the status that says why there is none.
 ///
