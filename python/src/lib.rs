@@ -474,10 +474,11 @@ fn cue_values(name: &str, v: &Bound<'_, PyAny>, n: Option<usize>) -> PyResult<Ve
         Ok(b) => Some(b),
         // Not float64: an array-like converts through NumPy, when it is there.
         Err(_) if v.hasattr("__array__").unwrap_or(false) => {
+            let dtype = PyDict::new(py);
+            dtype.set_item("dtype", "float64")?;
             let array = py
                 .import("numpy")?
-                .call_method1("asarray", (v,))
-                .and_then(|a| a.call_method1("astype", ("float64",)))?;
+                .call_method("asarray", (v,), Some(&dtype))?;
             Some(PyBuffer::<f64>::get(&array).map_err(|e| {
                 PyTypeError::new_err(format!("cue `{name}`: cannot read it as float64: {e}"))
             })?)

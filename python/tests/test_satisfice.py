@@ -332,13 +332,22 @@ def test_a_run_releases_the_gil():
             machine.run(wide, {"/c": values}, seed=seed)
             seed += 1
 
+    def held():
+        # `_time_native` runs the same decisions from Rust with the GIL held: the contrast
+        # that shows the measurement can tell the two apart.
+        begin = time.perf_counter()
+        while time.perf_counter() - begin < 0.5:
+            machine._time_native(wide, {"/c": values}, 5)
+
     idle = rate(lambda: time.sleep(0.5))
     during = rate(runs)
+    holding = rate(held)
     done.set()
     t.join()
-    # Held for the whole run, the GIL leaves the counter about a quarter of its idle progress
-    # (it gets the GIL only between runs: `_time_native`, which holds it, measured 27 %);
-    # released, it counts on beside the runs (133 % on two cores).
+    # With the GIL held the counter gets it only between calls (about a quarter of its idle
+    # progress here); released, it counts on beside the runs (more than its idle rate on two
+    # cores).
+    assert holding < 0.6 * idle, (holding, idle)
     assert during > 0.6 * idle, (during, idle)
 
 
